@@ -1,0 +1,25 @@
+"""biqs — nonlinear dynamics of bio-inspired quadrilateral-shape (BIQS) isolators.
+
+Models, solvers and analyses for the isolator of Dai, Jing, Wang, Yue and Yuan,
+"Post-capture vibration suppression of spacecraft via a bio-inspired isolation
+system", Mech. Syst. Signal Process. 105 (2018) 214-240.
+
+>>> import biqs
+>>> iso = biqs.BIQS(biqs.Params())
+>>> [round(w, 4) for w in biqs.natural_frequencies(iso)]
+[0.0, 7.1414]
+"""
+
+from . import errors
+from .analysis.impulse import ImpulseMetrics, ImpulseResponse, impulse_response
+from .errors import ConvergenceError, GeometryLimitError, ParameterError
+from .models import BIQS, SMD, Constant, Harmonic, natural_frequencies
+from .params import Params
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Params", "BIQS", "SMD", "Harmonic", "Constant", "natural_frequencies",
+    "impulse_response", "ImpulseResponse", "ImpulseMetrics",
+    "ParameterError", "GeometryLimitError", "ConvergenceError", "errors",
+]

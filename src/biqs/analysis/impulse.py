@@ -1,0 +1,179 @@
+"""Response to an impulse on the capture mechanism (paper Section 4.6).
+
+An impulse ``I`` on ``m1`` sets ``y1'(0+) = I / m1`` (Eq. 17).  With ``kb = 0``
+the centre of mass then drifts for ever at ``v_d = I / (m1 + m2)``; the
+displacement metrics remove that drift, ``y_i(t) - v_d t`` (as Fig. 20 does),
+while velocities and accelerations are reported raw.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import as_real
+from ..errors import ParameterError
+from ..models.base import Isolator
+from ..solvers.integrate import TimeResponse, integrate
+
+__all__ = ["ImpulseMetrics", "ImpulseResponse", "impulse_response", "impulse_metrics",
+           "STANDARD_GRAVITY", "DECAY_FRACTION"]
+
+#: Standard gravity, m/s**2, for accelerations in mg.
+STANDARD_GRAVITY = 9.80665
+#: The decay time is the last time ``|u|`` exceeds this fraction of its maximum.
+DECAY_FRACTION = 0.02
+
+
+@dataclass(frozen=True)
+class ImpulseMetrics:
+    """Scalar measures of an impulse response (floats, or arrays of shape (B,)).
+
+    Attributes
+    ----------
+    max_abs_y1, max_abs_y2 : maxima of ``|y_i - v_d t|`` (drift removed), m
+    max_abs_v1, max_abs_v2 : maxima of ``|y_i'|`` (raw), m/s
+    max_abs_a1, max_abs_a2 : maxima of ``|y_i''|`` (raw), m/s**2
+    max_abs_a1_mg, max_abs_a2_mg : the same in milli-g (``g = 9.80665``)
+    drift_velocity : centre-of-mass velocity ``(m1 y1' + m2 y2') / (m1 + m2)`` at
+        the end (the drift ``v_d``; 0 when ``kb > 0``), m/s
+    decay_time : last time ``|u|`` exceeds 2 % of its maximum, found by linear
+        interpolation between samples, s
+    """
+
+    max_abs_y1: float | np.ndarray
+    max_abs_y2: float | np.ndarray
+    max_abs_v1: float | np.ndarray
+    max_abs_v2: float | np.ndarray
+    max_abs_a1: float | np.ndarray
+    max_abs_a2: float | np.ndarray
+    max_abs_a1_mg: float | np.ndarray
+    max_abs_a2_mg: float | np.ndarray
+    drift_velocity: float | np.ndarray
+    decay_time: float | np.ndarray
+
+    def as_dict(self) -> dict[str, float | list[float]]:
+        """Plain numbers (lists for a batch), e.g. for JSON."""
+        out: dict[str, float | list[float]] = {}
+        for name in self.__dataclass_fields__:
+            value = np.asarray(getattr(self, name))
+            out[name] = value.tolist() if value.ndim else float(value)
+        return out
+
+
+def _decay_time(t: np.ndarray, u: np.ndarray, fraction: float) -> np.ndarray:
+    """Last time ``|u| > fraction * max|u|``, interpolated (time on axis 0)."""
+    a = np.abs(u)
+    threshold = fraction * np.nanmax(a, axis=0)
+    above = a > threshold
+    nt = a.shape[0]
+    # index of the last sample above the threshold (per design)
+    last = nt - 1 - np.argmax(above[::-1], axis=0)
+    nxt = np.minimum(last + 1, nt - 1)
+    take = lambda arr, i: np.take_along_axis(arr, np.asarray(i)[None, ...], axis=0)[0]  # noqa: E731
+    tt = np.broadcast_to(t, a.shape)
+    a0, a1 = take(a, last), take(a, nxt)
+    t0, t1 = take(tt, last), take(tt, nxt)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        w = np.where((nxt > last) & np.isfinite(a1) & (a0 != a1), (a0 - threshold) / (a0 - a1), 0.0)
+    return t0 + np.clip(w, 0.0, 1.0) * (t1 - t0)
+
+
+def impulse_metrics(response: TimeResponse) -> ImpulseMetrics:
+    """Metrics of Section 4.6 computed from a time history."""
+    model = response.model
+    mass = model.m1 + model.m2
+    momentum = model.m1 * response.v1 + model.m2 * response.v2
+    # the last finite sample of each design
+    finite = np.isfinite(momentum)
+    last = finite.shape[0] - 1 - np.argmax(finite[::-1], axis=0)
+    p_end = np.take_along_axis(momentum, np.asarray(last)[None, ...], axis=0)[0]
+    drift = np.where(np.asarray(model.kb) > 0, 0.0, p_end / mass)
+    t = response.t if response.t.ndim == response.y1.ndim else \
+        response.t.reshape((-1,) + (1,) * (response.y1.ndim - 1))
+    nanmax_abs = lambda x: np.nanmax(np.abs(x), axis=0)  # noqa: E731
+    a1 = nanmax_abs(response.a1)
+    a2 = nanmax_abs(response.a2)
+    values = dict(
+        max_abs_y1=nanmax_abs(response.y1 - drift * t),
+        max_abs_y2=nanmax_abs(response.y2 - drift * t),
+        max_abs_v1=nanmax_abs(response.v1),
+        max_abs_v2=nanmax_abs(response.v2),
+        max_abs_a1=a1,
+        max_abs_a2=a2,
+        max_abs_a1_mg=1e3 * a1 / STANDARD_GRAVITY,
+        max_abs_a2_mg=1e3 * a2 / STANDARD_GRAVITY,
+        drift_velocity=drift,
+        decay_time=_decay_time(t, response.u, DECAY_FRACTION),
+    )
+    scalar = response.y1.ndim == 1
+    return ImpulseMetrics(**{k: float(v) if scalar else np.asarray(v) for k, v in values.items()})
+
+
+@dataclass(frozen=True)
+class ImpulseResponse:
+    """Time history after an impulse, with its metrics.
+
+    The arrays ``t, y1, y2, v1, v2, a1, a2`` (raw, drift included) are those of
+    ``response``; ``metrics`` holds the scalars of Section 4.6.
+    """
+
+    impulse: float | np.ndarray
+    response: TimeResponse = field(repr=False)
+    metrics: ImpulseMetrics
+
+    def __getattr__(self, name: str):
+        if name in ("t", "y1", "y2", "v1", "v2", "a1", "a2", "u", "du", "model", "method", "dt"):
+            return getattr(self.response, name)
+        raise AttributeError(name)
+
+    @property
+    def y1_vibration(self) -> np.ndarray:
+        """``y1 - v_d t``: displacement of ``m1`` with the drift removed."""
+        return self.y1 - self.metrics.drift_velocity * self._t()
+
+    @property
+    def y2_vibration(self) -> np.ndarray:
+        """``y2 - v_d t``: displacement of ``m2`` with the drift removed."""
+        return self.y2 - self.metrics.drift_velocity * self._t()
+
+    def _t(self) -> np.ndarray:
+        t = self.response.t
+        return t if t.ndim == self.y1.ndim else t.reshape((-1,) + (1,) * (self.y1.ndim - 1))
+
+
+def impulse_response(model: Isolator, impulse: ArrayLike = 0.6, t_end: ArrayLike = 10.0,
+                     dt: ArrayLike = 0.01, method: str = "rk4", *,
+                     impulse_m2: ArrayLike = 0.0, **options) -> ImpulseResponse:
+    """Free response of an isolator to impulses at ``t = 0`` (Section 4.6).
+
+    Parameters
+    ----------
+    model : Isolator
+        Any isolator, one design or a batch.
+    impulse : float or array of shape (B,)
+        Impulse ``I`` on the capture mechanism ``m1`` (``y1'(0+) = I / m1``).
+    t_end, dt : float or array of shape (B,)
+        Duration and time step (the paper: 10 s and 0.01 s).
+    method : {"rk4", "dop853"}
+        Fixed-step RK4 (batched) or the adaptive reference.
+    impulse_m2 : float or array
+        Impulse on the platform ``m2``.
+    **options
+        Passed to :func:`biqs.solvers.integrate` (``rtol``, ``atol``, ``check_step``).
+
+    Returns
+    -------
+    ImpulseResponse
+    """
+    i1 = np.asarray(impulse, dtype=float)
+    if i1.ndim == 0:
+        as_real("impulse", float(i1))
+    elif not np.all(np.isfinite(i1)):
+        raise ParameterError(f"impulse must be finite, got {impulse!r}")
+    response = integrate(model, t_end, dt, impulse=i1, impulse_m2=impulse_m2, method=method,
+                         **options)
+    return ImpulseResponse(impulse=float(i1) if i1.ndim == 0 else i1, response=response,
+                           metrics=impulse_metrics(response))

@@ -1,0 +1,216 @@
+"""The ``biqs`` command line.
+
+Bad input — an unknown flag, an unknown config key, a value out of range, a
+geometry that breaks, a solver that fails — prints one line on stderr and exits
+with status 2; there is never a traceback.
+"""
+
+from __future__ import annotations
+
+import csv
+import functools
+import json
+import math
+import sys
+import tomllib
+from pathlib import Path
+from typing import Any, Callable
+
+import click
+import numpy as np
+
+from . import __version__
+from .errors import BiqsError
+from .models import BIQS, FORMS, SMD, natural_frequencies, true_alpha4
+from .models.base import Isolator
+from .params import Params
+
+#: Config-file keys and flags, mapped to Params fields.
+PARAM_KEYS = {"m1": "m1", "m2": "m2", "k": "k", "n": "n", "theta0_deg": "theta0",
+              "l": "l", "c": "c", "cd": "Cd", "kb": "kb"}
+
+
+class CliError(click.ClickException):
+    """A one-line error with exit status 2."""
+
+    exit_code = 2
+
+
+def _params_options(func: Callable) -> Callable:
+    """The PARAMS flags shared by every command."""
+    opts = [
+        click.option("--config", "config", type=click.Path(dir_okay=False),
+                     help="TOML file with keys " + ", ".join(PARAM_KEYS) + " (flags override it)."),
+        click.option("--m1", type=float, help="Capture-mechanism mass m1 (kg) [2]."),
+        click.option("--m2", type=float, help="Platform mass m2 (kg) [100]."),
+        click.option("--k", type=float, help="Spring stiffness k (N/m) [1200]."),
+        click.option("--n", type=int, help="Number of layers n [2]."),
+        click.option("--theta0-deg", "theta0_deg", type=float, help="Assembly angle (deg) [30]."),
+        click.option("--l", type=float, help="Rod length l (m) [0.2]."),
+        click.option("--c", type=float, help="Joint friction c [0.2]."),
+        click.option("--cd", type=float, help="Linear damper Cd (N s/m) [0.1]."),
+        click.option("--kb", type=float, help="Spring to ground kb (N/m) [0]."),
+    ]
+    for opt in reversed(opts):
+        func = opt(func)
+    return func
+
+
+def _theta0(value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise CliError(f"theta0-deg must be a finite number, got {value!r}")
+    if not 0.0 < value < 90.0:
+        raise CliError(f"theta0-deg must satisfy 0 < theta0-deg < 90, got {value!r}")
+    return math.radians(value)
+
+
+def build_params(config: str | None, **flags: Any) -> Params:
+    """Params from the reference values, then a TOML config, then the flags."""
+    values: dict[str, Any] = {}
+    if config is not None:
+        try:
+            data = tomllib.loads(Path(config).read_text())
+        except OSError as exc:
+            raise CliError(f"cannot read config file {config}: {exc.strerror}") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise CliError(f"config file {config} is not valid TOML: {exc}") from None
+        unknown = sorted(set(data) - set(PARAM_KEYS))
+        if unknown:
+            raise CliError(f"unknown key(s) {', '.join(unknown)} in config file {config}; "
+                           f"known keys: {', '.join(PARAM_KEYS)}")
+        values.update(data)
+    values.update({k: v for k, v in flags.items() if v is not None})
+    fields = {}
+    for key, value in values.items():
+        fields[PARAM_KEYS[key]] = _theta0(value) if key == "theta0_deg" else value
+    return Params().replace(**fields)
+
+
+def _model(params: Params, isolator: str, form: str) -> Isolator:
+    return SMD.equivalent(params) if isolator == "smd" else BIQS(params, form=form)
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.6g}"
+
+
+def _handle_errors(func: Callable) -> Callable:
+    @functools.wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return func(*args, **kwargs)
+        except BiqsError as exc:
+            raise CliError(str(exc)) from None
+    return wrapper
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="biqs")
+def cli() -> None:
+    """Nonlinear dynamics of BIQS spacecraft vibration isolators."""
+
+
+@cli.command()
+@_params_options
+@click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+@_handle_errors
+def info(config: str | None, as_json: bool, **flags: Any) -> None:
+    """Taylor coefficients, natural frequencies and the valid range of u."""
+    p = build_params(config, **flags)
+    iso = BIQS(p)
+    om1, om2 = natural_frequencies(iso)
+    data = {
+        "params": p.as_dict() | {"theta0_deg": p.theta0_deg},
+        "gammas": [float(g) for g in iso.gammas],
+        "alphas": [float(a) for a in iso.alphas],
+        "alpha4_exact": float(true_alpha4(p.n, p.theta0, p.l, p.k)),
+        "natural_frequencies": [om1, om2],
+        "u_range": [float(iso.u_min), float(iso.u_max)],
+        "smd_equivalent": {"k": float(iso.alphas[0]), "Cd": float(iso.gammas[0])},
+    }
+    if as_json:
+        click.echo(json.dumps(data, indent=2))
+        return
+    click.echo("BIQS design: " + ", ".join(f"{k}={_fmt(v)}" for k, v in p.as_dict().items())
+               + f" (theta0 = {_fmt(p.theta0_deg)} deg)")
+    click.echo("damping  g0..g3 (Eq. 24): " + "  ".join(_fmt(g) for g in data["gammas"]))
+    click.echo("stiffness a1..a4 (Eq. 20): " + "  ".join(_fmt(a) for a in data["alphas"])
+               + f"   (exact a4 = {_fmt(data['alpha4_exact'])})")
+    click.echo(f"natural frequencies (Eq. 22): Omega1 = {_fmt(om1)}, Omega2 = {_fmt(om2)} rad/s")
+    click.echo(f"valid range of u = y1 - y2: {_fmt(iso.u_min)} < u < {_fmt(iso.u_max)} m")
+    click.echo(f"equivalent SMD: k = {_fmt(iso.alphas[0])}, Cd = {_fmt(iso.gammas[0])}")
+
+
+@cli.command()
+@_params_options
+@click.option("--isolator", type=click.Choice(["biqs", "smd"]), default="biqs", show_default=True)
+@click.option("--form", type=click.Choice(FORMS), default="exact", show_default=True)
+@click.option("--impulse", type=float, default=0.6, show_default=True, help="Impulse on m1 (N s).")
+@click.option("--t-end", "t_end", type=float, default=10.0, show_default=True)
+@click.option("--dt", type=float, default=0.01, show_default=True)
+@click.option("--method", type=click.Choice(["rk4", "dop853"]), default="rk4", show_default=True)
+@click.option("--json", "as_json", is_flag=True, help="Print the metrics as JSON.")
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False), help="Write the time series.")
+@click.option("--plot", "plot_path", type=click.Path(dir_okay=False),
+              help="Write a PNG of the six panels of Fig. 20.")
+@_handle_errors
+def impulse(config: str | None, isolator: str, form: str, impulse: float, t_end: float,
+            dt: float, method: str, as_json: bool, csv_path: str | None,
+            plot_path: str | None, **flags: Any) -> None:
+    """Response to an impulse on the capture mechanism (Section 4.6)."""
+    from .analysis.impulse import impulse_response
+
+    p = build_params(config, **flags)
+    model = _model(p, isolator, form)
+    r = impulse_response(model, impulse=impulse, t_end=t_end, dt=dt, method=method)
+    metrics = r.metrics.as_dict()
+    if csv_path:
+        path = Path(csv_path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        columns = ["t", "y1", "y2", "v1", "v2", "a1", "a2", "y1_vibration", "y2_vibration"]
+        with path.open("w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(columns)
+            data = np.column_stack([getattr(r, c) for c in columns])
+            writer.writerows(data.tolist())
+    if plot_path:
+        from . import plotting
+
+        with plotting.style():
+            axes = plotting.impulse_panels(
+                r, title=f"{isolator.upper()} ({model.form}), impulse I = {impulse:g}")
+            plotting.save(axes.flat[0].figure, plot_path)
+    if as_json:
+        click.echo(json.dumps({"isolator": isolator, "form": model.form, "impulse": impulse,
+                               "t_end": t_end, "dt": dt, "method": method,
+                               "params": p.as_dict(), "metrics": metrics}, indent=2))
+        return
+    for name, value in metrics.items():
+        click.echo(f"{name:16s} {_fmt(value)}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: run the command line, turning every error into one stderr line."""
+    args = sys.argv[1:] if argv is None else list(argv)
+    if not args:
+        with click.Context(cli, info_name="biqs") as ctx:
+            click.echo(cli.get_help(ctx))
+        return 0
+    try:
+        cli.main(args=args, prog_name="biqs", standalone_mode=False)
+    except click.exceptions.Exit as exc:
+        return int(exc.exit_code)
+    except click.exceptions.Abort:
+        click.echo("biqs: error: aborted", err=True)
+        return 1
+    except click.ClickException as exc:
+        click.echo(f"biqs: error: {exc.format_message()}", err=True)
+        return 2
+    except (BiqsError, ValueError) as exc:
+        click.echo(f"biqs: error: {exc}", err=True)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,10 @@
+"""Isolator models: the BIQS (exact and Taylor forms), the SMD, kinematics, forces."""
+
+from .base import Isolator
+from .biqs import BIQS, FORMS, taylor_alphas, taylor_gammas, true_alpha4
+from .forcing import Constant, Harmonic, as_forcing
+from .linear import natural_frequencies
+from .smd import SMD
+
+__all__ = ["Isolator", "BIQS", "FORMS", "SMD", "Harmonic", "Constant", "as_forcing",
+           "natural_frequencies", "taylor_alphas", "taylor_gammas", "true_alpha4"]

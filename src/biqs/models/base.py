@@ -1,0 +1,149 @@
+"""The isolator contract shared by every model.
+
+An isolator is a two-mass system: the capture mechanism ``m1`` (coordinate
+``y1``, forced by ``F(t)``) and the platform ``m2`` (``y2``, optionally tied to
+the ground by ``kb``), joined by an internal force ``Q(u, u')`` of the relative
+displacement ``u = y1 - y2``::
+
+    m1 y1'' + Q(u, u')         = F(t)
+    m2 y2'' - Q(u, u') + kb y2 = 0
+
+with ``Q = D(u) u' + G(u)``: a displacement-dependent damping ``D`` and an
+elastic force ``G``.  Every solver of :mod:`biqs.solvers` works on this
+contract, so the BIQS forms and the SMD share all machinery.
+
+Designs are vectorised: each parameter is a numpy array of shape ``()`` (one
+design) or ``(B,)`` (a batch of ``B`` designs), and broadcasts against states
+whose *last* axis is the design axis.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..errors import GeometryLimitError
+
+__all__ = ["Isolator"]
+
+
+class Isolator(ABC):
+    """Base class of the isolator models (see the module docstring).
+
+    Subclasses set the array attributes ``m1, m2, kb, u_min, u_max`` and
+    implement :meth:`damping`, :meth:`damping_slope`, :meth:`elastic_force`,
+    :meth:`stiffness` and :meth:`potential`.
+    """
+
+    m1: np.ndarray
+    m2: np.ndarray
+    kb: np.ndarray
+    u_min: np.ndarray
+    u_max: np.ndarray
+
+    # ----------------------------------------------------------------- sizes
+    @property
+    def batch_shape(self) -> tuple[int, ...]:
+        """``()`` for one design, ``(B,)`` for a batch."""
+        return np.broadcast_shapes(*(np.shape(v) for v in self._design_arrays()))
+
+    @property
+    def batch_size(self) -> int:
+        """Number of designs (1 for a single design)."""
+        return int(np.prod(self.batch_shape, dtype=int))
+
+    @abstractmethod
+    def _design_arrays(self) -> tuple[np.ndarray, ...]:
+        """All per-design arrays (for the batch shape)."""
+
+    @abstractmethod
+    def design(self, index: int) -> "Isolator":
+        """The single design number ``index`` of a batch."""
+
+    # --------------------------------------------------------------- physics
+    @abstractmethod
+    def damping(self, u: ArrayLike) -> np.ndarray:
+        """Damping coefficient ``D(u)`` of the internal force."""
+
+    @abstractmethod
+    def damping_slope(self, u: ArrayLike) -> np.ndarray:
+        """``dD/du``."""
+
+    @abstractmethod
+    def elastic_force(self, u: ArrayLike) -> np.ndarray:
+        """Elastic part ``G(u)`` of the internal force."""
+
+    @abstractmethod
+    def stiffness(self, u: ArrayLike) -> np.ndarray:
+        """Tangent stiffness ``dG/du``."""
+
+    @abstractmethod
+    def potential(self, u: ArrayLike) -> np.ndarray:
+        """Elastic energy ``V(u)`` with ``dV/du = G(u)``, ``V(0) = 0``."""
+
+    @property
+    def linear_damping(self) -> np.ndarray:
+        """``D(0)``: the damping of the linearised isolator."""
+        return self.damping(np.zeros(self.batch_shape))
+
+    @property
+    def linear_stiffness(self) -> np.ndarray:
+        """``G'(0)``: the stiffness of the linearised isolator."""
+        return self.stiffness(np.zeros(self.batch_shape))
+
+    def force(self, u: ArrayLike, du: ArrayLike) -> np.ndarray:
+        """Internal force ``Q(u, u') = D(u) u' + G(u)``."""
+        return self.damping(u) * du + self.elastic_force(u)
+
+    def force_derivatives(self, u: ArrayLike, du: ArrayLike
+                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(Q, dQ/du, dQ/du')`` at ``(u, u')``."""
+        d = self.damping(u)
+        return (d * du + self.elastic_force(u),
+                self.damping_slope(u) * du + self.stiffness(u),
+                d)
+
+    # -------------------------------------------------------------- validity
+    def inside(self, u: ArrayLike) -> np.ndarray:
+        """Boolean mask of ``u_min < u < u_max``."""
+        u = np.asarray(u)
+        return (u > self.u_min) & (u < self.u_max)
+
+    def check_u(self, u: ArrayLike, where: ArrayLike | None = None, label: str = "t") -> None:
+        """Raise :class:`~biqs.errors.GeometryLimitError` if any ``u`` leaves the range.
+
+        Parameters
+        ----------
+        u : array_like
+            Relative displacements, designs on the last axis.
+        where : array_like, optional
+            The time (or frequency) of each entry of ``u`` (broadcastable).
+        label : str
+            Name of ``where`` in the message (``"t"`` or ``"omega"``).
+        """
+        u = np.asarray(u, dtype=float)
+        ok = self.inside(u)
+        if np.all(ok):
+            return
+        idx = np.unravel_index(int(np.argmin(ok)), ok.shape)
+        value = float(u[idx])
+        u_min = np.broadcast_to(self.u_min, u.shape)[idx]
+        u_max = np.broadcast_to(self.u_max, u.shape)[idx]
+        if not np.isfinite(value):
+            bound, side = np.nan, "a finite value"
+        elif value >= u_max:
+            bound, side = float(u_max), f"u_max = {float(u_max):.6g}"
+        else:
+            bound, side = float(u_min), f"u_min = {float(u_min):.6g}"
+        at = ""
+        where_value = None
+        if where is not None:
+            where_value = float(np.broadcast_to(np.asarray(where, dtype=float), u.shape)[idx])
+            at = f" at {label} = {where_value:.6g}"
+        design = f" (design {idx[-1]})" if self.batch_shape and u.ndim else ""
+        raise GeometryLimitError(
+            f"relative displacement u = y1 - y2 = {value:.6g}{at}{design} left the "
+            f"linkage's valid range ({float(u_min):.6g}, {float(u_max):.6g}): it crossed {side}",
+            u=value, bound=bound, where=None if where_value is None else f"{label} = {where_value:.6g}")

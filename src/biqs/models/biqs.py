@@ -1,0 +1,250 @@
+"""The BIQS isolator: exact equations of motion and their Taylor forms.
+
+* ``form="exact"`` — Eqs. (13)-(14): with ``nx = 3 n + 1``,
+  ``s = l sin(theta0) - u/(2n)`` and ``r = sqrt(l**2 - s**2)``::
+
+      D(u) = nx c / (2 n**2 r**2) + Cd                                   (Eq. 23)
+      G(u) = -k u / n**2 - (2 k l cos(theta0) / n) s / r + 2 k l sin(theta0) / n
+
+* ``form="taylor"`` — Eqs. (19)-(20): ``D ~ g0 + g1 u + g2 u**2 + g3 u**3``
+  and ``G ~ a1 u + a2 u**2 + a3 u**3 + a4 u**4`` with the coefficients printed
+  in Section 3.1.  ``g0..g3`` and ``a1..a3`` are the true Taylor coefficients
+  of ``D`` and ``G``.  The paper's ``a4`` is **not** the full fourth-order
+  coefficient of ``G``: it keeps only the part that comes from the third-order
+  expansion ``g~_3`` of ``1/r``.  The paper's value is used here, so that the
+  form reproduces the paper; :func:`true_alpha4` gives the exact coefficient.
+* ``form="taylor-linear-damping"`` — the Taylor form with ``g1 = g2 = g3 = 0``
+  (the linear-damping counterpart of Fig. 18).
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ..errors import ParameterError
+from ..params import Params
+from . import geometry
+from .base import Isolator
+
+__all__ = ["BIQS", "FORMS", "taylor_gammas", "taylor_alphas", "true_alpha4"]
+
+FORMS = ("exact", "taylor", "taylor-linear-damping")
+
+
+def _field(params: Sequence[Params], name: str) -> np.ndarray:
+    return np.array([getattr(p, name) for p in params], dtype=float)
+
+
+def taylor_gammas(n: ArrayLike, theta0: ArrayLike, l: ArrayLike, c: ArrayLike,
+                  Cd: ArrayLike) -> tuple[np.ndarray, ...]:
+    """Damping coefficients ``(g0, g1, g2, g3)`` of Eq. (24), Section 3.1."""
+    n = np.asarray(n, dtype=float)
+    nx = 3.0 * n + 1.0
+    sec = 1.0 / np.cos(theta0)
+    tan = np.tan(theta0)
+    g0 = nx * c / (2 * n**2 * l**2) * sec**2 + Cd
+    g1 = -nx * c / (2 * n**3 * l**3) * tan * sec**3
+    g2 = nx * c / (8 * n**4 * l**4) * (sec**6 + 3 * tan**2 * sec**4)
+    g3 = -nx * c / (4 * n**5 * l**5) * (tan * sec**7 + tan**3 * sec**5)
+    return g0, g1, g2, g3
+
+
+def taylor_alphas(n: ArrayLike, theta0: ArrayLike, l: ArrayLike, k: ArrayLike
+                  ) -> tuple[np.ndarray, ...]:
+    """Stiffness coefficients ``(a1, a2, a3, a4)`` as printed in Section 3.1.
+
+    ``a4`` is the paper's truncated value (see the module docstring).
+    """
+    n = np.asarray(n, dtype=float)
+    sec = 1.0 / np.cos(theta0)
+    tan = np.tan(theta0)
+    a1 = k / n**2 * (sec**2 - 1.0)
+    a2 = -3 * k / (4 * n**3 * l) * sec**3 * tan
+    a3 = -k / (8 * n**4 * l**2) * sec**6 * (2 * np.cos(2 * theta0) - 3)
+    a4 = -k / (32 * n**5 * l**3) * sec**6 * (9 * np.sin(theta0) - np.sin(3 * theta0))
+    return a1, a2, a3, a4
+
+
+def true_alpha4(n: ArrayLike, theta0: ArrayLike, l: ArrayLike, k: ArrayLike) -> np.ndarray:
+    """The exact fourth-order Taylor coefficient ``G''''(0) / 24`` of the elastic force.
+
+    From ``G' = -k/n**2 + k l**3 cos(theta0) / (n**2 r**3)`` and
+    ``r' = s / (2 n r)``, three more derivatives give
+    ``G'''' = -3 k l**3 cos(theta0) s (15 l**2 + 20 s**2) / (8 n**5 r**9)``; at
+    ``u = 0`` (``s = l sin(theta0)``, ``r = l cos(theta0)``)::
+
+        a4 = -5 k sin(theta0) (3 + 4 sin(theta0)**2) / (64 n**5 l**3 cos(theta0)**8)
+
+    The paper's value, ``-k sin(theta0) (3 + 2 sin(theta0)**2) / (16 n**5 l**3 cos(theta0)**6)``,
+    is about half of it at ``theta0 = pi/6``.
+    """
+    n = np.asarray(n, dtype=float)
+    sin, cos = np.sin(theta0), np.cos(theta0)
+    return -5 * k * sin * (3 + 4 * sin**2) / (64 * n**5 * l**3 * cos**8)
+
+
+def _horner(coefficients: Sequence[np.ndarray], u: np.ndarray) -> np.ndarray:
+    """``sum_i coefficients[i] u**i`` by Horner's rule."""
+    out = coefficients[-1] * np.ones_like(u)
+    for c in coefficients[-2::-1]:
+        out = out * u + c
+    return out
+
+
+class BIQS(Isolator):
+    """The bio-inspired quadrilateral-shape isolator (paper Sections 2-3).
+
+    Parameters
+    ----------
+    params : Params or sequence of Params
+        One design, or a batch of designs (then every array attribute has shape
+        ``(B,)`` and forces broadcast against states whose last axis is ``B``).
+    form : {"exact", "taylor", "taylor-linear-damping"}
+        Exact equations (13)-(14), the third-order Taylor form (19)-(20) with the
+        paper's coefficients, or the Taylor form with linear damping only.
+
+    Attributes
+    ----------
+    gammas : tuple of 4 arrays
+        ``g0..g3`` of Eq. (24).
+    alphas : tuple of 4 arrays
+        ``a1..a4`` of Eq. (20) (paper values, ``a4`` truncated).
+    u_min, u_max : arrays
+        Valid range of ``u`` (:func:`biqs.models.geometry.valid_range`).
+
+    Examples
+    --------
+    >>> iso = BIQS(Params())
+    >>> round(float(iso.alphas[0]), 6)
+    100.0
+    """
+
+    def __init__(self, params: Params | Sequence[Params] | None = None, form: str = "exact") -> None:
+        if form not in FORMS:
+            raise ParameterError(f"form must be one of {', '.join(FORMS)}, got {form!r}")
+        if params is None:
+            params = Params()
+        if isinstance(params, Params):
+            self.params: Params | tuple[Params, ...] = params
+            plist: Sequence[Params] = [params]
+            squeeze = True
+        else:
+            plist = tuple(params)
+            if not plist or not all(isinstance(p, Params) for p in plist):
+                raise ParameterError("params must be a Params or a non-empty sequence of Params")
+            self.params = tuple(plist)
+            squeeze = False
+        get = (lambda name: _field(plist, name)[0]) if squeeze else (lambda name: _field(plist, name))
+        self.form = form
+        self.m1, self.m2, self.k = get("m1"), get("m2"), get("k")
+        self.n, self.theta0, self.l = get("n"), get("theta0"), get("l")
+        self.c, self.Cd, self.kb = get("c"), get("Cd"), get("kb")
+        self.gammas = taylor_gammas(self.n, self.theta0, self.l, self.c, self.Cd)
+        self.alphas = taylor_alphas(self.n, self.theta0, self.l, self.k)
+        self.u_min, self.u_max = geometry.valid_range(self.n, self.l, self.theta0)
+        g = self.gammas if form == "taylor" else (self.gammas[0], 0.0 * self.gammas[0])
+        self._damping_poly = tuple(np.asarray(x) for x in g)
+        self._damping_slope_poly = tuple(np.asarray(i * x) for i, x in enumerate(g) if i) \
+            or (0.0 * self.gammas[0],)
+        self._elastic_poly = (0.0 * self.alphas[0],) + tuple(self.alphas)
+        self._stiffness_poly = tuple(i * x for i, x in enumerate(self._elastic_poly) if i)
+        self._potential_poly = (0.0 * self.alphas[0],) + tuple(
+            x / (i + 1) for i, x in enumerate(self._elastic_poly))
+
+    # ---------------------------------------------------------------- helpers
+    def __repr__(self) -> str:
+        size = "" if not self.batch_shape else f", {self.batch_size} designs"
+        return f"BIQS(form={self.form!r}{size})"
+
+    def _design_arrays(self) -> tuple[np.ndarray, ...]:
+        return (self.m1, self.m2, self.k, self.n, self.theta0, self.l, self.c, self.Cd, self.kb)
+
+    def design(self, index: int) -> "BIQS":
+        if isinstance(self.params, Params):
+            return self
+        return BIQS(self.params[index], form=self.form)
+
+    @property
+    def n_joints(self) -> np.ndarray:
+        """``nx = 3 n + 1`` (Eq. 5)."""
+        return 3.0 * self.n + 1.0
+
+    # ---------------------------------------------------------------- physics
+    def _exact_constants(self) -> tuple:
+        """Per-design constants of the exact force, computed once."""
+        consts = getattr(self, "_consts", None)
+        if consts is None:
+            consts = (self.l * np.sin(self.theta0),                       # s(0)
+                      1.0 / (2.0 * self.n),                               # ds/du = -1/(2n)
+                      self.l**2,
+                      self.n_joints * self.c / (2.0 * self.n**2),         # D = cD / r**2 + Cd
+                      self.k / self.n**2,
+                      2.0 * self.k * self.l * np.cos(self.theta0) / self.n,
+                      2.0 * self.k * self.l * np.sin(self.theta0) / self.n)
+            self._consts = consts
+        return consts
+
+    def damping(self, u: ArrayLike) -> np.ndarray:
+        """``D(u)``: Eq. (23) (exact) or its Taylor polynomial, Eq. (24)."""
+        if self.form == "exact":
+            s0, h, l2, cD, _, _, _ = self._exact_constants()
+            s = s0 - np.asarray(u) * h
+            return cD / (l2 - s * s) + self.Cd
+        return _horner(self._damping_poly, np.asarray(u))
+
+    def damping_slope(self, u: ArrayLike) -> np.ndarray:
+        """``dD/du`` (exact: ``-nx c s / (2 n**3 r**4)``)."""
+        if self.form == "exact":
+            s0, h, l2, cD, _, _, _ = self._exact_constants()
+            s = s0 - np.asarray(u) * h
+            r2 = l2 - s * s
+            return -2.0 * h * cD * s / (r2 * r2)
+        return _horner(self._damping_slope_poly, np.asarray(u))
+
+    def elastic_force(self, u: ArrayLike) -> np.ndarray:
+        """``G(u)`` of Eqs. (13)-(14), or its Taylor polynomial of Eq. (20)."""
+        if self.form == "exact":
+            s0, h, l2, _, kn, kc, ks = self._exact_constants()
+            u = np.asarray(u)
+            s = s0 - u * h
+            return ks - kn * u - kc * s / np.sqrt(l2 - s * s)
+        return _horner(self._elastic_poly, np.asarray(u))
+
+    def stiffness(self, u: ArrayLike) -> np.ndarray:
+        """``dG/du`` (exact: ``-k/n**2 + k l**3 cos(theta0) / (n**2 r**3)``)."""
+        if self.form == "exact":
+            s0, h, l2, _, kn, kc, _ = self._exact_constants()
+            s = s0 - np.asarray(u) * h
+            r2 = l2 - s * s
+            return kc * h * l2 / (r2 * np.sqrt(r2)) - kn
+        return _horner(self._stiffness_poly, np.asarray(u))
+
+    def force(self, u: ArrayLike, du: ArrayLike) -> np.ndarray:
+        """Internal force ``Q = D(u) u' + G(u)`` (the hot path of the integrators)."""
+        if self.form == "exact":
+            s0, h, l2, cD, kn, kc, ks = self._exact_constants()
+            u = np.asarray(u)
+            s = s0 - u * h
+            r2 = l2 - s * s
+            return (cD / r2 + self.Cd) * du + ks - kn * u - kc * s / np.sqrt(r2)
+        return super().force(u, du)
+
+    def potential(self, u: ArrayLike) -> np.ndarray:
+        """Spring energy: exact ``V = 2 k x**2`` (Eq. 4 with Eq. 1), or the
+        integral of the Taylor polynomial of ``G``."""
+        if self.form == "exact":
+            x = geometry.rise(u, self.n, self.l, self.theta0)
+            return 2.0 * self.k * x * x
+        return _horner(self._potential_poly, np.asarray(u))
+
+    # ------------------------------------------------------------- kinematics
+    def rise(self, u: ArrayLike) -> np.ndarray:
+        """Joint rise ``x(u)``, Eq. (1)."""
+        return geometry.rise(u, self.n, self.l, self.theta0)
+
+    def rotation(self, u: ArrayLike) -> np.ndarray:
+        """Rod rotation ``phi(u)``, Eq. (2)."""
+        return geometry.rotation(u, self.n, self.l, self.theta0)

@@ -1,0 +1,383 @@
+"""Time integration of the isolator equations (paper Section 3, Eq. 18).
+
+The state is ``y = [y1, y2, y1', y2']`` with shape ``(4,) + batch``; designs
+(or forcing frequencies) lie on the last axis, so one call integrates a whole
+batch.  Two methods:
+
+* ``"rk4"`` — the paper's classical fixed-step fourth-order Runge-Kutta, written
+  as a Butcher tableau (:data:`RK4`) and batched over designs;
+* ``"dop853"`` — scipy's adaptive 8th-order Dormand-Prince with tight
+  tolerances, one design at a time: the reference.
+
+Impulses (Eq. 17) enter as initial velocities ``y_i'(0+) = I_i / m_i``.
+The linkage's valid range is checked at every step: leaving it raises
+:class:`~biqs.errors.GeometryLimitError` with the time, ``u`` and the bound.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.integrate import solve_ivp
+
+from .._validation import as_real, check_nonnegative, check_positive
+from ..errors import GeometryLimitError, ParameterError, StepSizeWarning
+from ..models.base import Isolator
+from ..models.forcing import ForcingLike, as_forcing
+from ..models.linear import fastest_linear_rate
+
+__all__ = ["ButcherTableau", "RK4", "TimeResponse", "integrate", "state_derivative",
+           "check_step_size", "METHODS"]
+
+METHODS = ("rk4", "dop853")
+
+#: Largest ``dt |lambda|`` accepted for RK4 (its stability limit is about 2.8).
+RK4_STABILITY_LIMIT = 2.5
+#: Fewer steps than this per fastest linear period gives a :class:`StepSizeWarning`.
+MIN_STEPS_PER_PERIOD = 20
+
+
+@dataclass(frozen=True)
+class ButcherTableau:
+    """An explicit Runge-Kutta method as data: ``a`` (lower triangular), ``b``, ``c``."""
+
+    name: str
+    a: tuple[tuple[float, ...], ...]
+    b: tuple[float, ...]
+    c: tuple[float, ...]
+    order: int
+
+
+RK4 = ButcherTableau(
+    name="rk4",
+    a=((), (0.5,), (0.0, 0.5), (0.0, 0.0, 1.0)),
+    b=(1 / 6, 1 / 3, 1 / 3, 1 / 6),
+    c=(0.0, 0.5, 0.5, 1.0),
+    order=4,
+)
+
+
+@dataclass(frozen=True)
+class TimeResponse:
+    """A computed time history (every array has shape ``(nt,) + batch``).
+
+    Attributes
+    ----------
+    t : ndarray
+        Times; shape ``(nt,)``, or ``(nt, B)`` when each design has its own step.
+    y1, y2, v1, v2, a1, a2 : ndarray
+        Displacements, velocities and accelerations of ``m1`` and ``m2`` (raw,
+        drift included).  Entries past a design's own end time are NaN.
+    method : str
+        ``"rk4"`` or ``"dop853"``.
+    dt : float or ndarray
+        The (output) time step.
+    n_steps : int
+        RK4 steps taken (the longest design), or adaptive steps summed.
+    n_evaluations : int
+        Evaluations of the right-hand side (each one covers the whole batch for RK4).
+    """
+
+    t: np.ndarray
+    y1: np.ndarray
+    y2: np.ndarray
+    v1: np.ndarray
+    v2: np.ndarray
+    a1: np.ndarray
+    a2: np.ndarray
+    method: str
+    dt: float | np.ndarray
+    n_steps: int
+    n_evaluations: int
+    model: Isolator = field(repr=False, compare=False)
+
+    @property
+    def u(self) -> np.ndarray:
+        """Relative displacement ``y1 - y2``."""
+        return self.y1 - self.y2
+
+    @property
+    def du(self) -> np.ndarray:
+        """Relative velocity ``y1' - y2'``."""
+        return self.v1 - self.v2
+
+
+def state_derivative(model: Isolator, forcing: Callable, t: ArrayLike, y: np.ndarray) -> np.ndarray:
+    """Right-hand side of Eq. (18): ``d/dt [y1, y2, v1, v2]``.
+
+    ``y`` has shape ``(4,) + S`` where ``S`` broadcasts with the design axis;
+    ``t`` broadcasts with ``S``.
+    """
+    y1, y2, v1, v2 = y
+    q = model.force(y1 - y2, v1 - v2)
+    a1 = (forcing(t) - q) / model.m1
+    a2 = (q - model.kb * y2) / model.m2
+    return np.stack(np.broadcast_arrays(v1, v2, a1, a2))
+
+
+def check_step_size(model: Isolator, dt: ArrayLike) -> None:
+    """Refuse a fixed step that makes RK4 unstable; warn when it is coarse.
+
+    The test uses the fastest rate ``|lambda|`` of the linearised isolator
+    (:func:`~biqs.models.linear.fastest_linear_rate`): ``dt |lambda| > 2.5``
+    raises :class:`~biqs.errors.ParameterError`, fewer than 20 steps per
+    ``2 pi / |lambda|`` warns with :class:`~biqs.errors.StepSizeWarning`.
+    """
+    rate = np.broadcast_to(fastest_linear_rate(model), np.broadcast_shapes(
+        model.batch_shape, np.shape(dt)))
+    product = rate * dt
+    worst = int(np.argmax(product)) if product.ndim else 0
+    value = float(np.max(product))
+    dt_worst = float(np.broadcast_to(dt, product.shape).reshape(-1)[worst]) if product.ndim else float(dt)
+    rate_worst = float(rate.reshape(-1)[worst]) if product.ndim else float(rate)
+    design = f" of design {worst}" if product.ndim else ""
+    if value > RK4_STABILITY_LIMIT:
+        raise ParameterError(
+            f"dt = {dt_worst:.6g} is too large for the RK4 step{design}: dt * |lambda| = {value:.3g} "
+            f"exceeds {RK4_STABILITY_LIMIT} (|lambda| = {rate_worst:.6g} 1/s); "
+            f"use dt <= {RK4_STABILITY_LIMIT / rate_worst:.3g}")
+    if value > 2 * math.pi / MIN_STEPS_PER_PERIOD:
+        warnings.warn(
+            f"dt = {dt_worst:.6g} gives only {2 * math.pi / value:.1f} RK4 steps per linear period"
+            f"{design} (2 pi / |lambda| = {2 * math.pi / rate_worst:.4g} s); results may be "
+            f"inaccurate, use dt <= {2 * math.pi / (MIN_STEPS_PER_PERIOD * rate_worst):.3g}",
+            StepSizeWarning, stacklevel=3)
+
+
+def _initial_state(model: Isolator, y0: ArrayLike | None, impulse: ArrayLike,
+                   impulse_m2: ArrayLike) -> np.ndarray:
+    if y0 is None:
+        y = np.zeros(4)
+    else:
+        y = np.array(y0, dtype=float)
+        if y.shape[:1] != (4,):
+            raise ParameterError(f"y0 must have shape (4,) or (4, B), got {y.shape}")
+        if not np.all(np.isfinite(y)):
+            raise ParameterError("y0 must be finite")
+    i1 = np.asarray(impulse, dtype=float)
+    i2 = np.asarray(impulse_m2, dtype=float)
+    if not (np.all(np.isfinite(i1)) and np.all(np.isfinite(i2))):
+        raise ParameterError(f"impulses must be finite, got {impulse!r} and {impulse_m2!r}")
+    v1 = y[2] + i1 / model.m1        # Eq. (17): m1 (y1'(0+) - y1'(0)) = I1
+    v2 = y[3] + i2 / model.m2
+    return np.stack(np.broadcast_arrays(y[0], y[1], v1, v2)).astype(float)
+
+
+def _leave_error(model: Isolator, u_before: np.ndarray, u_after: np.ndarray,
+                 t_before: np.ndarray, t_after: np.ndarray) -> GeometryLimitError:
+    """The error for the first design whose step left the valid range."""
+    bad = ~model.inside(u_after)
+    idx = np.unravel_index(int(np.argmax(bad)), bad.shape) if bad.ndim else ()
+    lo = float(np.broadcast_to(model.u_min, bad.shape)[idx])
+    hi = float(np.broadcast_to(model.u_max, bad.shape)[idx])
+    before = float(np.asarray(u_before)[idx])
+    after = float(np.asarray(u_after)[idx])
+    t0 = float(np.broadcast_to(t_before, bad.shape)[idx])
+    t1 = float(np.broadcast_to(t_after, bad.shape)[idx])
+    if math.isfinite(after):
+        bound = hi if after >= hi else lo
+        name = "u_max (rods straight, s = 0)" if after >= hi else "u_min (rods folded flat, s = l)"
+        text = f"reached u = {after:.6g} at t = {t1:.6g}"
+    else:
+        bound = hi if before > 0.5 * (hi + lo) else lo
+        name = "u_max (rods straight, s = 0)" if bound == hi else "u_min (rods folded flat, s = l)"
+        text = f"left the range within the step from t = {t0:.6g} (u = {before:.6g}) to t = {t1:.6g}"
+    design = f" in design {idx[-1]}" if idx else ""
+    return GeometryLimitError(
+        f"the linkage left its valid range {lo:.6g} < u < {hi:.6g}{design}: u = y1 - y2 {text}, "
+        f"beyond the bound {name} = {bound:.6g}; integration stopped",
+        u=after if math.isfinite(after) else before, bound=bound, where=f"t = {t1:.6g}")
+
+
+def _rk4(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarray,
+         n_steps: int, tab: ButcherTableau = RK4) -> tuple[np.ndarray, int]:
+    """Fixed-step explicit RK; returns the history of shape ``(n_steps+1, 4) + batch``."""
+    history = np.empty((n_steps + 1,) + y.shape)
+    history[0] = y
+    lo, hi = model.u_min, model.u_max
+    inv_m1, inv_m2, kb = 1.0 / model.m1, 1.0 / model.m2, model.kb
+    has_kb = bool(np.any(kb))
+    stages = [np.empty_like(y) for _ in tab.b]
+    a_dt = [[(i, aji * dt) for i, aji in enumerate(aj) if aji] for aj in tab.a]
+    b_dt = [bj * dt for bj in tab.b]
+
+    def rhs(t: np.ndarray, yj: np.ndarray, out: np.ndarray) -> None:
+        q = model.force(yj[0] - yj[1], yj[2] - yj[3])
+        out[0] = yj[2]
+        out[1] = yj[3]
+        out[2] = (forcing(t) - q) * inv_m1
+        out[3] = (q - kb * yj[1]) * inv_m2 if has_kb else q * inv_m2
+
+    t = np.zeros_like(dt)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        for i in range(n_steps):
+            for j, cj in enumerate(tab.c):
+                yj = y
+                for i_stage, aji in a_dt[j]:
+                    yj = yj + aji * stages[i_stage]
+                rhs(t + cj * dt, yj, stages[j])
+            y_new = y.copy()
+            for bj, kj in zip(b_dt, stages):
+                y_new += bj * kj
+            u_new = y_new[0] - y_new[1]
+            if not np.all((u_new > lo) & (u_new < hi)):
+                raise _leave_error(model, y[0] - y[1], u_new, t, t + dt)
+            y = y_new
+            t = (i + 1) * dt
+            history[i + 1] = y
+    return history, n_steps * len(tab.b)
+
+
+def _dop853(model: Isolator, forcing: Callable, y0: np.ndarray, t_out: np.ndarray,
+            rtol: float, atol: float) -> tuple[np.ndarray, int, int]:
+    """Adaptive reference for one design; history of shape ``(nt, 4)``."""
+    lo, hi = float(model.u_min), float(model.u_max)
+
+    def fun(t: float, y: np.ndarray) -> np.ndarray:
+        return state_derivative(model, forcing, t, y)
+
+    def lower(t: float, y: np.ndarray) -> float:
+        return y[0] - y[1] - lo
+
+    def upper(t: float, y: np.ndarray) -> float:
+        return hi - (y[0] - y[1])
+
+    events = []
+    if math.isfinite(lo):
+        lower.terminal = True  # type: ignore[attr-defined]
+        events.append(lower)
+    if math.isfinite(hi):
+        upper.terminal = True  # type: ignore[attr-defined]
+        events.append(upper)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sol = solve_ivp(fun, (0.0, float(t_out[-1])), y0, method="DOP853", t_eval=t_out,
+                        rtol=rtol, atol=atol, events=events or None)
+    if sol.status == 1:
+        te = [e for e in sol.t_events if len(e)][0][0]
+        ye = [e for e in sol.y_events if len(e)][0][0]
+        u = float(ye[0] - ye[1])
+        bound = hi if abs(u - hi) < abs(u - lo) else lo
+        name = "u_max (rods straight, s = 0)" if bound == hi else "u_min (rods folded flat, s = l)"
+        raise GeometryLimitError(
+            f"the linkage left its valid range {lo:.6g} < u < {hi:.6g}: u = y1 - y2 reached "
+            f"{u:.6g} at t = {te:.6g}, the bound {name} = {bound:.6g}; integration stopped",
+            u=u, bound=bound, where=f"t = {te:.6g}")
+    if sol.status != 0 or not np.all(np.isfinite(sol.y)):
+        raise GeometryLimitError(f"adaptive integration failed: {sol.message}")
+    return sol.y.T, int(sol.t.size), int(sol.nfev)
+
+
+def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
+              forcing: ForcingLike = None, y0: ArrayLike | None = None,
+              impulse: ArrayLike = 0.0, impulse_m2: ArrayLike = 0.0,
+              method: str = "rk4", rtol: float = 1e-10, atol: float = 1e-13,
+              check_step: bool = True) -> TimeResponse:
+    """Integrate the equations of motion from ``t = 0`` to ``t_end``.
+
+    Parameters
+    ----------
+    model : Isolator
+        Any isolator (one design or a batch).
+    t_end : float or array of shape (B,)
+        End time(s), ``> 0``.
+    dt : float or array of shape (B,)
+        RK4 step; for ``"dop853"`` the spacing of the output grid.  An array
+        gives each design its own step.
+    forcing : None, number or callable ``F(t)``
+        External force on ``m1`` (broadcasting against the design axis, e.g.
+        :class:`~biqs.models.forcing.Harmonic` with an array of frequencies).
+    y0 : array_like of shape (4,) or (4, B), optional
+        Initial ``[y1, y2, y1', y2']`` before the impulses; rest by default.
+    impulse, impulse_m2 : float or array
+        Impulses on ``m1`` and ``m2`` at ``t = 0`` (Eq. 17).
+    method : {"rk4", "dop853"}
+        Fixed-step batched RK4, or the adaptive reference (per design).
+    rtol, atol : float
+        Tolerances of ``"dop853"``.
+    check_step : bool
+        Check ``dt`` against the design's natural period (RK4 only).
+
+    Returns
+    -------
+    TimeResponse
+
+    Raises
+    ------
+    ParameterError
+        Bad arguments, or an RK4 step beyond the stability limit.
+    GeometryLimitError
+        The linkage left its valid range.
+    """
+    if method not in METHODS:
+        raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    t_end_arr = np.asarray(t_end, dtype=float)
+    dt_arr = np.asarray(dt, dtype=float)
+    for name, arr in (("t_end", t_end_arr), ("dt", dt_arr)):
+        if arr.ndim > 1 or arr.size == 0:
+            raise ParameterError(f"{name} must be a number or a 1-D array, got shape {arr.shape}")
+        for v in arr.reshape(-1):
+            check_positive(name, float(v))
+    if np.any(dt_arr > t_end_arr):
+        raise ParameterError(f"dt = {dt!r} must not exceed t_end = {t_end!r}")
+    check_positive("rtol", rtol)
+    check_nonnegative("atol", atol)
+    force = as_forcing(forcing)
+    y = _initial_state(model, y0, impulse, impulse_m2)
+    try:
+        batch = np.broadcast_shapes(model.batch_shape, y.shape[1:], np.shape(force(0.0)),
+                                    dt_arr.shape, t_end_arr.shape)
+    except ValueError:
+        raise ParameterError("the model, y0, impulses, forcing, dt and t_end have incompatible "
+                             "batch shapes") from None
+    if len(batch) > 1:
+        raise ParameterError(f"only one batch axis is supported, got batch shape {batch}")
+    y = np.ascontiguousarray(np.broadcast_to(y, (4,) + batch))
+    steps = np.ceil(t_end_arr / dt_arr - 1e-9).astype(int)
+    n_steps = int(np.max(steps))
+    per_design = dt_arr.ndim == 1 or t_end_arr.ndim == 1
+
+    if method == "rk4":
+        if check_step:
+            check_step_size(model, dt_arr)
+        history, n_eval = _rk4(model, force, y, np.broadcast_to(dt_arr, batch).copy()
+                               if dt_arr.ndim else dt_arr, n_steps)
+        steps_taken = n_steps
+    else:
+        history = np.full((n_steps + 1, 4) + batch, np.nan)
+        n_eval = steps_taken = 0
+        for b in (range(batch[0]) if batch else [None]):
+            sub = model.design(b) if b is not None and model.batch_shape else model
+            dtb = float(dt_arr[b]) if dt_arr.ndim else float(dt_arr)
+            nb = int(steps[b]) if steps.ndim else int(steps)
+            t_out = dtb * np.arange(nb + 1)
+
+            def f_b(t: float, b: int | None = b) -> np.ndarray:
+                value = np.asarray(force(t), dtype=float)
+                return np.broadcast_to(value, batch)[b] if b is not None else value
+
+            y_b = y[:, b] if b is not None else y
+            hist, ns, nf = _dop853(sub, f_b, y_b, t_out, rtol, atol)
+            if b is None:
+                history[: nb + 1] = hist
+            else:
+                history[: nb + 1, :, b] = hist
+            steps_taken += ns
+            n_eval += nf
+
+    index = np.arange(n_steps + 1).reshape((-1,) + (1,) * len(batch))
+    t = index * dt_arr
+    if per_design:
+        past = index > steps
+        history = np.where(past[:, None], np.nan, history)
+    t_grid = t if per_design else np.arange(n_steps + 1) * float(dt_arr)
+    with np.errstate(invalid="ignore"):
+        deriv = state_derivative(model, force, t, np.moveaxis(history, 1, 0))
+    return TimeResponse(t=t_grid, y1=history[:, 0], y2=history[:, 1], v1=history[:, 2],
+                        v2=history[:, 3], a1=deriv[2], a2=deriv[3], method=method,
+                        dt=dt_arr if dt_arr.ndim else float(dt_arr), n_steps=steps_taken,
+                        n_evaluations=n_eval, model=model)
