@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 
 from .._validation import as_real, check_nonnegative, check_positive
-from ..errors import GeometryLimitError, ParameterError, StepSizeWarning
+from ..errors import ConvergenceError, GeometryLimitError, ParameterError, StepSizeWarning
 from ..models.base import Isolator
 from ..models.forcing import ForcingLike, as_forcing
 from ..models.linear import fastest_linear_rate
@@ -182,7 +182,7 @@ def _leave_error(model: Isolator, u_before: np.ndarray, u_after: np.ndarray,
     if math.isfinite(after):
         bound = hi if after >= hi else lo
         name = "u_max (rods straight, s = 0)" if after >= hi else "u_min (rods folded flat, s = l)"
-        text = f"reached u = {after:.6g} at t = {t1:.6g}"
+        text = f"reached {after:.6g} at the step ending at t = {t1:.6g}"
     else:
         bound = hi if before > 0.5 * (hi + lo) else lo
         name = "u_max (rods straight, s = 0)" if bound == hi else "u_min (rods folded flat, s = l)"
@@ -255,21 +255,30 @@ def _dop853(model: Isolator, forcing: Callable, y0: np.ndarray, t_out: np.ndarra
         upper.terminal = True  # type: ignore[attr-defined]
         events.append(upper)
     with np.errstate(invalid="ignore", divide="ignore"):
-        sol = solve_ivp(fun, (0.0, float(t_out[-1])), y0, method="DOP853", t_eval=t_out,
+        sol = solve_ivp(fun, (0.0, float(t_out[-1])), y0, method="DOP853", dense_output=True,
                         rtol=rtol, atol=atol, events=events or None)
-    if sol.status == 1:
-        te = [e for e in sol.t_events if len(e)][0][0]
-        ye = [e for e in sol.y_events if len(e)][0][0]
-        u = float(ye[0] - ye[1])
+    u_last = float(sol.y[0, -1] - sol.y[1, -1])
+    near = lo if abs(u_last - lo) < abs(u_last - hi) else hi
+    if sol.status == 1 or (sol.status == -1 and abs(u_last - near) < 0.05 * (hi - lo)):
+        if sol.status == 1:
+            te = [e for e in sol.t_events if len(e)][0][0]
+            ye = [e for e in sol.y_events if len(e)][0][0]
+            u, verb = float(ye[0] - ye[1]), "reached"
+        else:  # the step size collapsed at the singular end of the range
+            te, u, verb = float(sol.t[-1]), u_last, "approached"
         bound = hi if abs(u - hi) < abs(u - lo) else lo
         name = "u_max (rods straight, s = 0)" if bound == hi else "u_min (rods folded flat, s = l)"
         raise GeometryLimitError(
-            f"the linkage left its valid range {lo:.6g} < u < {hi:.6g}: u = y1 - y2 reached "
+            f"the linkage left its valid range {lo:.6g} < u < {hi:.6g}: u = y1 - y2 {verb} "
             f"{u:.6g} at t = {te:.6g}, the bound {name} = {bound:.6g}; integration stopped",
             u=u, bound=bound, where=f"t = {te:.6g}")
-    if sol.status != 0 or not np.all(np.isfinite(sol.y)):
-        raise GeometryLimitError(f"adaptive integration failed: {sol.message}")
-    return sol.y.T, int(sol.t.size), int(sol.nfev)
+    if sol.status != 0:
+        raise ConvergenceError(f"adaptive integration (DOP853) failed at t = {sol.t[-1]:.6g}: "
+                               f"{sol.message}")
+    y_out = sol.sol(t_out)
+    if not np.all(np.isfinite(y_out)):
+        raise ConvergenceError("adaptive integration (DOP853) produced non-finite values")
+    return y_out.T, int(sol.t.size - 1), int(sol.nfev)
 
 
 def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
@@ -336,6 +345,8 @@ def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
                              "batch shapes") from None
     if len(batch) > 1:
         raise ParameterError(f"only one batch axis is supported, got batch shape {batch}")
+    if y.ndim == 1 and batch:
+        y = y[:, None]
     y = np.ascontiguousarray(np.broadcast_to(y, (4,) + batch))
     steps = np.ceil(t_end_arr / dt_arr - 1e-9).astype(int)
     n_steps = int(np.max(steps))

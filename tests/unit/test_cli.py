@@ -1,0 +1,93 @@
+import json
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+import biqs
+from biqs.cli import cli, main
+
+
+def run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_info_json(capsys):
+    code, out, err = run(["info", "--json"], capsys)
+    assert code == 0 and err == ""
+    data = json.loads(out)
+    assert data["natural_frequencies"][1] == pytest.approx(7.1414, abs=1e-4)
+    assert data["u_range"] == pytest.approx([-0.4, 0.4])
+    assert data["alphas"][0] == pytest.approx(100.0)
+
+
+def test_info_text_and_flags(capsys):
+    code, out, _ = run(["info", "--n", "3"], capsys)
+    assert code == 0
+    assert "Omega2 = 4.76095" in out
+
+
+def test_impulse_json_metrics_reference(capsys):
+    code, out, _ = run(["impulse", "--impulse", "0.6", "--json"], capsys)
+    assert code == 0
+    m = json.loads(out)["metrics"]
+    expected = biqs.impulse_response(biqs.BIQS(), 0.6).metrics.as_dict()
+    assert m == pytest.approx(expected, rel=1e-12)
+    assert m["max_abs_a1"] == pytest.approx(1.5652, abs=1e-4)
+
+
+def test_impulse_smd_csv_and_plot(tmp_path, capsys):
+    csv_path, png = tmp_path / "r.csv", tmp_path / "fig.png"
+    code, out, _ = run(["impulse", "--isolator", "smd", "--t-end", "2", "--csv", str(csv_path),
+                        "--plot", str(png)], capsys)
+    assert code == 0
+    data = np.genfromtxt(csv_path, delimiter=",", names=True)
+    assert data.shape == (201,)
+    assert data["v1"][0] == pytest.approx(0.3)
+    assert png.stat().st_size > 10_000
+    assert "max_abs_a1" in out
+
+
+def test_config_file_and_override(tmp_path, capsys):
+    cfg = tmp_path / "design.toml"
+    cfg.write_text("n = 3\nk = 1500.0\ntheta0_deg = 30\n")
+    code, out, _ = run(["info", "--json", "--config", str(cfg), "--k", "2000"], capsys)
+    p = json.loads(out)["params"]
+    assert code == 0 and p["n"] == 3 and p["k"] == 2000.0
+
+
+@pytest.mark.parametrize("args,pattern", [
+    (["impulse", "--n", "0"], "n must be a positive integer"),
+    (["impulse", "--m1", "-2"], "m1 must be > 0, got -2.0"),
+    (["impulse", "--theta0-deg", "95"], "theta0-deg must satisfy 0 < theta0-deg < 90"),
+    (["impulse", "--bogus"], "No such option"),
+    (["impulse", "--dt", "0.5"], "dt = 0.5 is too large"),
+    (["impulse", "--impulse", "20"], "left its valid range"),
+    (["impulse", "--form", "cubic"], "Invalid value for '--form'"),
+    (["impulse", "--config", "/nonexistent.toml"], "cannot read config file"),
+    (["frobnicate"], "No such command"),
+])
+def test_bad_input_gives_one_line_and_status_2(args, pattern, capsys):
+    code, out, err = run(args, capsys)
+    assert code == 2
+    assert err.count("\n") == 1 and pattern in err and "Traceback" not in err
+    assert err.startswith("biqs: error: ")
+
+
+def test_unknown_config_key(tmp_path, capsys):
+    cfg = tmp_path / "bad.toml"
+    cfg.write_text("n = 3\nlayers = 4\n")
+    code, _, err = run(["info", "--config", str(cfg)], capsys)
+    assert code == 2 and "unknown key(s) layers" in err and err.count("\n") == 1
+    cfg.write_text("n = 'three'\n")
+    code, _, err = run(["info", "--config", str(cfg)], capsys)
+    assert code == 2 and "n must be a positive integer" in err
+
+
+def test_help_and_version(capsys):
+    assert run([], capsys)[0] == 0
+    code, out, _ = run(["--version"], capsys)
+    assert code == 0 and biqs.__version__ in out
+    assert CliRunner().invoke(cli, ["impulse", "--help"]).exit_code == 0
