@@ -189,6 +189,41 @@ def impulse(config: str | None, isolator: str, form: str, impulse: float, t_end:
         click.echo(f"{name:16s} {_fmt(value)}")
 
 
+def _figure_list(text: str | None) -> list[int] | None:
+    if text is None:
+        return None
+    numbers = []
+    for part in text.split(","):
+        part = part.strip()
+        try:
+            if "-" in part:
+                lo, hi = (int(x) for x in part.split("-"))
+                numbers += list(range(lo, hi + 1))
+            elif part:
+                numbers.append(int(part))
+        except ValueError:
+            raise CliError(f"--figures must be numbers or ranges like 5,8,19-29, got {text!r}") from None
+    return numbers
+
+
+@cli.command()
+@click.option("--out", "out", type=click.Path(file_okay=False), default="results", show_default=True,
+              help="Folder for figNN.png, data/ and the claims report.")
+@click.option("--figures", "figures", help="Figures to make, e.g. 5,8,19-29 (default: all).")
+@click.option("--quick", is_flag=True, help="Low resolution (for a fast look; not the paper's).")
+@click.option("--no-progress", is_flag=True, help="Do not show a progress bar.")
+@_handle_errors
+def reproduce(out: str, figures: str | None, quick: bool, no_progress: bool) -> None:
+    """Reproduce the paper's figures (PNG + CSV) under OUT."""
+    from .paper import reproduce as run
+
+    summary = run(out, _figure_list(figures), quick=quick, progress=not no_progress)
+    total = sum(item["seconds"] for item in summary.values())
+    for number, item in summary.items():
+        click.echo(f"Fig. {number:2d}  {item['seconds']:6.2f} s  {item['png']}")
+    click.echo(f"{len(summary)} figures in {total:.1f} s; data in {Path(out) / 'data'}")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point: run the command line, turning every error into one stderr line."""
     args = sys.argv[1:] if argv is None else list(argv)

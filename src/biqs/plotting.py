@@ -20,7 +20,7 @@ import numpy as np  # noqa: E402
 
 from .analysis.impulse import ImpulseResponse  # noqa: E402
 
-__all__ = ["style", "impulse_panels", "save"]
+__all__ = ["style", "impulse_panels", "save", "render", "draw_panel"]
 
 
 @contextlib.contextmanager
@@ -83,3 +83,42 @@ def impulse_panels(results: ImpulseResponse | Sequence[ImpulseResponse],
     if labels is not None:
         flat[0].legend()
     return np.asarray(axes)
+
+
+def render(spec) -> plt.Figure:
+    """Draw a :class:`biqs.paper.spec.FigureSpec` (in the package style); return the Figure."""
+    rows, cols = spec.shape
+    with style():
+        fig, axes = plt.subplots(rows, cols, figsize=spec.size, constrained_layout=True,
+                                 squeeze=False)
+        for ax, panel in zip(axes.ravel(), spec.panels):
+            draw_panel(panel, ax)
+        for ax in axes.ravel()[len(spec.panels):]:
+            ax.set_visible(False)
+        fig.suptitle(f"Fig. {spec.number}. {spec.caption}", fontsize=9)
+    return fig
+
+
+def draw_panel(panel, ax: plt.Axes | None = None) -> plt.Axes:
+    """Draw one :class:`biqs.paper.spec.Panel` on ``ax``."""
+    if ax is None:
+        _, ax = plt.subplots()
+    if panel.contour is not None:
+        X, Y, Z = panel.contour
+        filled = ax.contourf(X, Y, Z, levels=20, cmap="viridis")
+        ax.figure.colorbar(filled, ax=ax, label=panel.contour_label)
+    for curve in panel.curves:
+        ax.plot(curve.x, curve.y, linestyle=curve.style or "none", marker=curve.marker or None,
+                markersize=3, color=curve.color, label=curve.label or None)
+    ax.set_xscale(panel.xscale)
+    ax.set_yscale(panel.yscale)
+    ax.set_xlabel(panel.xlabel)
+    ax.set_ylabel(panel.ylabel)
+    if panel.xlim:
+        ax.set_xlim(*panel.xlim)
+    if panel.ylim:
+        ax.set_ylim(*panel.ylim)
+    ax.set_title(f"{panel.tag} {panel.title}".strip(), loc="left")
+    if panel.legend and any(c.label for c in panel.curves):
+        ax.legend()
+    return ax

@@ -159,3 +159,18 @@ def test_bad_form_and_params():
         biqs.BIQS(biqs.Params(), form="quadratic")
     with pytest.raises(ParameterError, match="non-empty sequence"):
         biqs.BIQS([])
+
+
+@pytest.mark.parametrize("model", [biqs.BIQS([biqs.Params(), biqs.Params(n=3, theta0=0.9)]),
+                                   biqs.BIQS([biqs.Params(), biqs.Params(n=3)], form="taylor"),
+                                   biqs.SMD([2.0, 3.0], 100.0, 100.0, 5.9)],
+                         ids=["exact", "taylor", "smd"])
+def test_in_place_force_kernel_equals_force(model):
+    rng = np.random.default_rng(0)
+    u = rng.uniform(-0.05, 0.05, (5, 2))
+    du = rng.uniform(-0.5, 0.5, (5, 2))
+    scale = np.array([-0.5, 2.0])
+    out = np.empty((5, 2))
+    result = model.force_kernel(scale)(u, du, out)
+    assert result is out
+    np.testing.assert_allclose(out, scale * model.force(u, du), rtol=1e-13, atol=1e-15)

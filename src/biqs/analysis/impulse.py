@@ -66,7 +66,7 @@ class ImpulseMetrics:
 def _decay_time(t: np.ndarray, u: np.ndarray, fraction: float) -> np.ndarray:
     """Last time ``|u| > fraction * max|u|``, interpolated (time on axis 0)."""
     a = np.abs(u)
-    threshold = fraction * np.nanmax(a, axis=0)
+    threshold = fraction * np.fmax.reduce(a, axis=0)
     above = a > threshold
     nt = a.shape[0]
     # index of the last sample above the threshold (per design)
@@ -93,7 +93,7 @@ def impulse_metrics(response: TimeResponse) -> ImpulseMetrics:
     drift = np.where(np.asarray(model.kb) > 0, 0.0, p_end / mass)
     t = response.t if response.t.ndim == response.y1.ndim else \
         response.t.reshape((-1,) + (1,) * (response.y1.ndim - 1))
-    nanmax_abs = lambda x: np.nanmax(np.abs(x), axis=0)  # noqa: E731
+    nanmax_abs = lambda x: np.fmax.reduce(np.abs(x), axis=0)  # noqa: E731  (NaN past a design's end)
     a1 = nanmax_abs(response.a1)
     a2 = nanmax_abs(response.a2)
     values = dict(

@@ -97,6 +97,18 @@ class Isolator(ABC):
         """Internal force ``Q(u, u') = D(u) u' + G(u)``."""
         return self.damping(u) * du + self.elastic_force(u)
 
+    def force_kernel(self, scale: ArrayLike = 1.0):
+        """A fast ``kernel(u, du, out)`` that writes ``scale * Q(u, u')`` into ``out``.
+
+        The integrators call it in their inner loop; subclasses may return a
+        specialised in-place version.  ``u``, ``du`` and ``out`` are arrays of one
+        shape; ``scale`` broadcasts with the design axis.
+        """
+        def kernel(u: np.ndarray, du: np.ndarray, out: np.ndarray) -> np.ndarray:
+            out[...] = scale * self.force(u, du)
+            return out
+        return kernel
+
     def force_derivatives(self, u: ArrayLike, du: ArrayLike
                           ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(Q, dQ/du, dQ/du')`` at ``(u, u')``."""

@@ -222,8 +222,46 @@ class BIQS(Isolator):
             return kc * h * l2 / (r2 * np.sqrt(r2)) - kn
         return _horner(self._stiffness_poly, np.asarray(u))
 
+    def force_kernel(self, scale: ArrayLike = 1.0):
+        """In-place ``scale * Q(u, u')`` for the integrators' inner loop (exact form).
+
+        With ``s = s0 - u/(2n)`` the elastic force is rewritten
+        ``G = C0 + s (k/(n**2 h) - kc / r)`` (``h = 1/(2n)``), one operation
+        fewer than Eq. (13) as printed, and every step works in place.
+        """
+        if self.form != "exact":
+            return super().force_kernel(scale)
+        s0, h, l2, cD, kn, kc, ks = self._exact_constants()
+        scale = np.asarray(scale, dtype=float)
+        K, kc = scale * kn / h, scale * kc
+        C0 = scale * ks - K * s0
+        Cd, cD = scale * self.Cd, scale * cD
+        scratch: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+
+        def kernel(u: np.ndarray, du: np.ndarray, out: np.ndarray) -> np.ndarray:
+            bufs = scratch.get(out.shape)
+            if bufs is None:
+                bufs = scratch[out.shape] = (np.empty(out.shape), np.empty(out.shape))
+            s, w = bufs
+            np.multiply(u, h, out=s)
+            np.subtract(s0, s, out=s)                 # s
+            np.multiply(s, s, out=w)
+            np.subtract(l2, w, out=w)                 # r**2
+            np.reciprocal(w, out=w)                   # 1 / r**2
+            np.sqrt(w, out=out)                       # 1 / r
+            np.multiply(out, kc, out=out)
+            np.subtract(K, out, out=out)
+            np.multiply(out, s, out=out)
+            out += C0                                 # G(u)
+            np.multiply(w, cD, out=w)
+            w += Cd                                   # D(u)
+            w *= du
+            out += w                                  # Q = D u' + G
+            return out
+        return kernel
+
     def force(self, u: ArrayLike, du: ArrayLike) -> np.ndarray:
-        """Internal force ``Q = D(u) u' + G(u)`` (the hot path of the integrators)."""
+        """Internal force ``Q = D(u) u' + G(u)``."""
         if self.form == "exact":
             s0, h, l2, cD, kn, kc, ks = self._exact_constants()
             u = np.asarray(u)

@@ -28,7 +28,7 @@ from scipy.integrate import solve_ivp
 from .._validation import as_real, check_nonnegative, check_positive
 from ..errors import ConvergenceError, GeometryLimitError, ParameterError, StepSizeWarning
 from ..models.base import Isolator
-from ..models.forcing import ForcingLike, as_forcing
+from ..models.forcing import Constant, ForcingLike, as_forcing
 from ..models.linear import fastest_linear_rate
 
 __all__ = ["ButcherTableau", "RK4", "TimeResponse", "integrate", "state_derivative",
@@ -194,43 +194,125 @@ def _leave_error(model: Isolator, u_before: np.ndarray, u_after: np.ndarray,
         u=after if math.isfinite(after) else before, bound=bound, where=f"t = {t1:.6g}")
 
 
-def _rk4(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarray,
-         n_steps: int, tab: ButcherTableau = RK4) -> tuple[np.ndarray, int]:
-    """Fixed-step explicit RK; returns the history of shape ``(n_steps+1, 4) + batch``."""
-    history = np.empty((n_steps + 1,) + y.shape)
-    history[0] = y
+def _explicit_rk(deriv: Callable[[np.ndarray | None, np.ndarray, np.ndarray], None],
+                 z: np.ndarray, dt: np.ndarray, n_steps: int,
+                 u_of: Callable[[np.ndarray], np.ndarray], model: Isolator,
+                 tab: ButcherTableau = RK4, needs_time: bool = True) -> np.ndarray:
+    """Fixed-step explicit Runge-Kutta on a state ``z`` (first axis: components).
+
+    ``deriv(t, z, out)`` writes ``dz/dt`` into ``out`` (``t`` is None when
+    ``needs_time`` is false: an autonomous system); ``u_of(z)`` gives the
+    relative displacement, checked against the linkage's range after every step.
+    Returns the history of ``z`` and of ``dz/dt`` (the first stage of each step,
+    free for an explicit method), both of shape ``(n_steps + 1,) + z.shape``.
+    """
+    history = np.empty((n_steps + 1,) + z.shape)
+    rates = np.empty_like(history)
+    history[0] = z
     lo, hi = model.u_min, model.u_max
-    inv_m1, inv_m2, kb = 1.0 / model.m1, 1.0 / model.m2, model.kb
-    has_kb = bool(np.any(kb))
-    stages = [np.empty_like(y) for _ in tab.b]
+    if tab.c[0] != 0 or tab.a[0]:
+        raise ParameterError(f"tableau {tab.name} is not explicit with c[0] = 0")
+    stages = [rates[i] for i in range(min(1, n_steps))] + \
+        [np.empty_like(z) for _ in tab.b[1:]] if n_steps else []
     a_dt = [[(i, aji * dt) for i, aji in enumerate(aj) if aji] for aj in tab.a]
     b_dt = [bj * dt for bj in tab.b]
-
-    def rhs(t: np.ndarray, yj: np.ndarray, out: np.ndarray) -> None:
-        q = model.force(yj[0] - yj[1], yj[2] - yj[3])
-        out[0] = yj[2]
-        out[1] = yj[3]
-        out[2] = (forcing(t) - q) * inv_m1
-        out[3] = (q - kb * yj[1]) * inv_m2 if has_kb else q * inv_m2
-
+    c_dt = [cj * dt for cj in tab.c]
+    zj, work = np.empty_like(z), np.empty_like(z)
     t = np.zeros_like(dt)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        for i in range(n_steps):
-            for j, cj in enumerate(tab.c):
-                yj = y
-                for i_stage, aji in a_dt[j]:
-                    yj = yj + aji * stages[i_stage]
-                rhs(t + cj * dt, yj, stages[j])
-            y_new = y.copy()
-            for bj, kj in zip(b_dt, stages):
-                y_new += bj * kj
-            u_new = y_new[0] - y_new[1]
+        for step in range(n_steps):
+            z_new = history[step + 1]
+            z_new[...] = z
+            for j in range(len(tab.b)):
+                if a_dt[j]:
+                    zj[...] = z
+                    for i_stage, aji in a_dt[j]:
+                        np.multiply(stages[i_stage], aji, out=work)
+                        zj += work
+                    arg = zj
+                else:
+                    arg = z
+                deriv(t + c_dt[j] if needs_time else None, arg, stages[j])
+                np.multiply(stages[j], b_dt[j], out=work)
+                z_new += work
+            u_new = u_of(z_new)
             if not np.all((u_new > lo) & (u_new < hi)):
-                raise _leave_error(model, y[0] - y[1], u_new, t, t + dt)
-            y = y_new
-            t = (i + 1) * dt
-            history[i + 1] = y
-    return history, n_steps * len(tab.b)
+                raise _leave_error(model, u_of(z), u_new, t, t + dt)
+            z = z_new
+            if needs_time:
+                t = (step + 1) * dt
+            stages[0] = rates[step + 1]
+        deriv(t if needs_time else None, z, rates[n_steps])
+    return history, rates
+
+
+def _rk4(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarray,
+         n_steps: int, tab: ButcherTableau = RK4) -> tuple[list[np.ndarray], int]:
+    """Batched RK4 of Eq. (18); returns ``[y1, y2, v1, v2, a1, a2]``, each ``(n_steps+1,) + batch``.
+
+    With ``kb = 0`` the pair is integrated in relative and centre-of-mass
+    coordinates, ``m_eq u'' + Q = (m_eq/m1) F`` and ``M y_c'' = F`` (DESIGN.md):
+    RK4 commutes with this linear change of variables, so the result is the
+    same up to rounding, at half the cost (and the centre of mass is dropped
+    from the state when there is no force).
+    """
+    m1, m2, kb = model.m1, model.m2, model.kb
+    zero_force = isinstance(forcing, Constant) and not np.any(forcing.value)
+    n_eval = n_steps * len(tab.b) + 1
+    kernel = model.force_kernel()
+    if np.any(kb):
+        inv_m1, inv_m2 = 1.0 / m1, 1.0 / m2
+
+        def full(t: np.ndarray | None, yj: np.ndarray, out: np.ndarray) -> None:
+            q = model.force(yj[0] - yj[1], yj[2] - yj[3])
+            out[0] = yj[2]
+            out[1] = yj[3]
+            out[2] = -q * inv_m1 if t is None else (forcing(t) - q) * inv_m1
+            out[3] = (q - kb * yj[1]) * inv_m2
+
+        hy, ry = _explicit_rk(full, y, dt, n_steps, lambda z: z[0] - z[1], model, tab,
+                              needs_time=not zero_force)
+        return [hy[:, 0], hy[:, 1], hy[:, 2], hy[:, 3], ry[:, 2], ry[:, 3]], n_eval
+
+    mass = m1 + m2
+    inv_meq, inv_m1, inv_mass = mass / (m1 * m2), 1.0 / m1, 1.0 / mass
+    scaled_kernel = model.force_kernel(scale=-inv_meq)
+    rows = 2 if zero_force else 4
+    z = np.empty((rows,) + y.shape[1:])
+    z[0], z[1] = y[0] - y[1], y[2] - y[3]
+    yc0 = (m1 * y[0] + m2 * y[1]) * inv_mass
+    vc0 = (m1 * y[2] + m2 * y[3]) * inv_mass
+    if not zero_force:
+        z[2], z[3] = yc0, vc0
+
+    def relative(t: np.ndarray | None, zj: np.ndarray, out: np.ndarray) -> None:
+        out[0] = zj[1]
+        if t is None:
+            scaled_kernel(zj[0], zj[1], out[1, ...])      # -Q / m_eq
+        else:
+            q = kernel(zj[0], zj[1], out[1, ...])
+            f = forcing(t)
+            out[1] = f * inv_m1 - q * inv_meq
+            out[2] = zj[3]
+            out[3] = f * inv_mass
+
+    hz, rz = _explicit_rk(relative, z, dt, n_steps, lambda zz: zz[0], model, tab,
+                          needs_time=not zero_force)
+    if zero_force:
+        t = np.arange(n_steps + 1).reshape((-1,) + (1,) * (y.ndim - 1)) * dt
+        yc, vc, ac = yc0 + vc0 * t, np.broadcast_to(vc0, hz[:, 0].shape), 0.0
+    else:
+        yc, vc, ac = hz[:, 2], hz[:, 3], rz[:, 3]
+    w1, w2 = m2 * inv_mass, m1 * inv_mass
+    out = []
+    for common, rel in ((yc, hz[:, 0]), (vc, hz[:, 1]), (ac, rz[:, 1])):
+        first = np.multiply(rel, w1)
+        first += common
+        second = np.multiply(rel, -w2)
+        second += common
+        out += [first, second]
+    y1, y2, v1, v2, a1, a2 = out
+    return [y1, y2, v1, v2, a1, a2], n_eval
 
 
 def _dop853(model: Isolator, forcing: Callable, y0: np.ndarray, t_out: np.ndarray,
@@ -355,8 +437,8 @@ def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
     if method == "rk4":
         if check_step:
             check_step_size(model, dt_arr)
-        history, n_eval = _rk4(model, force, y, np.broadcast_to(dt_arr, batch).copy()
-                               if dt_arr.ndim else dt_arr, n_steps)
+        series, n_eval = _rk4(model, force, y, np.broadcast_to(dt_arr, batch).copy()
+                              if dt_arr.ndim else dt_arr, n_steps)
         steps_taken = n_steps
     else:
         history = np.full((n_steps + 1, 4) + batch, np.nan)
@@ -379,16 +461,22 @@ def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
                 history[: nb + 1, :, b] = hist
             steps_taken += ns
             n_eval += nf
+        series = [history[:, i] for i in range(4)]
+        tt = np.arange(n_steps + 1).reshape((-1,) + (1,) * len(batch)) * dt_arr
+        with np.errstate(invalid="ignore"):
+            q = model.force(series[0] - series[1], series[2] - series[3])
+            series.append((force(tt) - q) / model.m1)
+            series.append((q - model.kb * series[1]) / model.m2)
 
     index = np.arange(n_steps + 1).reshape((-1,) + (1,) * len(batch))
     t = index * dt_arr
-    if per_design:
-        past = index > steps
-        history = np.where(past[:, None], np.nan, history)
+    if per_design and np.any(steps < n_steps):
+        for b in np.flatnonzero(np.broadcast_to(steps, batch) < n_steps):
+            end = int(np.broadcast_to(steps, batch)[b]) + 1
+            for x in series:
+                x[end:, b] = np.nan
     t_grid = t if per_design else np.arange(n_steps + 1) * float(dt_arr)
-    with np.errstate(invalid="ignore"):
-        deriv = state_derivative(model, force, t, np.moveaxis(history, 1, 0))
-    return TimeResponse(t=t_grid, y1=history[:, 0], y2=history[:, 1], v1=history[:, 2],
-                        v2=history[:, 3], a1=deriv[2], a2=deriv[3], method=method,
+    y1, y2, v1, v2, a1, a2 = series
+    return TimeResponse(t=t_grid, y1=y1, y2=y2, v1=v1, v2=v2, a1=a1, a2=a2, method=method,
                         dt=dt_arr if dt_arr.ndim else float(dt_arr), n_steps=steps_taken,
                         n_evaluations=n_eval, model=model)

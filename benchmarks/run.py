@@ -1,0 +1,34 @@
+"""Run every benchmark (``make bench``) and write ``benchmarks/out/<name>.json``.
+
+Each benchmark times biqs against the obvious alternative a researcher would
+write, in the same run, and reports the speed ratio and the accuracy.
+Wall-clock numbers vary with the machine; the ratios are what to compare.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+
+import bench_impulse  # noqa: E402
+
+BENCHMARKS = {"impulse": bench_impulse.run}
+
+
+def main(names: list[str]) -> None:
+    out = Path(__file__).parent / "out"
+    out.mkdir(exist_ok=True)
+    for name in names or list(BENCHMARKS):
+        start = time.perf_counter()
+        result = BENCHMARKS[name]()
+        result["wall_seconds"] = time.perf_counter() - start
+        (out / f"{name}.json").write_text(json.dumps(result, indent=2))
+        print(json.dumps(result, indent=2))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

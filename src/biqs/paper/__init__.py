@@ -1,0 +1,58 @@
+"""The paper reproduced: one function per figure and the claims report.
+
+``FIGURES`` maps a figure number to its function ``figNN(quick=False) ->
+FigureSpec``; :func:`reproduce` computes, draws and writes them.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Callable, Iterable
+
+from ..errors import ParameterError
+from . import impulse_figures
+from .spec import Curve, FigureSpec, Panel
+
+__all__ = ["FIGURES", "reproduce", "FigureSpec", "Panel", "Curve"]
+
+FIGURES: dict[int, Callable[..., FigureSpec]] = {
+    number: getattr(impulse_figures, f"fig{number}") for number in range(19, 30)
+}
+
+
+def reproduce(out: str | Path = "results", figures: Iterable[int] | None = None,
+              quick: bool = False, progress: bool = True) -> dict[int, dict]:
+    """Compute, draw and write figures: ``out/figNN.png`` and ``out/data/figNN*.csv``.
+
+    Returns, per figure, the files written, the seconds spent and the notes.
+    """
+    from .. import plotting  # the only matplotlib import, at the output end
+
+    wanted = sorted(FIGURES) if figures is None else sorted(set(figures))
+    unknown = [n for n in wanted if n not in FIGURES]
+    if unknown:
+        raise ParameterError(f"no figure {unknown[0]}; available: "
+                             f"{min(FIGURES)}-{max(FIGURES)}")
+    out = Path(out)
+    summary: dict[int, dict] = {}
+    bar = _progress(wanted, progress)
+    for number in bar:
+        start = time.perf_counter()
+        spec = FIGURES[number](quick=quick)
+        png = plotting.save(plotting.render(spec), out / f"fig{number:02d}.png")
+        csvs = spec.write_csv(out / "data")
+        summary[number] = {"png": str(png), "csv": [str(p) for p in csvs],
+                           "seconds": time.perf_counter() - start, "notes": spec.notes}
+    (out / "data").mkdir(parents=True, exist_ok=True)
+    (out / "data" / "figures.json").write_text(json.dumps(summary, indent=2, default=float))
+    return summary
+
+
+def _progress(items: list[int], enabled: bool):
+    if not enabled:
+        return items
+    from tqdm import tqdm
+
+    return tqdm(items, desc="figures", unit="fig")

@@ -1,0 +1,151 @@
+"""Figures 19-29: the impulse responses of Section 4.6.
+
+Each function returns a :class:`~biqs.paper.spec.FigureSpec` computed by
+batched RK4 with the paper's step (``dt = 0.01``) over ``t_end`` seconds
+(10 s in the paper), and records the metrics in ``notes``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..analysis.impulse import impulse_response
+from ..analysis.studies import ImpulseStudy, impulse_study, make_isolator
+from ..params import Params
+from .spec import Curve, FigureSpec, Panel
+
+__all__ = ["fig19", "fig20", "fig21", "fig22", "fig23", "fig24", "fig25", "fig26", "fig27",
+           "fig28", "fig29", "IMPULSE_STUDIES"]
+
+REF = Params()
+DT = 0.01
+LABELS = {
+    "y1_vibration": (r"$y_1 - v_d t$ (m)", "(a)"),
+    "y2_vibration": (r"$y_2 - v_d t$ (m)", "(b)"),
+    "v1": (r"$\dot y_1$ (m/s)", "(c)"),
+    "v2": (r"$\dot y_2$ (m/s)", "(d)"),
+    "a1": (r"$\ddot y_1$ (m/s$^2$)", "(e)"),
+    "a2": (r"$\ddot y_2$ (m/s$^2$)", "(f)"),
+}
+
+#: The parameter studies of Figs. 22-29: (figure, parameter, values, legend format, caption).
+#: The paper does not state the values of l (Fig. 26) and m2 (Fig. 29); those used
+#: here bracket the reference value.
+IMPULSE_STUDIES = {
+    22: ("impulse", [0.6, 0.8, 1.0], "I = {:g}", "different impulse magnitudes"),
+    23: ("n", [2, 3, 4], "n = {:g}", "different numbers of layers n"),
+    24: ("k", [1200.0, 1500.0, 2000.0], "k = {:g}", "different stiffnesses k"),
+    25: ("theta0", [math.pi / 6, math.pi / 4, math.pi / 3], None, "different assembly angles"),
+    26: ("l", [0.2, 0.3, 0.4], "l = {:g}", "different rod lengths l"),
+    27: ("c", [0.2, 0.3, 0.4], "c = {:g}", "different friction coefficients c"),
+    28: ("m1", [2.0, 3.0, 4.0], "m1 = {:g}", "different masses m1"),
+    29: ("m2", [50.0, 100.0, 200.0], "m2 = {:g}", "different masses m2"),
+}
+
+
+def _t_end(quick: bool) -> float:
+    """The paper integrates 10 s; ``quick`` (tests) 2 s."""
+    return 2.0 if quick else 10.0
+
+
+def _theta_label(value: float) -> str:
+    return r"$\theta_0 = \pi/%d$" % round(math.pi / value)
+
+
+def _metrics_notes(metrics, labels: list[str]) -> dict:
+    d = metrics.as_dict()
+    if isinstance(next(iter(d.values())), list):
+        return {label: {k: v[i] for k, v in d.items()} for i, label in enumerate(labels)}
+    return d
+
+
+def fig19(quick: bool = False) -> FigureSpec:
+    """Fig. 19: raw displacements and velocities of both masses after I = 0.6."""
+    r = impulse_response(make_isolator(REF), 0.6, t_end=_t_end(quick), dt=DT)
+    panels = (
+        Panel("(a)", "t (s)", "displacement (m)",
+              (Curve(r.t, r.y1, r"$y_1$"), Curve(r.t, r.y2, r"$y_2$"))),
+        Panel("(b)", "t (s)", "velocity (m/s)",
+              (Curve(r.t, r.v1, r"$\dot y_1$"), Curve(r.t, r.v2, r"$\dot y_2$"))),
+    )
+    return FigureSpec(19, "Time histories and velocities after an impulse I = 0.6",
+                      panels, (1, 2), (7.0, 3.0), notes=_metrics_notes(r.metrics, ["biqs"]))
+
+
+def fig20(quick: bool = False) -> FigureSpec:
+    """Fig. 20: the six panels (drift removed) of the reference BIQS after I = 0.6."""
+    r = impulse_response(make_isolator(REF), 0.6, t_end=_t_end(quick), dt=DT)
+    panels = tuple(Panel(tag, "t (s)", ylabel, (Curve(r.t, np.asarray(getattr(r, attr))),))
+                   for attr, (ylabel, tag) in LABELS.items())
+    return FigureSpec(20, "Response of the BIQS to an impulse I = 0.6 (drift removed)",
+                      panels, (3, 2), (7.0, 7.0), notes=_metrics_notes(r.metrics, ["biqs"]))
+
+
+def fig21(quick: bool = False) -> FigureSpec:
+    """Fig. 21: accelerations of the BIQS and of its equivalent SMD."""
+    results = {name: impulse_response(make_isolator(REF, name), 0.6, t_end=_t_end(quick), dt=DT)
+               for name in ("biqs", "smd")}
+    panels = tuple(
+        Panel(tag, "t (s)", LABELS[attr][0],
+              tuple(Curve(r.t, getattr(r, attr), name.upper(), "-" if name == "biqs" else "--")
+                    for name, r in results.items()))
+        for attr, tag in (("a1", "(a)"), ("a2", "(b)")))
+    return FigureSpec(21, "Accelerations of the BIQS and the SMD isolators (I = 0.6)",
+                      panels, (1, 2), (7.0, 3.0),
+                      notes={name: r.metrics.as_dict() for name, r in results.items()})
+
+
+def _study_figure(number: int, t_end: float) -> FigureSpec:
+    parameter, values, fmt, caption = IMPULSE_STUDIES[number]
+    study: ImpulseStudy = impulse_study(REF, parameter, values, t_end=t_end, dt=DT)
+    labels = [_theta_label(v) if fmt is None else fmt.format(v) for v in values]
+    t = study.result.t
+    panels = tuple(
+        Panel(tag, "t (s)", ylabel,
+              tuple(Curve(t, study.curve(attr, i), labels[i]) for i in range(len(values))),
+              legend=tag == "(a)")
+        for attr, (ylabel, tag) in LABELS.items())
+    return FigureSpec(number, f"Impulse responses of the BIQS for {caption}", panels, (3, 2),
+                      (7.0, 7.0), notes=_metrics_notes(study.result.metrics, labels))
+
+
+def fig22(quick: bool = False) -> FigureSpec:
+    """Fig. 22: impulses I = 0.6, 0.8, 1.0."""
+    return _study_figure(22, _t_end(quick))
+
+
+def fig23(quick: bool = False) -> FigureSpec:
+    """Fig. 23: layers n = 2, 3, 4."""
+    return _study_figure(23, _t_end(quick))
+
+
+def fig24(quick: bool = False) -> FigureSpec:
+    """Fig. 24: stiffness k = 1200, 1500, 2000."""
+    return _study_figure(24, _t_end(quick))
+
+
+def fig25(quick: bool = False) -> FigureSpec:
+    """Fig. 25: assembly angle theta0 = pi/6, pi/4, pi/3."""
+    return _study_figure(25, _t_end(quick))
+
+
+def fig26(quick: bool = False) -> FigureSpec:
+    """Fig. 26: rod length l = 0.2, 0.3, 0.4 (values not given in the paper)."""
+    return _study_figure(26, _t_end(quick))
+
+
+def fig27(quick: bool = False) -> FigureSpec:
+    """Fig. 27: friction c = 0.2, 0.3, 0.4."""
+    return _study_figure(27, _t_end(quick))
+
+
+def fig28(quick: bool = False) -> FigureSpec:
+    """Fig. 28: capture-mechanism mass m1 = 2, 3, 4."""
+    return _study_figure(28, _t_end(quick))
+
+
+def fig29(quick: bool = False) -> FigureSpec:
+    """Fig. 29: platform mass m2 = 50, 100, 200 (values not given in the paper)."""
+    return _study_figure(29, _t_end(quick))
