@@ -4,7 +4,8 @@ from .base import Isolator
 from .biqs import BIQS, FORMS, taylor_alphas, taylor_gammas, true_alpha4
 from .forcing import Constant, Harmonic, as_forcing
 from .linear import natural_frequencies
+from .polynomial import PolynomialIsolator
 from .smd import SMD
 
 __all__ = ["Isolator", "BIQS", "FORMS", "SMD", "Harmonic", "Constant", "as_forcing",
-           "natural_frequencies", "taylor_alphas", "taylor_gammas", "true_alpha4"]
+           "natural_frequencies", "PolynomialIsolator", "taylor_alphas", "taylor_gammas", "true_alpha4"]

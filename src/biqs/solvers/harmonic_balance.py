@@ -1,0 +1,320 @@
+"""Harmonic balance (HB) of any order for any isolator (paper Section 3.2).
+
+Trial solution (order ``N``)::
+
+    y_j(t) = c_j0 + sum_{i=1..N} [c_j,2i-1 cos(i w t) + c_j,2i sin(i w t)]
+
+unknowns ``x = [a_0..a_2N, b_0..b_2N]`` (``a`` for ``y1``, ``b`` for ``y2``),
+residual by Galerkin projection of the equations of motion onto the same
+harmonics.  The internal force ``Q(u, u')`` is evaluated by alternating
+frequency-time (AFT): synthesise ``u`` and ``u'`` on ``M`` samples of one
+period, evaluate ``Q`` and its derivatives there, project back.  For the
+polynomial forms (degree <= 4 in ``u``, ``u'``) the AFT is exact with
+``M >= 8N + 1``; for the exact form ``M`` is larger (default ``32 N + 1``) and
+its accuracy in ``M`` is tested.
+
+With ``kb = 0`` a common translation of both masses changes nothing and the
+Jacobian is singular: the constant balance of the summed equation is
+identically zero, and is replaced by the gauge ``m1 a0 + m2 b0 = 0``
+(the centre of mass does not drift on average).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import as_positive_array, as_real, check_positive_integer
+from ..errors import GeometryLimitError, ParameterError
+from ..models.base import Isolator
+
+__all__ = ["HarmonicBasis", "HarmonicBalance", "default_samples", "half_peak_to_peak"]
+
+
+def default_samples(model: Isolator, harmonics: int) -> int:
+    """AFT samples per period: exact ``8N + 1`` for polynomial models, ``32N + 1`` otherwise."""
+    polynomial = getattr(model, "form", "exact") != "exact"
+    return (8 if polynomial else 32) * harmonics + 1
+
+
+@dataclass(frozen=True)
+class HarmonicBasis:
+    """The HB sampling grid as data: synthesis, projection and derivative matrices.
+
+    Attributes
+    ----------
+    harmonics : int
+        Order ``N``.
+    samples : int
+        AFT samples ``M`` per period.
+    """
+
+    harmonics: int
+    samples: int
+
+    def __post_init__(self) -> None:
+        check_positive_integer("harmonics", self.harmonics)
+        check_positive_integer("samples", self.samples)
+        if self.samples < 2 * self.harmonics + 1:
+            raise ParameterError(f"samples must be >= 2 N + 1 = {2 * self.harmonics + 1}, "
+                                 f"got {self.samples}")
+
+    @property
+    def size(self) -> int:
+        """Coefficients per coordinate, ``2N + 1``."""
+        return 2 * self.harmonics + 1
+
+    @cached_property
+    def phases(self) -> np.ndarray:
+        """``theta_j = 2 pi j / M``."""
+        return 2 * np.pi * np.arange(self.samples) / self.samples
+
+    @cached_property
+    def synthesis(self) -> np.ndarray:
+        """``E`` of shape ``(M, 2N+1)``: values on the grid from coefficients."""
+        return self.synthesis_at(self.phases)
+
+    def synthesis_at(self, theta: np.ndarray) -> np.ndarray:
+        """Synthesis matrix at arbitrary phases ``theta`` (shape ``(len(theta), 2N+1)``)."""
+        i = np.arange(1, self.harmonics + 1)
+        E = np.empty((theta.size, self.size))
+        E[:, 0] = 1.0
+        E[:, 1::2] = np.cos(np.outer(theta, i))
+        E[:, 2::2] = np.sin(np.outer(theta, i))
+        return E
+
+    @cached_property
+    def projection(self) -> np.ndarray:
+        """``P`` of shape ``(2N+1, M)``: Galerkin coefficients from samples (``P E = I``)."""
+        P = 2.0 * self.synthesis.T / self.samples
+        P[0] *= 0.5
+        return P
+
+    @cached_property
+    def derivative(self) -> np.ndarray:
+        """``D1``: coefficients of ``dy/d(theta)`` (multiply by ``w`` for ``d/dt``)."""
+        D = np.zeros((self.size, self.size))
+        for i in range(1, self.harmonics + 1):
+            c, s = 2 * i - 1, 2 * i
+            D[c, s] = i      # d/dθ (s sin iθ) = i s cos iθ
+            D[s, c] = -i     # d/dθ (c cos iθ) = -i c sin iθ
+        return D
+
+    @cached_property
+    def derivative2(self) -> np.ndarray:
+        """``D1 @ D1`` (diagonal ``-i**2``)."""
+        return self.derivative @ self.derivative
+
+    @cached_property
+    def synthesis_derivative(self) -> np.ndarray:
+        """``E D1``: values of ``dy/d(theta)`` on the grid."""
+        return self.synthesis @ self.derivative
+
+
+def half_peak_to_peak(coefficients: np.ndarray, harmonics: int) -> np.ndarray:
+    """``(max y - min y) / 2`` over a period of trigonometric polynomials.
+
+    Exact for ``N = 1`` (the first-harmonic magnitude); otherwise the extrema
+    on a fine grid are polished by Newton's method on ``dy/d(theta) = 0``.
+
+    Parameters
+    ----------
+    coefficients : ndarray (..., 2N+1)
+    """
+    c = np.asarray(coefficients, dtype=float)
+    if harmonics == 1:
+        return np.hypot(c[..., 1], c[..., 2])
+    basis = HarmonicBasis(harmonics, 64 * harmonics + 1)
+    values = c @ basis.synthesis.T
+    i = np.arange(1, harmonics + 1)
+    out = []
+    for pick in (np.argmax, np.argmin):
+        theta = basis.phases[pick(values, axis=-1)]
+        for _ in range(6):
+            ct, st = np.cos(theta[..., None] * i), np.sin(theta[..., None] * i)
+            d1 = np.sum(i * (-c[..., 1::2] * st + c[..., 2::2] * ct), axis=-1)
+            d2 = np.sum(i**2 * (-c[..., 1::2] * ct - c[..., 2::2] * st), axis=-1)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                delta = np.where(d2 != 0, d1 / d2, 0.0)
+            theta = theta - np.clip(delta, -0.05, 0.05)
+        ct, st = np.cos(theta[..., None] * i), np.sin(theta[..., None] * i)
+        out.append(c[..., 0] + np.sum(c[..., 1::2] * ct + c[..., 2::2] * st, axis=-1))
+    return 0.5 * (out[0] - out[1])
+
+
+class HarmonicBalance:
+    """HB equations of an isolator under ``F(t) = A cos(w t)``.
+
+    Parameters
+    ----------
+    model : Isolator
+        One design (the batch axis of the HB is the frequency).
+    harmonics : int
+        Order ``N >= 1``.
+    force_amplitude : float
+        ``A``.
+    samples : int, optional
+        AFT samples per period (default :func:`default_samples`).
+
+    Notes
+    -----
+    Unknowns ``x`` of shape ``(K, 2 (2N+1))``; :meth:`residual` and
+    :meth:`jacobian` are batched over ``K`` frequencies.  The residual rows
+    are the Galerkin balances of ``m1 y1'' + Q - F`` and of
+    ``m2 y2'' - Q + kb y2``; with ``kb = 0`` the row of the constant balance
+    of the second equation holds the gauge ``(m1 a0 + m2 b0) * w_ref**2``
+    instead (``w_ref`` the linear natural frequency, for a balanced scale).
+    """
+
+    def __init__(self, model: Isolator, harmonics: int, force_amplitude: float,
+                 samples: int | None = None) -> None:
+        if model.batch_shape:
+            raise ParameterError("harmonic balance takes one design; got a batch of "
+                                 f"{model.batch_size}")
+        self.model = model
+        N = check_positive_integer("harmonics", harmonics)
+        self.force_amplitude = as_real("force_amplitude", force_amplitude)
+        self.basis = HarmonicBasis(N, default_samples(model, N) if samples is None
+                                   else check_positive_integer("samples", samples))
+        self.harmonics = N
+        self.m1, self.m2, self.kb = (float(v) for v in (model.m1, model.m2, model.kb))
+        self.free = self.kb == 0.0
+        from ..models.linear import natural_frequencies
+
+        self.omega_ref = max(natural_frequencies(model)[1], 1e-12)
+        self.gauge_scale = self.omega_ref**2
+
+    @property
+    def size(self) -> int:
+        """Number of unknowns ``2 (2N + 1)``."""
+        return 2 * self.basis.size
+
+    def split(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(a, b)``: the coefficients of ``y1`` and ``y2``."""
+        n = self.basis.size
+        return x[..., :n], x[..., n:]
+
+    def forcing(self) -> np.ndarray:
+        """Coefficients of ``F = A cos(w t)``."""
+        f = np.zeros(self.basis.size)
+        f[1] = self.force_amplitude
+        return f
+
+    def relative_samples(self, x: np.ndarray, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``u`` and ``u'`` on the AFT grid, shape ``(K, M)``."""
+        a, b = self.split(x)
+        cu = a - b
+        return cu @ self.basis.synthesis.T, omega[:, None] * (cu @ self.basis.synthesis_derivative.T)
+
+    def evaluate(self, x: np.ndarray, omega: ArrayLike, *, jacobian: bool = True,
+                 omega_derivative: bool = False):
+        """Residual ``R(x, w)`` (K, n), and optionally ``dR/dx`` (K, n, n) and ``dR/dw`` (K, n)."""
+        x = np.atleast_2d(np.asarray(x, dtype=float))
+        omega = np.broadcast_to(np.asarray(omega, dtype=float), x.shape[:1])
+        basis, n = self.basis, self.basis.size
+        a, b = self.split(x)
+        cu = a - b
+        E, P, ED = basis.synthesis, basis.projection, basis.synthesis_derivative
+        u = cu @ E.T
+        du_theta = cu @ ED.T
+        du = omega[:, None] * du_theta
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            if jacobian or omega_derivative:
+                q, dq_du, dq_ddu = self.model.force_derivatives(u, du)
+            else:
+                q = self.model.force(u, du)
+        qc = q @ P.T
+        w2 = omega[:, None] ** 2
+        acc_a = w2 * (a @ basis.derivative2.T)
+        acc_b = w2 * (b @ basis.derivative2.T)
+        r1 = self.m1 * acc_a + qc - self.forcing()
+        r2 = self.m2 * acc_b - qc + self.kb * b
+        if self.free:
+            r2 = r2.copy()
+            r2[:, 0] = self.gauge_scale * (self.m1 * a[:, 0] + self.m2 * b[:, 0])
+        R = np.concatenate([r1, r2], axis=1)
+        out = [R]
+        if jacobian:
+            # d qc / d cu = P diag(dQ/du) E + w P diag(dQ/du') E D1
+            dqc = np.einsum("hm,km,mj->khj", P, dq_du, E, optimize=True) + \
+                omega[:, None, None] * np.einsum("hm,km,mj->khj", P, dq_ddu, ED, optimize=True)
+            J = np.empty((x.shape[0], 2 * n, 2 * n))
+            D2 = basis.derivative2
+            J[:, :n, :n] = self.m1 * omega[:, None, None] ** 2 * D2 + dqc
+            J[:, :n, n:] = -dqc
+            J[:, n:, :n] = -dqc
+            J[:, n:, n:] = self.m2 * omega[:, None, None] ** 2 * D2 + dqc + self.kb * np.eye(n)
+            if self.free:
+                J[:, n, :] = 0.0
+                J[:, n, 0] = self.gauge_scale * self.m1
+                J[:, n, n] = self.gauge_scale * self.m2
+            out.append(J)
+        if omega_derivative:
+            dqc_dw = (dq_ddu * du_theta) @ P.T
+            r1w = 2 * omega[:, None] * self.m1 * (a @ basis.derivative2.T) + dqc_dw
+            r2w = 2 * omega[:, None] * self.m2 * (b @ basis.derivative2.T) - dqc_dw
+            if self.free:
+                r2w = r2w.copy()
+                r2w[:, 0] = 0.0
+            out.append(np.concatenate([r1w, r2w], axis=1))
+        return tuple(out) if len(out) > 1 else R
+
+    def linear_guess(self, omega: ArrayLike) -> np.ndarray:
+        """Exact HB solution of the linearised isolator (first harmonic only)."""
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        k = float(self.model.linear_stiffness)
+        c = float(self.model.linear_damping)
+        m1, m2, kb = self.m1, self.m2, self.kb
+        # complex amplitudes: [-w^2 M + i w C + K] Y = [A, 0]
+        s = 1j * omega
+        Z11 = m1 * s**2 + c * s + k
+        Z12 = -(c * s + k)
+        Z22 = m2 * s**2 + c * s + k + kb
+        det = Z11 * Z22 - Z12 * Z12
+        Y1 = self.force_amplitude * Z22 / det
+        Y2 = -self.force_amplitude * Z12 / det
+        x = np.zeros((omega.size, self.size))
+        n = self.basis.size
+        x[:, 1], x[:, 2] = Y1.real, -Y1.imag      # Re(Y e^{iwt}) = Re Y cos - Im Y sin
+        x[:, n + 1], x[:, n + 2] = Y2.real, -Y2.imag
+        return x
+
+    def scales(self, omega: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Typical sizes of the unknowns and of the residual rows (for scaling)."""
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        guess = self.linear_guess(omega)
+        n = self.basis.size
+        a_ref = np.maximum(np.max(np.abs(guess[:, :n]), axis=1), 1e-300)
+        b_ref = np.maximum(np.max(np.abs(guess[:, n:]), axis=1), 1e-300)
+        xs = np.concatenate([np.repeat(a_ref[:, None], n, 1), np.repeat(b_ref[:, None], n, 1)], 1)
+        fs = np.full((omega.size, self.size), max(abs(self.force_amplitude), 1e-300))
+        return xs, fs
+
+    def _orbit_u(self, x: np.ndarray) -> np.ndarray:
+        a, b = self.split(np.atleast_2d(x))
+        fine = HarmonicBasis(self.harmonics, max(64 * self.harmonics + 1, self.basis.samples))
+        return (a - b) @ fine.synthesis.T
+
+    def orbit_inside(self, x: np.ndarray) -> np.ndarray:
+        """Per point: does the whole orbit stay inside the linkage's valid range?"""
+        with np.errstate(invalid="ignore"):
+            return np.all(self.model.inside(self._orbit_u(x)), axis=1)
+
+    def check_orbit(self, x: np.ndarray, omega: ArrayLike) -> None:
+        """Raise :class:`GeometryLimitError` if an orbit leaves the linkage's valid range."""
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        u = self._orbit_u(x)
+        ok = np.all(self.model.inside(u), axis=1)
+        if np.all(ok):
+            return
+        k = int(np.argmin(ok))
+        lo, hi = float(self.model.u_min), float(self.model.u_max)
+        worst = float(u[k].max()) if u[k].max() >= hi else float(u[k].min())
+        bound = hi if worst >= hi else lo
+        raise GeometryLimitError(
+            f"the periodic orbit at omega = {omega[k]:.6g} reaches u = {worst:.6g}, outside the "
+            f"linkage's valid range {lo:.6g} < u < {hi:.6g} (bound {bound:.6g}): this amplitude "
+            f"cannot be reached", u=worst, bound=bound, where=f"omega = {omega[k]:.6g}")

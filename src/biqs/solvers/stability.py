@@ -1,0 +1,79 @@
+"""Stability of periodic solutions from Floquet multipliers.
+
+The variational equations of the isolator are integrated over one period
+along each harmonic-balance orbit (batched RK4 over all orbits).  With
+``kb = 0`` the rigid-body pair (a double multiplier at 1: translation and
+drift of the centre of mass) is excluded by working on the relative motion
+``m_eq du'' + Q_u du + Q_u' du' = 0``; with ``kb > 0`` the full four-state
+system is used.  An orbit is stable when every multiplier lies inside the
+unit circle.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .harmonic_balance import HarmonicBalance, HarmonicBasis
+
+__all__ = ["floquet_multipliers", "is_stable"]
+
+
+def floquet_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
+                        steps: int | None = None) -> np.ndarray:
+    """Floquet multipliers of the HB orbits ``x`` (K, n) at ``omega`` (K,).
+
+    Returns an array (K, 2) for ``kb = 0`` (relative motion) or (K, 4).
+    """
+    x = np.atleast_2d(x)
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    N = hb.harmonics
+    S = steps or 256 + 64 * N
+    fine = HarmonicBasis(N, 2 * S)                     # phases at every half step
+    a, b = hb.split(x)
+    cu = a - b
+    theta = np.concatenate([fine.phases, [2 * np.pi]])
+    E = fine.synthesis_at(theta)
+    ED = E @ fine.derivative
+    u = cu @ E.T
+    du = omega[:, None] * (cu @ ED.T)
+    _, q_u, q_v = hb.model.force_derivatives(u, du)
+    K = x.shape[0]
+    T = 2 * np.pi / omega
+    h = (T / S)[:, None, None]
+    m1, m2, kb = hb.m1, hb.m2, hb.kb
+    if hb.free:
+        meq = m1 * m2 / (m1 + m2)
+
+        def A(j: int) -> np.ndarray:
+            M = np.zeros((K, 2, 2))
+            M[:, 0, 1] = 1.0
+            M[:, 1, 0] = -q_u[:, j] / meq
+            M[:, 1, 1] = -q_v[:, j] / meq
+            return M
+        dim = 2
+    else:
+        def A(j: int) -> np.ndarray:
+            M = np.zeros((K, 4, 4))
+            M[:, 0, 2] = M[:, 1, 3] = 1.0
+            M[:, 2, 0], M[:, 2, 1] = -q_u[:, j] / m1, q_u[:, j] / m1
+            M[:, 2, 2], M[:, 2, 3] = -q_v[:, j] / m1, q_v[:, j] / m1
+            M[:, 3, 0], M[:, 3, 1] = q_u[:, j] / m2, -(q_u[:, j] + kb) / m2
+            M[:, 3, 2], M[:, 3, 3] = q_v[:, j] / m2, -q_v[:, j] / m2
+            return M
+        dim = 4
+    Phi = np.broadcast_to(np.eye(dim), (K, dim, dim)).copy()
+    A_next = A(0)
+    for s in range(S):
+        A0, Am, A1 = A_next, A(2 * s + 1), A(2 * s + 2)
+        k1 = A0 @ Phi
+        k2 = Am @ (Phi + 0.5 * h * k1)
+        k3 = Am @ (Phi + 0.5 * h * k2)
+        k4 = A1 @ (Phi + h * k3)
+        Phi = Phi + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        A_next = A1
+    return np.linalg.eigvals(Phi)
+
+
+def is_stable(multipliers: np.ndarray, tol: float = 1e-6) -> np.ndarray:
+    """``max |mu| < 1 + tol`` per orbit."""
+    return np.max(np.abs(multipliers), axis=-1) < 1.0 + tol
