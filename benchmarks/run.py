@@ -14,9 +14,10 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
+import bench_frf  # noqa: E402
 import bench_impulse  # noqa: E402
 
-BENCHMARKS = {"impulse": bench_impulse.run}
+BENCHMARKS = {"impulse": bench_impulse.run, "frf": bench_frf.run}
 
 
 def main(names: list[str]) -> None:

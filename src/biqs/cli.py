@@ -189,6 +189,101 @@ def impulse(config: str | None, isolator: str, form: str, impulse: float, t_end:
         click.echo(f"{name:16s} {_fmt(value)}")
 
 
+def _omega_grid(text: str) -> np.ndarray:
+    """``start:stop:count`` (evenly spaced) or a comma-separated list."""
+    try:
+        if ":" in text:
+            parts = text.split(":")
+            if len(parts) != 3:
+                raise ValueError
+            start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+            if count < 1:
+                raise CliError(f"--omega needs a count >= 1, got {count}")
+            return np.linspace(start, stop, count)
+        return np.array([float(v) for v in text.split(",") if v.strip()])
+    except ValueError:
+        raise CliError(f"--omega must be START:STOP:COUNT or a comma-separated list, got {text!r}") from None
+
+
+@cli.command()
+@_params_options
+@click.option("--isolator", type=click.Choice(["biqs", "smd"]), default="biqs", show_default=True)
+@click.option("--form", type=click.Choice(FORMS), default="exact", show_default=True)
+@click.option("--omega", "omega_text", default="0.3:30:1000", show_default=True,
+              help="Frequencies: START:STOP:COUNT or a list (rad/s).")
+@click.option("--force", "force", type=float, default=2.0, show_default=True,
+              help="Force amplitude A of F = A cos(omega t).")
+@click.option("--harmonics", type=int, default=1, show_default=True, help="HB order N.")
+@click.option("--method", type=click.Choice(["sweep", "continuation"]), default="sweep",
+              show_default=True)
+@click.option("--solver", type=click.Choice(["newton", "oia"]), default="newton", show_default=True)
+@click.option("--compare-smd", is_flag=True, help="Also solve the equivalent SMD (Fig. 17).")
+@click.option("--json", "as_json", is_flag=True, help="Print a JSON summary (peaks, folds).")
+@click.option("--csv", "csv_path", type=click.Path(dir_okay=False), help="Write every point.")
+@click.option("--plot", "plot_path", type=click.Path(dir_okay=False),
+              help="Write a PNG of A_y1, A_y2 and T_d against omega.")
+@_handle_errors
+def frf(config: str | None, isolator: str, form: str, omega_text: str, force: float,
+        harmonics: int, method: str, solver: str, compare_smd: bool, as_json: bool,
+        csv_path: str | None, plot_path: str | None, **flags: Any) -> None:
+    """Frequency response to F = A cos(omega t) by harmonic balance (Sections 3.2, 4.1-4.5)."""
+    from .analysis.frequency_response import frequency_response, peaks
+
+    p = build_params(config, **flags)
+    omega = _omega_grid(omega_text)
+    model = _model(p, isolator, form)
+    curves = {isolator: frequency_response(model, omega, force, harmonics, method, solver)}
+    if compare_smd and isolator != "smd":
+        curves["smd"] = frequency_response(SMD.equivalent(p), omega, force, harmonics, "sweep")
+    if csv_path:
+        path = Path(csv_path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        cols: dict[str, np.ndarray] = {}
+        for name, f in curves.items():
+            prefix = "" if name == isolator else f"{name}_"
+            cols.update({prefix + k: v for k, v in f.as_columns().items()
+                         if not prefix or k in ("amplitude_y1", "amplitude_y2", "transmissibility")})
+        with path.open("w", newline="") as fh:
+            writer = csv.writer(fh)
+            writer.writerow(list(cols))
+            writer.writerows(np.column_stack(list(cols.values())).tolist())
+    if plot_path:
+        from . import plotting
+
+        with plotting.style():
+            labels = [n.upper() for n in curves]
+            axes = plotting.frequency_response_panels(
+                list(curves.values()), labels=labels,
+                title=f"F = {force:g} cos(omega t), HB{harmonics} ({method})")
+            plotting.save(axes[0].figure, plot_path)
+    summary = {}
+    for name, f in curves.items():
+        td = f.transmissibility
+        k = int(np.nanargmax(td))
+        summary[name] = {
+            "peaks_y1": [{"omega": w, "amplitude": a} for w, a in peaks(f.omega, f.amplitude_y1)],
+            "peaks_y2": [{"omega": w, "amplitude": a} for w, a in peaks(f.omega, f.amplitude_y2)],
+            "max_transmissibility": {"omega": float(f.omega[k]), "value": float(td[k])},
+            "folds": [{"omega": fd.omega, "kind": fd.kind} for fd in f.folds],
+            "unstable_points": int(np.sum(~f.stable)) if f.stable is not None else None,
+            "max_residual": float(np.max(f.residual_norm)),
+            "points": int(f.omega.size), "harmonics": f.harmonics, "samples": f.samples,
+            "method": f.method, "solver": f.solver, "message": f.message,
+        }
+    if as_json:
+        click.echo(json.dumps({"force": force, "params": p.as_dict(), "curves": summary}, indent=2))
+        return
+    for name, item in summary.items():
+        click.echo(f"{name.upper()}: {item['points']} points, HB{item['harmonics']}, "
+                   f"max residual {item['max_residual']:.2e}, {item['message']}")
+        for pk in item["peaks_y1"]:
+            click.echo(f"  peak of A_y1: {_fmt(pk['amplitude'])} at omega = {_fmt(pk['omega'])}")
+        mt = item["max_transmissibility"]
+        click.echo(f"  max T_d: {_fmt(mt['value'])} at omega = {_fmt(mt['omega'])}")
+        for fd in item["folds"]:
+            click.echo(f"  fold ({fd['kind']}) at omega = {_fmt(fd['omega'])}")
+
+
 def _figure_list(text: str | None) -> list[int] | None:
     if text is None:
         return None

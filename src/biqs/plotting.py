@@ -20,7 +20,8 @@ import numpy as np  # noqa: E402
 
 from .analysis.impulse import ImpulseResponse  # noqa: E402
 
-__all__ = ["style", "impulse_panels", "save", "render", "draw_panel"]
+__all__ = ["style", "impulse_panels", "save", "render", "draw_panel", "response_curve",
+           "frequency_response_panels"]
 
 
 @contextlib.contextmanager
@@ -108,6 +109,9 @@ def draw_panel(panel, ax: plt.Axes | None = None) -> plt.Axes:
         filled = ax.contourf(X, Y, Z, levels=20, cmap="viridis")
         ax.figure.colorbar(filled, ax=ax, label=panel.contour_label)
     for curve in panel.curves:
+        if curve.stable is not None and not np.all(curve.stable):
+            response_curve(ax, curve.x, curve.y, curve.stable, curve.label or None, curve.color)
+            continue
         ax.plot(curve.x, curve.y, linestyle=curve.style or "none", marker=curve.marker or None,
                 markersize=3, color=curve.color, label=curve.label or None)
     ax.set_xscale(panel.xscale)
@@ -122,3 +126,57 @@ def draw_panel(panel, ax: plt.Axes | None = None) -> plt.Axes:
     if panel.legend and any(c.label for c in panel.curves):
         ax.legend()
     return ax
+
+
+def _stability_segments(x: np.ndarray, y: np.ndarray, stable: np.ndarray | None):
+    """Runs of consecutive points with the same stability: ``(x, y, is_stable)``."""
+    if stable is None:
+        yield x, y, True
+        return
+    start = 0
+    for i in range(1, len(x) + 1):
+        if i == len(x) or stable[i] != stable[start]:
+            end = min(i + 1, len(x))          # overlap one point so the line is continuous
+            yield x[start:end], y[start:end], bool(stable[start])
+            start = i
+
+
+def response_curve(ax: plt.Axes, omega: np.ndarray, values: np.ndarray,
+                   stable: np.ndarray | None = None, label: str | None = None,
+                   color: str | None = None) -> plt.Axes:
+    """One curve against frequency: stable parts solid, unstable parts dashed."""
+    first = True
+    for xs, ys, ok in _stability_segments(omega, values, stable):
+        line, = ax.plot(xs, ys, "-" if ok else "--", color=color,
+                        label=label if first else None)
+        color, first = line.get_color(), False
+    return ax
+
+
+def frequency_response_panels(responses, labels: Sequence[str] | None = None,
+                              axes: np.ndarray | None = None, title: str | None = None
+                              ) -> np.ndarray:
+    """Amplitudes of ``y1``, ``y2`` and ``T_d`` against omega (unstable dashed).
+
+    ``responses`` is one :class:`~biqs.analysis.frequency_response.FrequencyResponse`
+    or a sequence of them; returns the three Axes.
+    """
+    if not isinstance(responses, (list, tuple)):
+        responses = [responses]
+    if axes is None:
+        fig, axes = plt.subplots(1, 3, figsize=(10.0, 3.2), constrained_layout=True)
+        if title:
+            fig.suptitle(title)
+    for i, f in enumerate(responses):
+        label = labels[i] if labels else None
+        for ax, values in zip(axes, (f.amplitude_y1, f.amplitude_y2, f.transmissibility)):
+            response_curve(ax, f.omega, values, f.stable, label)
+    for ax, ylabel, tag in zip(axes, (r"$A_{y_1}$ (m)", r"$A_{y_2}$ (m)", r"$T_d = A_{y_2}/A_{y_1}$"),
+                               ("(a)", "(b)", "(c)")):
+        ax.set_xlabel(r"$\omega$ (rad/s)")
+        ax.set_ylabel(ylabel)
+        ax.set_yscale("log")
+        ax.set_title(tag, loc="left")
+    if labels:
+        axes[0].legend()
+    return np.asarray(axes)

@@ -97,8 +97,8 @@ class FrequencyResponse:
 
 
 def _solve(hb: HarmonicBalance, omega: np.ndarray, x0: np.ndarray, solver: str, tol: float,
-           raise_on_failure: bool = False) -> SolveResult:
-    xs, fs = hb.scales(omega)
+           raise_on_failure: bool = False, scales: tuple | None = None) -> SolveResult:
+    xs, fs = hb.scales(omega) if scales is None else scales
     fun = lambda X, idx, jacobian=True: hb.evaluate(X, omega[idx], jacobian=jacobian)  # noqa: E731
     return SOLVERS[solver](fun, x0, tol=tol, x_scale=xs, f_scale=fs,
                            raise_on_failure=raise_on_failure)
@@ -116,6 +116,37 @@ def _failure(hb: HarmonicBalance, omega: float, x: np.ndarray, result: SolveResu
             f"large for this design", u=exc.u, bound=exc.bound, where=exc.where)
     return ConvergenceError(f"the HB solver ({solver}) did not converge at omega = "
                             f"{omega:.6g}: {result.message}", result)
+
+
+def _reached_from_predecessors(hb, omega, X, ok, idx, solver, tol, xs, fs):
+    """Would a solve started at ``X[j-1]`` end at ``X[j]``, for every ``j`` in ``idx``?
+
+    For Newton, one step from each predecessor decides most points: where it
+    contracts the distance to ``X[j]`` at least four-fold, Newton from the
+    predecessor is in the basin of ``X[j]`` (quadratic convergence) and lands
+    there.  The other points are solved in full from their predecessors and
+    compared.  Returns the agreement mask and the iterations spent.
+    """
+    start = X[idx - 1]
+    R, J = hb.evaluate(start, omega[idx])
+    with np.errstate(invalid="ignore", over="ignore"):
+        try:
+            one_step = start - np.linalg.solve(J, R[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            one_step = np.full_like(start, np.nan)
+        before = np.max(np.abs(start - X[idx]) / xs[idx], axis=1)
+        after = np.max(np.abs(one_step - X[idx]) / xs[idx], axis=1)
+    agree = ok[idx] & np.isfinite(after) & ((after <= 0.25 * before) | (before < 1e-9))
+    if solver != "newton":       # the shortcut speaks for Newton's basin only
+        agree[:] = False
+    iters = np.ones(idx.size, dtype=int)
+    rest = np.flatnonzero(~agree)
+    if rest.size:
+        sub = idx[rest]
+        warm = _solve(hb, omega[sub], X[sub - 1], solver, tol, scales=(xs[sub], fs[sub]))
+        agree[rest] = warm.success & ok[sub] & _same(warm.x, X[sub], xs[sub])
+        iters[rest] = warm.iterations
+    return agree, iters
 
 
 def _solve_by_force_homotopy(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float
@@ -158,8 +189,9 @@ def _sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float
     fold) the sweep goes point by point until it rejoins the batch.
     """
     K = omega.size
-    xs, _ = hb.scales(omega)
-    first = _solve(hb, omega, hb.linear_guess(omega), solver, tol)
+    guess = hb.linear_guess(omega)
+    xs, fs = hb.scales(omega, guess)
+    first = _solve(hb, omega, guess, solver, tol, scales=(xs, fs))
     X, ok = first.x.copy(), first.success & hb.orbit_inside(first.x)
     iters = first.iterations.copy()
     if not ok[0]:
@@ -171,14 +203,13 @@ def _sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float
     k = 1
     while k < K:
         idx = np.arange(k, K)
-        warm = _solve(hb, omega[idx], X[idx - 1], solver, tol)
-        agree = warm.success & ok[idx] & _same(warm.x, X[idx], xs[idx])
+        agree, warm_iters = _reached_from_predecessors(hb, omega, X, ok, idx, solver, tol, xs, fs)
         bad = np.flatnonzero(~agree)
         if bad.size == 0:
-            iters[idx] = warm.iterations
+            iters[idx] += warm_iters
             break
         m = int(bad[0])
-        iters[idx[:m]] = warm.iterations[:m]
+        iters[idx[:m]] += warm_iters[:m]
         j = k + m
         # sequential from the jump until the sweep rejoins the batched solutions
         while j < K:

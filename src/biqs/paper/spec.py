@@ -19,7 +19,10 @@ __all__ = ["Curve", "Panel", "FigureSpec"]
 
 @dataclass(frozen=True)
 class Curve:
-    """One plotted line: ``x``, ``y``, a legend label and a line style."""
+    """One plotted line: ``x``, ``y``, a legend label and a line style.
+
+    ``stable`` (optional, per point) draws unstable stretches dashed.
+    """
 
     x: np.ndarray
     y: np.ndarray
@@ -27,6 +30,7 @@ class Curve:
     style: str = "-"
     marker: str = ""
     color: str | None = None
+    stable: np.ndarray | None = None
 
 
 @dataclass(frozen=True)

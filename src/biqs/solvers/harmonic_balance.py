@@ -109,6 +109,16 @@ class HarmonicBasis:
         return self.derivative @ self.derivative
 
     @cached_property
+    def synthesis_stacked(self) -> np.ndarray:
+        """``[E; E D1]`` of shape ``(2M, 2N+1)`` (for the AFT Jacobian in one product)."""
+        return np.vstack([self.synthesis, self.synthesis_derivative])
+
+    @cached_property
+    def projection_twice(self) -> np.ndarray:
+        """``[P, P]`` of shape ``(2N+1, 2M)``."""
+        return np.hstack([self.projection, self.projection])
+
+    @cached_property
     def synthesis_derivative(self) -> np.ndarray:
         """``E D1``: values of ``dy/d(theta)`` on the grid."""
         return self.synthesis @ self.derivative
@@ -239,8 +249,8 @@ class HarmonicBalance:
         out = [R]
         if jacobian:
             # d qc / d cu = P diag(dQ/du) E + w P diag(dQ/du') E D1
-            dqc = np.einsum("hm,km,mj->khj", P, dq_du, E, optimize=True) + \
-                omega[:, None, None] * np.einsum("hm,km,mj->khj", P, dq_ddu, ED, optimize=True)
+            weights = np.concatenate([dq_du, omega[:, None] * dq_ddu], axis=1)
+            dqc = (basis.projection_twice * weights[:, None, :]) @ basis.synthesis_stacked
             J = np.empty((x.shape[0], 2 * n, 2 * n))
             D2 = basis.derivative2
             J[:, :n, :n] = self.m1 * omega[:, None, None] ** 2 * D2 + dqc
@@ -282,10 +292,14 @@ class HarmonicBalance:
         x[:, n + 1], x[:, n + 2] = Y2.real, -Y2.imag
         return x
 
-    def scales(self, omega: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
-        """Typical sizes of the unknowns and of the residual rows (for scaling)."""
+    def scales(self, omega: ArrayLike, guess: np.ndarray | None = None
+               ) -> tuple[np.ndarray, np.ndarray]:
+        """Typical sizes of the unknowns and of the residual rows (for scaling).
+
+        ``guess`` is the linear solution at ``omega`` if already computed.
+        """
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
-        guess = self.linear_guess(omega)
+        guess = self.linear_guess(omega) if guess is None else guess
         n = self.basis.size
         a_ref = np.maximum(np.max(np.abs(guess[:, :n]), axis=1), 1e-300)
         b_ref = np.maximum(np.max(np.abs(guess[:, n:]), axis=1), 1e-300)

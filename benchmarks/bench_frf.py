@@ -1,0 +1,129 @@
+"""The 1,000-frequency HB1 curve of the reference design: biqs against fsolve per frequency.
+
+The alternative is what a researcher writes from Section 3.2: the HB1
+residual of the Taylor form (Eqs. 19-20) by sampling one period, the gauge
+``m1 a0 + m2 b0 = 0``, and one ``scipy.optimize.fsolve`` call per frequency
+with a numerical Jacobian, warm-started from the previous frequency.  The
+benchmark also reports Newton against the OIA and the cost of continuation
+per point, and, where installed, the public HB packages ``mousai``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+from scipy.optimize import fsolve
+
+import biqs
+from biqs.analysis.frequency_response import frequency_response
+
+OMEGA = np.linspace(0.3, 30.0, 1000)
+FORCE = 2.0
+
+
+def fsolve_curve(p: biqs.Params, omega: np.ndarray) -> np.ndarray:
+    """HB1 of Eqs. (19)-(20) with fsolve; returns A_y1 per frequency."""
+    iso = biqs.BIQS(p, form="taylor")
+    g = [float(v) for v in iso.gammas]
+    a = [float(v) for v in iso.alphas]
+    theta = 2 * np.pi * np.arange(64) / 64
+    c, s = np.cos(theta), np.sin(theta)
+
+    def residual(x, w):
+        a0, a1, a2, b0, b1, b2 = x
+        y1 = a0 + a1 * c + a2 * s
+        y2 = b0 + b1 * c + b2 * s
+        u, du = y1 - y2, w * ((-a1 + b1) * s + (a2 - b2) * c)
+        q = (g[0] + g[1] * u + g[2] * u**2 + g[3] * u**3) * du + \
+            a[0] * u + a[1] * u**2 + a[2] * u**3 + a[3] * u**4
+        e1 = -p.m1 * w**2 * (y1 - a0) + q - FORCE * c
+        e2 = -p.m2 * w**2 * (y2 - b0) - q
+        proj = lambda e: [np.mean(e), 2 * np.mean(e * c), 2 * np.mean(e * s)]  # noqa: E731
+        r1, r2 = proj(e1), proj(e2)
+        r2[0] = p.m1 * a0 + p.m2 * b0          # gauge
+        return r1 + r2
+
+    x = np.zeros(6)
+    w0 = omega[0]
+    x[1] = FORCE / (-(p.m1 + p.m2) * w0**2)    # rigid-body start
+    amplitudes = []
+    for w in omega:
+        x = fsolve(residual, x, args=(w,), xtol=1e-13)
+        amplitudes.append(math.hypot(x[1], x[2]))
+    return np.array(amplitudes)
+
+
+def optional_packages() -> dict:
+    """Which public HB packages are installed (optional benchmark dependencies)."""
+    found = {}
+    for name in ("mousai", "pyHarm"):
+        try:
+            __import__(name)
+            found[name] = "installed, not compared (see README: no adapter for a free-floating 2-DOF model yet)"
+        except ImportError:
+            found[name] = "not installed"
+    return found
+
+
+def run() -> dict:
+    p = biqs.Params()
+    iso = biqs.BIQS(p, form="taylor")
+    timings = {}
+
+    best = np.inf
+    for _ in range(5):                       # best of 5 for the short run, best of 2 for fsolve
+        start = time.perf_counter()
+        ours = frequency_response(iso, OMEGA, FORCE, harmonics=1, stability=False)
+        best = min(best, time.perf_counter() - start)
+    timings["biqs_newton_sweep_s"] = best
+
+    best = np.inf
+    for _ in range(2):
+        start = time.perf_counter()
+        theirs = fsolve_curve(p, OMEGA)
+        best = min(best, time.perf_counter() - start)
+    timings["fsolve_per_frequency_s"] = best
+
+    start = time.perf_counter()
+    oia = frequency_response(iso, OMEGA, FORCE, harmonics=1, solver="oia", stability=False)
+    timings["biqs_oia_sweep_s"] = time.perf_counter() - start
+
+    start = time.perf_counter()
+    with_stability = frequency_response(iso, OMEGA, FORCE, harmonics=1)
+    timings["biqs_newton_sweep_with_floquet_s"] = time.perf_counter() - start
+
+    start = time.perf_counter()
+    exact = frequency_response(biqs.BIQS(p), OMEGA, FORCE, harmonics=1, stability=False)
+    timings["biqs_exact_form_sweep_s"] = time.perf_counter() - start
+
+    start = time.perf_counter()
+    cont = frequency_response(iso, [OMEGA[0], OMEGA[-1]], FORCE, harmonics=1,
+                              method="continuation", stability=False)
+    t_cont = time.perf_counter() - start
+
+    rel = np.max(np.abs(ours.amplitude_y1 - theirs) / theirs)
+    return {
+        "benchmark": "HB1 frequency response, 1000 frequencies, reference design, F = 2 cos wt",
+        **timings,
+        "speed_ratio_vs_fsolve": timings["fsolve_per_frequency_s"] / timings["biqs_newton_sweep_s"],
+        "max_relative_difference_vs_fsolve": float(rel),
+        "newton_iterations_total": int(ours.iterations.sum()),
+        "oia_iterations_total": int(oia.iterations.sum()),
+        "oia_vs_newton_max_relative_difference": float(
+            np.max(np.abs(oia.amplitude_y1 / ours.amplitude_y1 - 1))),
+        "oia_time_over_newton": timings["biqs_oia_sweep_s"] / timings["biqs_newton_sweep_s"],
+        "continuation_points": int(cont.omega.size),
+        "continuation_ms_per_point": 1e3 * t_cont / cont.omega.size,
+        "unstable_points": int(np.sum(~with_stability.stable)),
+        "optional_packages": optional_packages(),
+        "exact_vs_taylor_max_relative_difference": float(
+            np.max(np.abs(exact.amplitude_y1 / ours.amplitude_y1 - 1))),
+    }
+
+
+if __name__ == "__main__":
+    import json
+
+    print(json.dumps(run(), indent=2))
