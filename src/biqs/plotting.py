@@ -123,6 +123,12 @@ def draw_panel(panel, ax: plt.Axes | None = None) -> plt.Axes:
     if panel.ylim:
         ax.set_ylim(*panel.ylim)
     ax.set_title(f"{panel.tag} {panel.title}".strip(), loc="left")
+    for x, y, text in panel.texts:
+        ax.text(x, y, text, ha="center", va="center")
+    if panel.aspect_equal:
+        ax.set_aspect("equal")
+    if panel.axis_off:
+        ax.set_axis_off()
     if panel.legend and any(c.label for c in panel.curves):
         ax.legend()
     return ax

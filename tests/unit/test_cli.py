@@ -91,3 +91,37 @@ def test_help_and_version(capsys):
     code, out, _ = run(["--version"], capsys)
     assert code == 0 and biqs.__version__ in out
     assert CliRunner().invoke(cli, ["impulse", "--help"]).exit_code == 0
+
+
+def test_frf_json_csv_plot(tmp_path, capsys):
+    csv_path, png = tmp_path / "frf.csv", tmp_path / "frf.png"
+    code, out, err = run(["frf", "--omega", "0.3:30:300", "--force", "2", "--compare-smd",
+                          "--json", "--csv", str(csv_path), "--plot", str(png)], capsys)
+    assert code == 0, err
+    data = json.loads(out)
+    peak = data["curves"]["biqs"]["peaks_y1"][0]
+    assert peak["omega"] == pytest.approx(6.685, abs=0.01)
+    assert peak["amplitude"] == pytest.approx(0.0476, abs=2e-4)
+    assert data["curves"]["smd"]["max_residual"] < 1e-12
+    table = np.genfromtxt(csv_path, delimiter=",", names=True)
+    assert table.shape == (300,)
+    assert {"omega", "amplitude_y1", "transmissibility", "stable", "smd_amplitude_y1"} <= set(table.dtype.names)
+    assert png.stat().st_size > 10_000
+
+
+def test_frf_continuation_text(capsys):
+    code, out, _ = run(["frf", "--c", "0.02", "--cd", "0", "--omega", "8:5:2", "--force", "0.5",
+                        "--harmonics", "3", "--method", "continuation"], capsys)
+    assert code == 0
+    assert out.count("fold (") == 2
+
+
+@pytest.mark.parametrize("args,pattern", [
+    (["frf", "--omega", "1:2"], "--omega must be START:STOP:COUNT"),
+    (["frf", "--omega", "0:10:5"], "omega must be finite and > 0"),
+    (["frf", "--harmonics", "0"], "harmonics must be a positive integer"),
+    (["frf", "--omega", "4.5", "--force", "12", "--harmonics", "3"], "omega = 4.5"),
+])
+def test_frf_bad_input(args, pattern, capsys):
+    code, _, err = run(args, capsys)
+    assert code == 2 and pattern in err and err.count("\n") == 1

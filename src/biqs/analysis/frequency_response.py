@@ -386,11 +386,22 @@ def steady_state_amplitudes(model: Isolator, omega: ArrayLike, force_amplitude: 
     A = as_real("force_amplitude", force_amplitude)
     spp = check_positive_integer("steps_per_period", steps_per_period)
     T = 2 * np.pi / omega
+    # at low frequencies the step must also resolve the isolator's own (fastest) period
+    from ..models.linear import fastest_linear_rate
+
+    t_fast = 2 * np.pi / float(np.max(fastest_linear_rate(model)))
+    spp_each = np.maximum(spp, np.ceil(40 * T / t_fast)).astype(int)
     if periods is None:
-        periods = max(int(np.ceil(settle_time / T.min())), 4)
-    n = check_positive_integer("periods", periods)
-    r = integrate(model, n * T, T / spp, forcing=Harmonic(A, omega))
-    last = slice(-spp - 1, None)
-    amp = lambda y: 0.5 * (np.max(y[last], axis=0) - np.min(y[last], axis=0))  # noqa: E731
-    return SteadyState(omega=omega, amplitude_y1=amp(r.y1), amplitude_y2=amp(r.y2),
-                       periods=n, steps_per_period=spp)
+        periods_each = np.maximum(np.ceil(settle_time / T), 4).astype(int)
+    else:
+        periods_each = np.full(omega.size, check_positive_integer("periods", periods))
+    dt = T / spp_each
+    r = integrate(model, periods_each * T, dt, forcing=Harmonic(A, omega))
+    amp1, amp2 = np.empty(omega.size), np.empty(omega.size)
+    for b in range(omega.size):
+        end = int(periods_each[b] * spp_each[b]) + 1
+        last = slice(end - spp_each[b] - 1, end)
+        amp1[b] = 0.5 * np.ptp(r.y1[last, b])
+        amp2[b] = 0.5 * np.ptp(r.y2[last, b])
+    return SteadyState(omega=omega, amplitude_y1=amp1, amplitude_y2=amp2,
+                       periods=int(periods_each.max()), steps_per_period=int(spp_each.min()))

@@ -12,13 +12,14 @@ from pathlib import Path
 from typing import Callable, Iterable
 
 from ..errors import ParameterError
-from . import impulse_figures
+from . import frf_figures, impulse_figures
 from .spec import Curve, FigureSpec, Panel
 
 __all__ = ["FIGURES", "reproduce", "FigureSpec", "Panel", "Curve"]
 
 FIGURES: dict[int, Callable[..., FigureSpec]] = {
-    number: getattr(impulse_figures, f"fig{number}") for number in range(19, 30)
+    **{number: getattr(frf_figures, f"fig{number:02d}") for number in range(5, 19)},
+    **{number: getattr(impulse_figures, f"fig{number}") for number in range(19, 30)},
 }
 
 

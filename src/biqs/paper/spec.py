@@ -49,6 +49,9 @@ class Panel:
     xlim: tuple[float, float] | None = None
     ylim: tuple[float, float] | None = None
     legend: bool = True
+    texts: tuple[tuple[float, float, str], ...] = ()
+    axis_off: bool = False
+    aspect_equal: bool = False
 
 
 @dataclass(frozen=True)
