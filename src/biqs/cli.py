@@ -307,16 +307,21 @@ def _figure_list(text: str | None) -> list[int] | None:
 @click.option("--figures", "figures", help="Figures to make, e.g. 5,8,19-29 (default: all).")
 @click.option("--quick", is_flag=True, help="Low resolution (for a fast look; not the paper's).")
 @click.option("--no-progress", is_flag=True, help="Do not show a progress bar.")
+@click.option("--claims/--no-claims", default=None,
+              help="Write the claims report (default: when all figures are made).")
 @_handle_errors
-def reproduce(out: str, figures: str | None, quick: bool, no_progress: bool) -> None:
-    """Reproduce the paper's figures (PNG + CSV) under OUT."""
+def reproduce(out: str, figures: str | None, quick: bool, no_progress: bool,
+              claims: bool | None) -> None:
+    """Reproduce the paper's figures (PNG + CSV) and the claims report under OUT."""
     from .paper import reproduce as run
 
-    summary = run(out, _figure_list(figures), quick=quick, progress=not no_progress)
+    summary = run(out, _figure_list(figures), quick=quick, progress=not no_progress, claims=claims)
     total = sum(item["seconds"] for item in summary.values())
     for number, item in summary.items():
-        click.echo(f"Fig. {number:2d}  {item['seconds']:6.2f} s  {item['png']}")
-    click.echo(f"{len(summary)} figures in {total:.1f} s; data in {Path(out) / 'data'}")
+        name = "claims " if number == 0 else f"Fig. {number:2d}"
+        click.echo(f"{name}  {item['seconds']:6.2f} s  {item['png']}")
+    count = sum(1 for number in summary if number)
+    click.echo(f"{count} figures in {total:.1f} s; data in {Path(out) / 'data'}")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -24,10 +24,13 @@ FIGURES: dict[int, Callable[..., FigureSpec]] = {
 
 
 def reproduce(out: str | Path = "results", figures: Iterable[int] | None = None,
-              quick: bool = False, progress: bool = True) -> dict[int, dict]:
+              quick: bool = False, progress: bool = True, claims: bool | None = None
+              ) -> dict[int, dict]:
     """Compute, draw and write figures: ``out/figNN.png`` and ``out/data/figNN*.csv``.
 
-    Returns, per figure, the files written, the seconds spent and the notes.
+    With ``claims`` (default: when every figure is made) also write the claims
+    report ``out/claims.md`` and ``out/claims.json``.  Returns, per figure, the
+    files written, the seconds spent and the notes.
     """
     from .. import plotting  # the only matplotlib import, at the output end
 
@@ -48,6 +51,13 @@ def reproduce(out: str | Path = "results", figures: Iterable[int] | None = None,
                            "seconds": time.perf_counter() - start, "notes": spec.notes}
     (out / "data").mkdir(parents=True, exist_ok=True)
     (out / "data" / "figures.json").write_text(json.dumps(summary, indent=2, default=float))
+    if claims if claims is not None else figures is None:
+        from .claims import write_report
+
+        start = time.perf_counter()
+        write_report(out)
+        summary[0] = {"png": str(out / "claims.md"), "csv": [str(out / "claims.json")],
+                      "seconds": time.perf_counter() - start, "notes": {}}
     return summary
 
 

@@ -1,0 +1,124 @@
+"""Every figure at low resolution, and the claims pipeline on claims known independently."""
+
+import math
+
+import numpy as np
+import pytest
+
+import biqs
+from biqs.paper import FIGURES, reproduce
+from biqs.paper.claims import Claim, _number, _trend, check_claims, write_report
+from biqs.paper.compute import refined_peak
+
+
+def test_all_25_figures_are_registered():
+    assert sorted(FIGURES) == list(range(5, 30))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("number", sorted(FIGURES))
+def test_each_figure_runs_quick_and_has_data(number, tmp_path):
+    spec = FIGURES[number](quick=True)
+    assert spec.number == number and spec.panels
+    rows, cols = spec.shape
+    assert len(spec.panels) <= rows * cols
+    for panel in spec.panels:
+        for curve in panel.curves:
+            assert curve.x.shape == curve.y.shape
+            assert np.all(np.isfinite(curve.y))
+    paths = spec.write_csv(tmp_path)
+    assert all(p.stat().st_size > 0 for p in paths)
+
+
+def test_fig10_resonances_lie_near_the_natural_frequencies():
+    spec = FIGURES[10](quick=True)
+    a = spec.panels[0]
+    for n, curve in zip((2, 3, 4), [c for c in a.curves if c.label]):
+        k = np.argmax(np.where(curve.x > 2.0, curve.y, 0))
+        natural = biqs.natural_frequencies(biqs.BIQS(biqs.Params(n=n)))[1]
+        assert abs(curve.x[k] / natural - 1) < 0.15
+
+
+def test_fig06_natural_frequency_is_proportional_to_tan_theta():
+    spec = FIGURES[6](quick=True)
+    c = spec.panels[2].curves[0]
+    ratio = c.y / np.tan(np.radians(c.x))
+    np.testing.assert_allclose(ratio, ratio[0], rtol=1e-12)
+
+
+def test_fig20_drift_removed_and_momentum():
+    spec = FIGURES[20](quick=True)
+    y1 = spec.panels[0].curves[0].y
+    y2 = spec.panels[1].curves[0].y
+    np.testing.assert_allclose(2 * y1 + 100 * y2, 0.0, atol=1e-13)
+
+
+def test_fig05_error_is_zero_at_the_origin_and_grows_outwards():
+    spec = FIGURES[5](quick=True)
+    X, Y, Z = spec.panels[0].contour
+    centre = np.unravel_index(np.argmin(X**2 + Y**2), X.shape)
+    assert abs(Z[centre]) < 1e-12
+    assert spec.notes["max_abs_error_order_3_percent"] < spec.notes["max_abs_error_order_1_percent"]
+
+
+def test_verdict_logic():
+    ok = _number("x", "s", "q", 10.0, 10.1, "m")
+    bad = _number("y", "s", "q", 10.0, 11.0, "m", "because")
+    assert ok.verdict == "reproduced" and ok.relative_difference == pytest.approx(0.01)
+    assert bad.verdict == "differs" and bad.explanation == "because"
+    assert _trend("t", "s", "q", True, "v", "m").verdict == "reproduced"
+    assert _trend("t", "s", "q", False, "v", "m", "why").explanation == "why"
+
+
+@pytest.fixture(scope="module")
+def claims():
+    return {c.id: c for c in check_claims()}
+
+
+def test_claims_known_independently(claims):
+    # Omega = sqrt(a1 (m1 + m2) / (m1 m2)) = sqrt(51) for the reference
+    assert claims["omega-ref"].computed_value == pytest.approx(math.sqrt(51.0))
+    assert claims["omega-ref"].verdict == "reproduced"
+    # drift from momentum conservation, I / (m1 + m2) = 0.6/102 m/s
+    assert claims["impulse-drift"].computed_value == pytest.approx(60 / 102, rel=1e-9)
+    assert claims["impulse-drift"].verdict == "differs"
+    # m1 y1'' = -m2 y2'' for a free pair: the SMD's two excesses are equal
+    assert claims["smd-excess-a1"].computed_value == pytest.approx(
+        claims["smd-excess-a2"].computed_value, rel=1e-9)
+    # Omega does not depend on l (Eq. 22), and is not linear in theta0 (it is tan)
+    assert claims["omega-vs-l"].verdict == "reproduced"
+    assert claims["omega-linear-in-theta"].verdict == "differs"
+    # the SMD's maximum transmissibility matches the paper's 16.88
+    assert claims["fig17-td-max-smd"].computed_value == pytest.approx(16.88, rel=0.005)
+
+
+def test_claims_records_are_complete(claims, tmp_path):
+    for c in claims.values():
+        assert isinstance(c, Claim)
+        assert c.verdict in ("reproduced", "differs")
+        if c.verdict == "differs":
+            assert c.explanation
+        if c.paper_value is not None:
+            assert c.relative_difference is not None and c.tolerance
+    js, md = write_report(tmp_path, list(claims.values()))
+    import json
+    data = json.loads(js.read_text())
+    assert {"id", "where", "quantity", "paper_value", "computed_value", "relative_difference",
+            "verdict", "explanation"} <= set(data[0])
+    assert "Claims that differ" in md.read_text()
+
+
+def test_converged_peak_against_the_paper_hb1():
+    w1, a1 = refined_peak(biqs.Params(), form="taylor", order=1, quick=True)
+    w5, a5 = refined_peak(biqs.Params(), quick=True)
+    assert w1 == pytest.approx(6.687, abs=0.01) and a1 == pytest.approx(0.0476, rel=5e-3)
+    assert w5 > w1 and a5 < a1
+
+
+def test_reproduce_subset_writes_files(tmp_path):
+    summary = reproduce(tmp_path, [16, 19], quick=True, progress=False)
+    assert (tmp_path / "fig16.png").exists() and (tmp_path / "fig19.png").exists()
+    assert (tmp_path / "data" / "fig19a.csv").exists()
+    assert not (tmp_path / "claims.md").exists()
+    with pytest.raises(biqs.ParameterError, match="no figure 4"):
+        reproduce(tmp_path, [4], progress=False)
