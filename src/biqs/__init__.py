@@ -11,6 +11,8 @@ system", Mech. Syst. Signal Process. 105 (2018) 214-240.
 """
 
 from . import errors
+from .analysis.frequency_response import (FrequencyResponse, frequency_response,
+                                          steady_state_amplitudes)
 from .analysis.impulse import ImpulseMetrics, ImpulseResponse, impulse_response
 from .errors import ConvergenceError, GeometryLimitError, ParameterError
 from .models import BIQS, SMD, Constant, Harmonic, natural_frequencies
@@ -21,5 +23,6 @@ __version__ = "0.1.0"
 __all__ = [
     "Params", "BIQS", "SMD", "Harmonic", "Constant", "natural_frequencies",
     "impulse_response", "ImpulseResponse", "ImpulseMetrics",
+    "frequency_response", "FrequencyResponse", "steady_state_amplitudes",
     "ParameterError", "GeometryLimitError", "ConvergenceError", "errors",
 ]
