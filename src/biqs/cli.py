@@ -56,6 +56,24 @@ def _params_options(func: Callable) -> Callable:
     return func
 
 
+def _model_options(func: Callable) -> Callable:
+    """``--isolator`` and ``--form``, shared by the analysis commands."""
+    func = click.option("--form", type=click.Choice(FORMS), default="exact", show_default=True,
+                        help="BIQS model: exact Eqs. (13)-(14) or a Taylor form.")(func)
+    return click.option("--isolator", type=click.Choice(["biqs", "smd"]), default="biqs",
+                        show_default=True, help="The BIQS or its equivalent SMD.")(func)
+
+
+def _write_columns(csv_path: str, columns: dict[str, np.ndarray]) -> None:
+    """A CSV with one named column per array."""
+    path = Path(csv_path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(list(columns))
+        writer.writerows(np.column_stack([np.asarray(v, dtype=float) for v in columns.values()]).tolist())
+
+
 def _theta0(value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise CliError(f"theta0-deg must be a finite number, got {value!r}")
@@ -143,8 +161,7 @@ def info(config: str | None, as_json: bool, **flags: Any) -> None:
 
 @cli.command()
 @_params_options
-@click.option("--isolator", type=click.Choice(["biqs", "smd"]), default="biqs", show_default=True)
-@click.option("--form", type=click.Choice(FORMS), default="exact", show_default=True)
+@_model_options
 @click.option("--impulse", type=float, default=0.6, show_default=True, help="Impulse on m1 (N s).")
 @click.option("--t-end", "t_end", type=float, default=10.0, show_default=True)
 @click.option("--dt", type=float, default=0.01, show_default=True)
@@ -165,14 +182,8 @@ def impulse(config: str | None, isolator: str, form: str, impulse: float, t_end:
     r = impulse_response(model, impulse=impulse, t_end=t_end, dt=dt, method=method)
     metrics = r.metrics.as_dict()
     if csv_path:
-        path = Path(csv_path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        columns = ["t", "y1", "y2", "v1", "v2", "a1", "a2", "y1_vibration", "y2_vibration"]
-        with path.open("w", newline="") as fh:
-            writer = csv.writer(fh)
-            writer.writerow(columns)
-            data = np.column_stack([getattr(r, c) for c in columns])
-            writer.writerows(data.tolist())
+        names = ["t", "y1", "y2", "v1", "v2", "a1", "a2", "y1_vibration", "y2_vibration"]
+        _write_columns(csv_path, {name: getattr(r, name) for name in names})
     if plot_path:
         from . import plotting
 
@@ -207,8 +218,7 @@ def _omega_grid(text: str) -> np.ndarray:
 
 @cli.command()
 @_params_options
-@click.option("--isolator", type=click.Choice(["biqs", "smd"]), default="biqs", show_default=True)
-@click.option("--form", type=click.Choice(FORMS), default="exact", show_default=True)
+@_model_options
 @click.option("--omega", "omega_text", default="0.3:30:1000", show_default=True,
               help="Frequencies: START:STOP:COUNT or a list (rad/s).")
 @click.option("--force", "force", type=float, default=2.0, show_default=True,
@@ -234,19 +244,16 @@ def frf(config: str | None, isolator: str, form: str, omega_text: str, force: fl
     model = _model(p, isolator, form)
     curves = {isolator: frequency_response(model, omega, force, harmonics, method, solver)}
     if compare_smd and isolator != "smd":
-        curves["smd"] = frequency_response(SMD.equivalent(p), omega, force, harmonics, "sweep")
+        # on the same points as the BIQS (the continuation path, if that was asked for)
+        curves["smd"] = frequency_response(SMD.equivalent(p), curves[isolator].omega, force,
+                                           harmonics, "sweep")
     if csv_path:
-        path = Path(csv_path)
-        path.parent.mkdir(parents=True, exist_ok=True)
         cols: dict[str, np.ndarray] = {}
         for name, f in curves.items():
             prefix = "" if name == isolator else f"{name}_"
             cols.update({prefix + k: v for k, v in f.as_columns().items()
                          if not prefix or k in ("amplitude_y1", "amplitude_y2", "transmissibility")})
-        with path.open("w", newline="") as fh:
-            writer = csv.writer(fh)
-            writer.writerow(list(cols))
-            writer.writerows(np.column_stack(list(cols.values())).tolist())
+        _write_columns(csv_path, cols)
     if plot_path:
         from . import plotting
 
