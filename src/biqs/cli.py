@@ -237,7 +237,7 @@ def frf(config: str | None, isolator: str, form: str, omega_text: str, force: fl
         harmonics: int, method: str, solver: str, compare_smd: bool, as_json: bool,
         csv_path: str | None, plot_path: str | None, **flags: Any) -> None:
     """Frequency response to F = A cos(omega t) by harmonic balance (Sections 3.2, 4.1-4.5)."""
-    from .analysis.frequency_response import frequency_response, peaks
+    from .analysis.frequency_response import frequency_response
 
     p = build_params(config, **flags)
     omega = _omega_grid(omega_text)
@@ -268,8 +268,8 @@ def frf(config: str | None, isolator: str, form: str, omega_text: str, force: fl
         td = f.transmissibility
         k = int(np.nanargmax(td))
         summary[name] = {
-            "peaks_y1": [{"omega": w, "amplitude": a} for w, a in peaks(f.omega, f.amplitude_y1)],
-            "peaks_y2": [{"omega": w, "amplitude": a} for w, a in peaks(f.omega, f.amplitude_y2)],
+            "peaks_y1": _curve_peaks(f.omega, f.amplitude_y1),
+            "peaks_y2": _curve_peaks(f.omega, f.amplitude_y2),
             "max_transmissibility": {"omega": float(f.omega[k]), "value": float(td[k])},
             "folds": [{"omega": fd.omega, "kind": fd.kind} for fd in f.folds],
             "unstable_points": int(np.sum(~f.stable)) if f.stable is not None else None,
@@ -289,6 +289,17 @@ def frf(config: str | None, isolator: str, form: str, omega_text: str, force: fl
         click.echo(f"  max T_d: {_fmt(mt['value'])} at omega = {_fmt(mt['omega'])}")
         for fd in item["folds"]:
             click.echo(f"  fold ({fd['kind']}) at omega = {_fmt(fd['omega'])}")
+
+
+def _curve_peaks(omega: np.ndarray, values: np.ndarray) -> list[dict[str, float]]:
+    """Local maxima of a monotone sweep; on a path that turns back, its highest point."""
+    from .analysis.frequency_response import peaks
+
+    steps = np.diff(omega)
+    if np.all(steps > 0) or np.all(steps < 0):
+        return [{"omega": w, "amplitude": a} for w, a in peaks(omega, values)]
+    k = int(np.argmax(values))
+    return [{"omega": float(omega[k]), "amplitude": float(values[k])}]
 
 
 def _figure_list(text: str | None) -> list[int] | None:
