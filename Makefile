@@ -20,6 +20,7 @@ test: $(STAMP)
 	MPLBACKEND=Agg $(PY) -m pytest
 
 bench: $(STAMP)
+	$(PY) -m pip install --quiet -e '.[test,bench]'
 	$(PY) benchmarks/run.py
 
 clean:

@@ -55,13 +55,49 @@ def fsolve_curve(p: biqs.Params, omega: np.ndarray) -> np.ndarray:
     return np.array(amplitudes)
 
 
+def mousai_curve(p: biqs.Params, omega: np.ndarray) -> np.ndarray | None:
+    """The same curve with mousai (``pip install mousai``), as its user would write it.
+
+    mousai's ``hb_time`` needs a well-posed system, so the free-floating pair is
+    written in relative coordinates, ``u'' = F/m1 - Q(u, u')/m_eq``, and
+    ``y1 = y_c + (m2/M) u`` with ``y_c = -A cos(wt) / (M w^2)``; warm-started
+    from the previous frequency.  Its HB collocates on ``2N + 1`` time points
+    (no Galerkin projection), so its HB1 differs from the Galerkin HB1.
+    """
+    try:
+        import mousai
+    except ImportError:
+        return None
+    iso = biqs.BIQS(p, form="taylor")
+    M = p.m1 + p.m2
+    meq = p.m1 * p.m2 / M
+
+    def sdfunc(x, v, params):
+        w, t = params["omega"], params["cur_time"]
+        q = float(iso.force(x[0], v[0]))
+        return np.array([[FORCE * np.cos(w * t) / p.m1 - q / meq]])
+
+    x0 = np.full((1, 3), 1e-3)
+    amplitudes = []
+    for w in omega:
+        t, x, _, _, _ = mousai.hb_time(sdfunc, x0=x0, omega=w, num_harmonics=1,
+                                       num_variables=1, method="newton_krylov")
+        x0 = x
+        y1 = -FORCE / (M * w**2) * np.cos(w * t) + p.m2 / M * x[0]
+        amplitudes.append(2 * abs(np.fft.rfft(y1)[1]) / y1.size)
+    return np.array(amplitudes)
+
+
 def optional_packages() -> dict:
     """Which public HB packages are installed (optional benchmark dependencies)."""
     found = {}
-    for name in ("mousai", "pyHarm"):
+    for name, why in (("mousai", "compared below"),
+                      ("pyHarm", "not compared: its elements are forces k (d^j u/dt^j)^i of one "
+                                 "derivative order, with no displacement-dependent damping "
+                                 "D(u) u' (Eq. 24); a custom element plugin would be needed")):
         try:
             __import__(name)
-            found[name] = "installed, not compared (see README: no adapter for a free-floating 2-DOF model yet)"
+            found[name] = "installed, " + why
         except ImportError:
             found[name] = "not installed"
     return found
@@ -104,6 +140,14 @@ def run() -> dict:
     t_cont = time.perf_counter() - start
 
     rel = np.max(np.abs(ours.amplitude_y1 - theirs) / theirs)
+    start = time.perf_counter()
+    mousai_amp = mousai_curve(p, OMEGA)
+    t_mousai = time.perf_counter() - start
+    mousai = {"available": False} if mousai_amp is None else {
+        "seconds": t_mousai, "speed_ratio_biqs_over_mousai": t_mousai / timings["biqs_newton_sweep_s"],
+        "max_relative_difference": float(np.max(np.abs(mousai_amp / ours.amplitude_y1 - 1))),
+        "median_relative_difference": float(np.median(np.abs(mousai_amp / ours.amplitude_y1 - 1))),
+        "omega_of_max_difference": float(OMEGA[np.argmax(np.abs(mousai_amp / ours.amplitude_y1 - 1))])}
     return {
         "benchmark": "HB1 frequency response, 1000 frequencies, reference design, F = 2 cos wt",
         **timings,
@@ -118,6 +162,7 @@ def run() -> dict:
         "continuation_ms_per_point": 1e3 * t_cont / cont.omega.size,
         "unstable_points": int(np.sum(~with_stability.stable)),
         "optional_packages": optional_packages(),
+        "mousai_hb1": mousai,
         "exact_vs_taylor_max_relative_difference": float(
             np.max(np.abs(exact.amplitude_y1 / ours.amplitude_y1 - 1))),
     }
