@@ -122,3 +122,20 @@ def test_reproduce_subset_writes_files(tmp_path):
     assert not (tmp_path / "claims.md").exists()
     with pytest.raises(biqs.ParameterError, match="no figure 4"):
         reproduce(tmp_path, [4], progress=False)
+
+
+def test_studies_api():
+    from biqs.analysis.studies import (damping_study, frequency_study, impulse_study,
+                                       natural_frequency_study)
+    p = biqs.Params()
+    om = natural_frequency_study(p, "n", [2, 3, 4])
+    np.testing.assert_allclose(om, [7.1414, 4.7610, 3.5707], atol=1e-4)
+    D = damping_study(p, "theta0_deg", [30, 45], [0.0, 0.05])
+    assert D.shape == (2, 2) and D[0, 1] > D[0, 0]
+    s = frequency_study(p, "c", [0.2, 0.4], np.linspace(4, 9, 41), harmonics=1)
+    (w2, a2), (w4, a4) = s.peaks()[0][0], s.peaks()[1][0]
+    assert a4 < a2 and w4 < w2          # more friction: lower and earlier peak
+    i = impulse_study(p, "impulse", [0.3, 0.6], t_end=2.0)
+    assert i.result.metrics.max_abs_v1.tolist() == pytest.approx([0.15, 0.3])
+    with pytest.raises(biqs.ParameterError, match="parameter must be one of"):
+        natural_frequency_study(p, "mass", [1.0])

@@ -1,8 +1,10 @@
 """Parameter studies: vary one design parameter over a list of values in one batched call.
 
 The machinery behind the paper's Figs. 6-7, 10-15 and 22-29, available as a
-general tool: :func:`designs_varying` builds the designs, :func:`impulse_study`
-integrates them all at once (batched RK4).
+general tool: :func:`designs_varying` builds the designs; :func:`impulse_study`
+integrates them all at once (batched RK4); :func:`frequency_study` solves each
+design's curve in one batched HB sweep; :func:`natural_frequency_study` and
+:func:`damping_study` evaluate Eqs. (22) and (23) for all designs at once.
 """
 
 from __future__ import annotations
@@ -19,7 +21,8 @@ from ..models.base import Isolator
 from ..params import Params
 from .impulse import ImpulseResponse, impulse_response
 
-__all__ = ["designs_varying", "make_isolator", "impulse_study", "ImpulseStudy", "STUDY_PARAMETERS"]
+__all__ = ["designs_varying", "make_isolator", "impulse_study", "ImpulseStudy", "STUDY_PARAMETERS",
+           "frequency_study", "FrequencyStudy", "natural_frequency_study", "damping_study"]
 
 #: Names that a study may vary: every Params field, plus ``theta0_deg``.
 STUDY_PARAMETERS = tuple(f.name for f in fields(Params)) + ("theta0_deg",)
@@ -94,3 +97,52 @@ def impulse_study(base: Params, parameter: str, values: ArrayLike, *, impulse: f
     model = make_isolator(designs, isolator, form)
     result = impulse_response(model, impulses, t_end=t_end, dt=dt, method=method)
     return ImpulseStudy(parameter=parameter, values=vals, designs=tuple(designs), result=result)
+
+
+@dataclass(frozen=True)
+class FrequencyStudy:
+    """Frequency responses of a family of designs (one per value)."""
+
+    parameter: str
+    values: np.ndarray
+    designs: tuple[Params, ...]
+    responses: tuple = field(repr=False)
+
+    def peaks(self, which: str = "amplitude_y1", omega_min: float | None = None
+              ) -> list[list[tuple[float, float]]]:
+        """Interior maxima ``(omega, value)`` of each design's curve."""
+        from .frequency_response import peaks
+
+        return [peaks(f.omega, getattr(f, which), omega_min) for f in self.responses]
+
+
+def frequency_study(base: Params, parameter: str, values: ArrayLike, omega: ArrayLike, *,
+                    force_amplitude: float = 2.0, harmonics: int = 1, isolator: str = "biqs",
+                    form: str = "exact", method: str = "sweep", solver: str = "newton",
+                    stability: bool = False) -> FrequencyStudy:
+    """Frequency responses for ``parameter`` over ``values`` (Figs. 10-15).
+
+    Each design's curve is solved in one batched harmonic-balance sweep over
+    all frequencies (:func:`~biqs.analysis.frequency_response.frequency_response`).
+    """
+    from .frequency_response import frequency_response
+
+    designs = designs_varying(base, parameter, values)
+    responses = tuple(frequency_response(make_isolator(p, isolator, form), omega, force_amplitude,
+                                         harmonics, method, solver, stability=stability)
+                      for p in designs)
+    return FrequencyStudy(parameter=parameter, values=np.atleast_1d(np.asarray(values, dtype=float)),
+                          designs=tuple(designs), responses=responses)
+
+
+def natural_frequency_study(base: Params, parameter: str, values: ArrayLike) -> np.ndarray:
+    """``Omega2`` of Eq. (22) for every value, in one batched evaluation (Fig. 6)."""
+    from ..models import natural_frequencies
+
+    return natural_frequencies(BIQS(designs_varying(base, parameter, values)))[1]
+
+
+def damping_study(base: Params, parameter: str, values: ArrayLike, u: ArrayLike) -> np.ndarray:
+    """``D(u)`` of Eq. (23) on ``u`` for every value, shape ``(len(u), len(values))`` (Fig. 7)."""
+    model = BIQS(designs_varying(base, parameter, values))
+    return model.damping(np.asarray(u, dtype=float)[:, None])

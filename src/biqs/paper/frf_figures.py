@@ -11,8 +11,7 @@ import math
 import numpy as np
 
 from ..analysis.frequency_response import steady_state_amplitudes
-from ..analysis.studies import designs_varying, make_isolator
-from ..models import BIQS, natural_frequencies
+from ..analysis.studies import damping_study, make_isolator, natural_frequency_study
 from ..models.geometry import half_span
 from .compute import CONVERGED_ORDER, PAPER_ORDER, PAPER_VALUES, REF, FORCE, frf, grid
 from .spec import Curve, FigureSpec, Panel
@@ -82,7 +81,7 @@ def fig06(quick: bool = False) -> FigureSpec:
     )
     panels, notes = [], {}
     for tag, name, values, xlabel, _ in studies:
-        omega = natural_frequencies(BIQS(designs_varying(REF, name, values)))[1]
+        omega = natural_frequency_study(REF, name, values)
         marker = "o" if name == "n" else ""
         panels.append(Panel(tag, xlabel, r"$\Omega$ (rad/s)",
                             (Curve(values.astype(float), omega, marker=marker),),
@@ -97,10 +96,9 @@ def fig07(quick: bool = False) -> FigureSpec:
     y1 = np.linspace(-0.1, 0.1, 81 if quick else 401)
     panels = []
     for tag, name in (("(a)", "n"), ("(b)", "theta0"), ("(c)", "l")):
-        curves = []
-        for i, v in enumerate(PAPER_VALUES[name]):
-            iso = BIQS(REF.replace(**{name: v}))
-            curves.append(Curve(y1, iso.damping(y1), LABELS[name](v), color=COLORS[i]))
+        D = damping_study(REF, name, PAPER_VALUES[name], y1)
+        curves = [Curve(y1, D[:, i], LABELS[name](v), color=COLORS[i])
+                  for i, v in enumerate(PAPER_VALUES[name])]
         panels.append(Panel(tag, r"$y_1$ (m)", r"$D(y_1)$ (N s/m)", tuple(curves)))
     return FigureSpec(7, r"Nonlinear damping $D(y_1)$ ($y_2 = 0$)", tuple(panels), (1, 3),
                       (9.0, 3.0))
