@@ -116,7 +116,7 @@ def test_converged_peak_against_the_paper_hb1():
 
 
 def test_reproduce_subset_writes_files(tmp_path):
-    summary = reproduce(tmp_path, [16, 19], quick=True, progress=False)
+    reproduce(tmp_path, [16, 19], quick=True, progress=False)
     assert (tmp_path / "fig16.png").exists() and (tmp_path / "fig19.png").exists()
     assert (tmp_path / "data" / "fig19a.csv").exists()
     assert not (tmp_path / "claims.md").exists()

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analysis.impulse import STANDARD_GRAVITY, impulse_response
+from ..analysis.impulse import impulse_response
 from ..analysis.studies import impulse_study, make_isolator
 from ..models import BIQS, natural_frequencies
 from .compute import (CONVERGED_ORDER, PAPER_VALUES, REF, frf, grid, refined_max,

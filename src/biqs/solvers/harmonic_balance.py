@@ -27,7 +27,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_positive_array, as_real, check_positive_integer
+from .._validation import as_real, check_positive_integer
 from ..errors import GeometryLimitError, ParameterError
 from ..models.base import Isolator
 

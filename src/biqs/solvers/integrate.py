@@ -25,7 +25,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.integrate import solve_ivp
 
-from .._validation import as_real, check_nonnegative, check_positive
+from .._validation import check_nonnegative, check_positive
 from ..errors import ConvergenceError, GeometryLimitError, ParameterError, StepSizeWarning
 from ..models.base import Isolator
 from ..models.forcing import Constant, ForcingLike, as_forcing
