@@ -225,8 +225,10 @@ def _explicit_rk(deriv: Callable[[np.ndarray | None, np.ndarray, np.ndarray], No
             z_new[...] = z
             for j in range(len(tab.b)):
                 if a_dt[j]:
-                    zj[...] = z
-                    for i_stage, aji in a_dt[j]:
+                    (i0, a0), *rest = a_dt[j]
+                    np.multiply(stages[i0], a0, out=zj)
+                    zj += z
+                    for i_stage, aji in rest:
                         np.multiply(stages[i_stage], aji, out=work)
                         zj += work
                     arg = zj
