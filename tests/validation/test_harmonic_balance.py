@@ -273,3 +273,28 @@ def test_unreachable_amplitude_raises_geometry_error():
         frequency_response(biqs.BIQS(REF), np.linspace(12.0, 3.0, 91), 10.0, harmonics=3)
     cont = frequency_response(biqs.BIQS(REF), [12.0, 2.0], 10.0, harmonics=3, method="continuation")
     assert "outside the linkage's valid range" in cont.message and cont.omega[-1] > 2.0
+
+
+from hypothesis import assume, given, settings  # noqa: E402
+
+from tests.conftest import valid_params  # noqa: E402
+
+
+@given(valid_params())
+@settings(max_examples=20, deadline=None)
+def test_random_designs_small_forcing_is_linear(p):
+    """At a forcing small enough for |u| ~ 1e-4 of the linkage size the HB response
+    of any valid damped design equals its linearisation (the equivalent SMD) to 1e-3."""
+    iso = biqs.BIQS(p)
+    omega_n = biqs.natural_frequencies(iso)[1]
+    omega = omega_n * np.array([0.3, 0.8, 1.0, 1.3, 3.0])
+    a1 = float(iso.alphas[0])
+    span = min(-float(iso.u_min), float(iso.u_max))
+    zeta = float(iso.gammas[0]) / (2 * np.sqrt(a1 * p.m1))
+    assume(zeta > 0.01)        # a near-undamped resonance is unbounded or arbitrarily sharp
+    force = 1e-4 * span * a1 * zeta
+    f = frequency_response(iso, omega, force, harmonics=3, stability=False)
+    g = frequency_response(biqs.SMD.equivalent(p), omega, force, harmonics=1, stability=False)
+    assert np.all(f.residual_norm < 1e-9)
+    np.testing.assert_allclose(f.amplitude_y1, g.amplitude_y1, rtol=1e-3)
+    np.testing.assert_allclose(f.amplitude_y2, g.amplitude_y2, rtol=1e-3)

@@ -63,9 +63,8 @@ class ImpulseMetrics:
         return out
 
 
-def _decay_time(t: np.ndarray, u: np.ndarray, fraction: float) -> np.ndarray:
-    """Last time ``|u| > fraction * max|u|``, interpolated (time on axis 0)."""
-    a = np.abs(u)
+def _decay_time(t: np.ndarray, a: np.ndarray, fraction: float) -> np.ndarray:
+    """Last time ``a = |u| > fraction * max|u|``, interpolated (time on axis 0)."""
     threshold = fraction * np.fmax.reduce(a, axis=0)
     above = a > threshold
     nt = a.shape[0]
@@ -85,28 +84,39 @@ def impulse_metrics(response: TimeResponse) -> ImpulseMetrics:
     """Metrics of Section 4.6 computed from a time history."""
     model = response.model
     mass = model.m1 + model.m2
-    momentum = model.m1 * response.v1 + model.m2 * response.v2
-    # the last finite sample of each design
-    finite = np.isfinite(momentum)
-    last = finite.shape[0] - 1 - np.argmax(finite[::-1], axis=0)
-    p_end = np.take_along_axis(momentum, np.asarray(last)[None, ...], axis=0)[0]
+    # the last finite sample of each design (entries past a design's end are NaN)
+    finite = np.isfinite(response.v1)
+    last = np.asarray(finite.shape[0] - 1 - np.argmax(finite[::-1], axis=0))[None, ...]
+    end = lambda x: np.take_along_axis(x, last, axis=0)[0]  # noqa: E731
+    p_end = model.m1 * end(response.v1) + model.m2 * end(response.v2)
     drift = np.where(np.asarray(model.kb) > 0, 0.0, p_end / mass)
     t = response.t if response.t.ndim == response.y1.ndim else \
         response.t.reshape((-1,) + (1,) * (response.y1.ndim - 1))
-    nanmax_abs = lambda x: np.fmax.reduce(np.abs(x), axis=0)  # noqa: E731  (NaN past a design's end)
-    a1 = nanmax_abs(response.a1)
-    a2 = nanmax_abs(response.a2)
+
+    def max_abs(x: np.ndarray) -> np.ndarray:       # NaN-skipping, without a temporary
+        return np.maximum(np.fmax.reduce(x, axis=0), -np.fmin.reduce(x, axis=0))
+
+    work = np.multiply(t, drift)                      # drift removed: y_i - v_d t
+    np.subtract(response.y1, work, out=work)
+    y1 = max_abs(work)
+    np.multiply(t, drift, out=work)
+    np.subtract(response.y2, work, out=work)
+    y2 = max_abs(work)
+    np.subtract(response.y1, response.y2, out=work)   # u
+    decay = _decay_time(t, np.abs(work, out=work), DECAY_FRACTION)
+    a1 = max_abs(response.a1)
+    a2 = max_abs(response.a2)
     values = dict(
-        max_abs_y1=nanmax_abs(response.y1 - drift * t),
-        max_abs_y2=nanmax_abs(response.y2 - drift * t),
-        max_abs_v1=nanmax_abs(response.v1),
-        max_abs_v2=nanmax_abs(response.v2),
+        max_abs_y1=y1,
+        max_abs_y2=y2,
+        max_abs_v1=max_abs(response.v1),
+        max_abs_v2=max_abs(response.v2),
         max_abs_a1=a1,
         max_abs_a2=a2,
         max_abs_a1_mg=1e3 * a1 / STANDARD_GRAVITY,
         max_abs_a2_mg=1e3 * a2 / STANDARD_GRAVITY,
         drift_velocity=drift,
-        decay_time=_decay_time(t, response.u, DECAY_FRACTION),
+        decay_time=decay,
     )
     scalar = response.y1.ndim == 1
     return ImpulseMetrics(**{k: float(v) if scalar else np.asarray(v) for k, v in values.items()})

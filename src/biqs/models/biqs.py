@@ -183,14 +183,16 @@ class BIQS(Isolator):
                       self.n_joints * self.c / (2.0 * self.n**2),         # D = cD / r**2 + Cd
                       self.k / self.n**2,
                       2.0 * self.k * self.l * np.cos(self.theta0) / self.n,
-                      2.0 * self.k * self.l * np.sin(self.theta0) / self.n)
+                      2.0 * self.k * self.l * np.sin(self.theta0) / self.n,
+                      self.l * np.cos(self.theta0),                       # r(0)
+                      2.0 * self.k / self.n)
             self._consts = consts
         return consts
 
     def damping(self, u: ArrayLike) -> np.ndarray:
         """``D(u)``: Eq. (23) (exact) or its Taylor polynomial, Eq. (24)."""
         if self.form == "exact":
-            s0, h, l2, cD, _, _, _ = self._exact_constants()
+            s0, h, l2, cD = self._exact_constants()[:4]
             s = s0 - np.asarray(u) * h
             return cD / (l2 - s * s) + self.Cd
         return _horner(self._damping_poly, np.asarray(u))
@@ -198,25 +200,36 @@ class BIQS(Isolator):
     def damping_slope(self, u: ArrayLike) -> np.ndarray:
         """``dD/du`` (exact: ``-nx c s / (2 n**3 r**4)``)."""
         if self.form == "exact":
-            s0, h, l2, cD, _, _, _ = self._exact_constants()
+            s0, h, l2, cD = self._exact_constants()[:4]
             s = s0 - np.asarray(u) * h
             r2 = l2 - s * s
             return -2.0 * h * cD * s / (r2 * r2)
         return _horner(self._damping_slope_poly, np.asarray(u))
 
     def elastic_force(self, u: ArrayLike) -> np.ndarray:
-        """``G(u)`` of Eqs. (13)-(14), or its Taylor polynomial of Eq. (20)."""
+        """``G(u)`` of Eqs. (13)-(14), or its Taylor polynomial of Eq. (20).
+
+        The exact force is evaluated as ``G = (2k/n) s x / r`` with the rise
+        ``x = r - l cos(theta0) = (u/2n)(l sin(theta0) + s) / (r + l cos(theta0))``:
+        the same function as Eq. (13), without its cancellation of terms of
+        size ``2 k l / n`` (which limits the printed form to an absolute accuracy
+        of ~1e-14 N, too coarse for tiny forcing).
+        """
         if self.form == "exact":
-            s0, h, l2, _, kn, kc, ks = self._exact_constants()
-            u = np.asarray(u)
-            s = s0 - u * h
-            return ks - kn * u - kc * s / np.sqrt(l2 - s * s)
+            return self._exact_elastic(np.asarray(u))
         return _horner(self._elastic_poly, np.asarray(u))
+
+    def _exact_elastic(self, u: np.ndarray) -> np.ndarray:
+        s0, h, l2, _, _, _, _, lc, K2 = self._exact_constants()
+        d = u * h
+        s = s0 - d
+        r = np.sqrt(l2 - s * s)
+        return K2 * s * (d * (s0 + s) / (r + lc)) / r
 
     def stiffness(self, u: ArrayLike) -> np.ndarray:
         """``dG/du`` (exact: ``-k/n**2 + k l**3 cos(theta0) / (n**2 r**3)``)."""
         if self.form == "exact":
-            s0, h, l2, _, kn, kc, _ = self._exact_constants()
+            s0, h, l2, _, kn, kc = self._exact_constants()[:6]
             s = s0 - np.asarray(u) * h
             r2 = l2 - s * s
             return kc * h * l2 / (r2 * np.sqrt(r2)) - kn
@@ -225,35 +238,34 @@ class BIQS(Isolator):
     def force_kernel(self, scale: ArrayLike = 1.0):
         """In-place ``scale * Q(u, u')`` for the integrators' inner loop (exact form).
 
-        With ``s = s0 - u/(2n)`` the elastic force is rewritten
-        ``G = C0 + s (k/(n**2 h) - kc / r)`` (``h = 1/(2n)``), one operation
-        fewer than Eq. (13) as printed, and every step works in place.
+        The same cancellation-free form as :meth:`elastic_force`, every
+        operation in place on two scratch buffers.
         """
         if self.form != "exact":
             return super().force_kernel(scale)
-        s0, h, l2, cD, kn, kc, ks = self._exact_constants()
+        s0, h, l2, cD, _, _, _, lc, K2 = self._exact_constants()
         scale = np.asarray(scale, dtype=float)
-        K, kc = scale * kn / h, scale * kc
-        C0 = scale * ks - K * s0
-        Cd, cD = scale * self.Cd, scale * cD
-        scratch: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}
+        K2, Cd, cD = scale * K2, scale * self.Cd, scale * cD
+        scratch: dict[tuple, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
 
         def kernel(u: np.ndarray, du: np.ndarray, out: np.ndarray) -> np.ndarray:
             bufs = scratch.get(out.shape)
             if bufs is None:
-                bufs = scratch[out.shape] = (np.empty(out.shape), np.empty(out.shape))
-            s, w = bufs
-            np.multiply(u, h, out=s)
-            np.subtract(s0, s, out=s)                 # s
+                bufs = scratch[out.shape] = tuple(np.empty(out.shape) for _ in range(3))
+            d, s, w = bufs
+            np.multiply(u, h, out=d)                  # u / 2n
+            np.subtract(s0, d, out=s)                 # s
             np.multiply(s, s, out=w)
             np.subtract(l2, w, out=w)                 # r**2
-            np.reciprocal(w, out=w)                   # 1 / r**2
-            np.sqrt(w, out=out)                       # 1 / r
-            np.multiply(out, kc, out=out)
-            np.subtract(K, out, out=out)
-            np.multiply(out, s, out=out)
-            out += C0                                 # G(u)
-            np.multiply(w, cD, out=w)
+            np.sqrt(w, out=out)                       # r
+            out *= lc
+            out += w                                  # r (r + l cos(theta0))
+            d *= s
+            s += s0
+            d *= s                                    # d s (s + s0)
+            d /= out                                  # s x / r
+            np.multiply(d, K2, out=out)               # G(u)
+            np.divide(cD, w, out=w)
             w += Cd                                   # D(u)
             w *= du
             out += w                                  # Q = D u' + G
@@ -263,11 +275,8 @@ class BIQS(Isolator):
     def force(self, u: ArrayLike, du: ArrayLike) -> np.ndarray:
         """Internal force ``Q = D(u) u' + G(u)``."""
         if self.form == "exact":
-            s0, h, l2, cD, kn, kc, ks = self._exact_constants()
             u = np.asarray(u)
-            s = s0 - u * h
-            r2 = l2 - s * s
-            return (cD / r2 + self.Cd) * du + ks - kn * u - kc * s / np.sqrt(r2)
+            return self.damping(u) * du + self._exact_elastic(u)
         return super().force(u, du)
 
     def potential(self, u: ArrayLike) -> np.ndarray:

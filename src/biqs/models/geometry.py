@@ -42,8 +42,15 @@ def vertical_projection(u: ArrayLike, n: ArrayLike, l: ArrayLike, theta0: ArrayL
 
 
 def rise(u: ArrayLike, n: ArrayLike, l: ArrayLike, theta0: ArrayLike) -> np.ndarray:
-    """Vertical displacement ``x`` of the joint A, Eq. (1)."""
-    return vertical_projection(u, n, l, theta0) - np.asarray(l) * np.cos(theta0)
+    """Vertical displacement ``x`` of the joint A, Eq. (1).
+
+    Evaluated as ``x = (u/2n)(l sin(theta0) + s) / (r + l cos(theta0))``, equal to
+    ``r - l cos(theta0)`` without its cancellation near ``u = 0``.
+    """
+    s0 = np.asarray(l) * np.sin(theta0)
+    d = np.asarray(u) / (2.0 * np.asarray(n))
+    r = vertical_projection(u, n, l, theta0)
+    return d * (s0 + (s0 - d)) / (r + np.asarray(l) * np.cos(theta0))
 
 
 def rotation(u: ArrayLike, n: ArrayLike, l: ArrayLike, theta0: ArrayLike) -> np.ndarray:

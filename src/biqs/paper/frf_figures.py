@@ -76,16 +76,17 @@ def fig06(quick: bool = False) -> FigureSpec:
     studies = (
         ("(a)", "k", np.linspace(200, 4000, count), "k (N/m)", lambda v: v),
         ("(b)", "n", np.arange(1, 11), "n", lambda v: v),
-        ("(c)", "theta0_deg", np.linspace(1, 85, count), r"$\theta_0$ (deg)", lambda v: v),
+        ("(c)", "theta0_deg", np.linspace(1, 80, count), r"$\theta_0$ (deg)", lambda v: v),
         ("(d)", "l", np.linspace(0.05, 0.5, count), "l (m)", lambda v: v),
     )
     panels, notes = [], {}
     for tag, name, values, xlabel, _ in studies:
         omega = natural_frequency_study(REF, name, values)
         marker = "o" if name == "n" else ""
+        flat = np.ptp(omega) < 1e-9 * omega.max()        # Omega does not depend on l
         panels.append(Panel(tag, xlabel, r"$\Omega$ (rad/s)",
                             (Curve(values.astype(float), omega, marker=marker),),
-                            yscale="log" if name == "theta0_deg" else "linear"))
+                            ylim=(0.0, 1.5 * float(omega.max())) if flat else None))
         notes[name] = {"min": float(omega.min()), "max": float(omega.max())}
     return FigureSpec(6, r"Natural frequency $\Omega$ against the structural parameters",
                       tuple(panels), (2, 2), (7.0, 5.0), notes=notes)

@@ -298,8 +298,20 @@ def _rk4(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarray,
             out[2] = zj[3]
             out[3] = f * inv_mass
 
-    hz, rz = _explicit_rk(relative, z, dt, n_steps, lambda zz: zz[0], model, tab,
-                          needs_time=not zero_force)
+    def relative_one(t: np.ndarray | None, zj: np.ndarray, out: np.ndarray) -> None:
+        # one design: scalar arithmetic beats in-place array calls
+        q = model.force(zj[0], zj[1])
+        out[0] = zj[1]
+        if t is None:
+            out[1] = -q * inv_meq
+        else:
+            f = forcing(t)
+            out[1] = f * inv_m1 - q * inv_meq
+            out[2] = zj[3]
+            out[3] = f * inv_mass
+
+    hz, rz = _explicit_rk(relative if z.ndim > 1 else relative_one, z, dt, n_steps,
+                          lambda zz: zz[0], model, tab, needs_time=not zero_force)
     if zero_force:
         t = np.arange(n_steps + 1).reshape((-1,) + (1,) * (y.ndim - 1)) * dt
         yc, vc, ac = yc0 + vc0 * t, np.broadcast_to(vc0, hz[:, 0].shape), 0.0
@@ -473,10 +485,9 @@ def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
     index = np.arange(n_steps + 1).reshape((-1,) + (1,) * len(batch))
     t = index * dt_arr
     if per_design and np.any(steps < n_steps):
-        for b in np.flatnonzero(np.broadcast_to(steps, batch) < n_steps):
-            end = int(np.broadcast_to(steps, batch)[b]) + 1
-            for x in series:
-                x[end:, b] = np.nan
+        past = index > steps                 # samples beyond each design's own end time
+        for x in series:
+            np.copyto(x, np.nan, where=past)
     t_grid = t if per_design else np.arange(n_steps + 1) * float(dt_arr)
     y1, y2, v1, v2, a1, a2 = series
     return TimeResponse(t=t_grid, y1=y1, y2=y2, v1=v1, v2=v2, a1=a1, a2=a2, method=method,
