@@ -228,14 +228,17 @@ def _omega_grid(text: str) -> np.ndarray:
               show_default=True)
 @click.option("--solver", type=click.Choice(["newton", "oia"]), default="newton", show_default=True)
 @click.option("--compare-smd", is_flag=True, help="Also solve the equivalent SMD (Fig. 17).")
+@click.option("--rk4-points", type=int, default=0, show_default=True,
+              help="Check against the steady state of long RK4 runs at this many frequencies "
+                   "(Fig. 8); written to FILE_rk4.csv beside --csv.")
 @click.option("--json", "as_json", is_flag=True, help="Print a JSON summary (peaks, folds).")
 @click.option("--csv", "csv_path", type=click.Path(dir_okay=False), help="Write every point.")
 @click.option("--plot", "plot_path", type=click.Path(dir_okay=False),
               help="Write a PNG of A_y1, A_y2 and T_d against omega.")
 @_handle_errors
 def frf(config: str | None, isolator: str, form: str, omega_text: str, force: float,
-        harmonics: int, method: str, solver: str, compare_smd: bool, as_json: bool,
-        csv_path: str | None, plot_path: str | None, **flags: Any) -> None:
+        harmonics: int, method: str, solver: str, compare_smd: bool, rk4_points: int,
+        as_json: bool, csv_path: str | None, plot_path: str | None, **flags: Any) -> None:
     """Frequency response to F = A cos(omega t) by harmonic balance (Sections 3.2, 4.1-4.5)."""
     from .analysis.frequency_response import frequency_response
 
@@ -247,7 +250,19 @@ def frf(config: str | None, isolator: str, form: str, omega_text: str, force: fl
         # on the same points as the BIQS (the continuation path, if that was asked for)
         curves["smd"] = frequency_response(SMD.equivalent(p), curves[isolator].omega, force,
                                            harmonics, "sweep")
+    steady = None
+    if rk4_points < 0:
+        raise CliError(f"--rk4-points must be >= 0, got {rk4_points}")
+    if rk4_points:
+        from .analysis.frequency_response import steady_state_amplitudes
+
+        w = curves[isolator].omega
+        steady = steady_state_amplitudes(model, np.linspace(w.min(), w.max(), rk4_points), force)
     if csv_path:
+        if steady is not None:
+            _write_columns(str(Path(csv_path).with_name(Path(csv_path).stem + "_rk4.csv")),
+                           {"omega": steady.omega, "amplitude_y1": steady.amplitude_y1,
+                            "amplitude_y2": steady.amplitude_y2})
         cols: dict[str, np.ndarray] = {}
         for name, f in curves.items():
             prefix = "" if name == isolator else f"{name}_"
@@ -262,6 +277,11 @@ def frf(config: str | None, isolator: str, form: str, omega_text: str, force: fl
             axes = plotting.frequency_response_panels(
                 list(curves.values()), labels=labels,
                 title=f"F = {force:g} cos(omega t), HB{harmonics} ({method})")
+            if steady is not None:
+                for ax, values in zip(axes, (steady.amplitude_y1, steady.amplitude_y2)):
+                    ax.plot(steady.omega, values, "o", color="k", markersize=3,
+                            label="RK4 steady state")
+                axes[0].legend()
             plotting.save(axes[0].figure, plot_path)
     summary = {}
     for name, f in curves.items():
@@ -277,9 +297,20 @@ def frf(config: str | None, isolator: str, form: str, omega_text: str, force: fl
             "points": int(f.omega.size), "harmonics": f.harmonics, "samples": f.samples,
             "method": f.method, "solver": f.solver, "message": f.message,
         }
+    check = None
+    if steady is not None:
+        hb = curves[isolator]
+        order = np.argsort(hb.omega)
+        at = np.interp(steady.omega, hb.omega[order], hb.amplitude_y1[order])
+        check = {"points": int(steady.omega.size),
+                 "max_relative_difference_y1": float(np.max(np.abs(at / steady.amplitude_y1 - 1)))}
     if as_json:
-        click.echo(json.dumps({"force": force, "params": p.as_dict(), "curves": summary}, indent=2))
+        click.echo(json.dumps({"force": force, "params": p.as_dict(), "curves": summary,
+                               "rk4_check": check}, indent=2))
         return
+    if check is not None:
+        click.echo(f"RK4 check at {check['points']} frequencies: A_y1 within "
+                   f"{100 * check['max_relative_difference_y1']:.3g} % of the HB curve")
     for name, item in summary.items():
         click.echo(f"{name.upper()}: {item['points']} points, HB{item['harmonics']}, "
                    f"max residual {item['max_residual']:.2e}, {item['message']}")

@@ -149,11 +149,11 @@ def _stability_segments(x: np.ndarray, y: np.ndarray, stable: np.ndarray | None)
 
 def response_curve(ax: plt.Axes, omega: np.ndarray, values: np.ndarray,
                    stable: np.ndarray | None = None, label: str | None = None,
-                   color: str | None = None) -> plt.Axes:
+                   color: str | None = None, zorder: float = 2.0) -> plt.Axes:
     """One curve against frequency: stable parts solid, unstable parts dashed."""
     first = True
     for xs, ys, ok in _stability_segments(omega, values, stable):
-        line, = ax.plot(xs, ys, "-" if ok else "--", color=color,
+        line, = ax.plot(xs, ys, "-" if ok else "--", color=color, zorder=zorder,
                         label=label if first else None)
         color, first = line.get_color(), False
     return ax
@@ -176,7 +176,7 @@ def frequency_response_panels(responses, labels: Sequence[str] | None = None,
     for i, f in enumerate(responses):
         label = labels[i] if labels else None
         for ax, values in zip(axes, (f.amplitude_y1, f.amplitude_y2, f.transmissibility)):
-            response_curve(ax, f.omega, values, f.stable, label)
+            response_curve(ax, f.omega, values, f.stable, label, zorder=3.0 - 0.1 * i)
     for ax, ylabel, tag in zip(axes, (r"$A_{y_1}$ (m)", r"$A_{y_2}$ (m)", r"$T_d = A_{y_2}/A_{y_1}$"),
                                ("(a)", "(b)", "(c)")):
         ax.set_xlabel(r"$\omega$ (rad/s)")

@@ -125,3 +125,13 @@ def test_frf_continuation_text(capsys):
 def test_frf_bad_input(args, pattern, capsys):
     code, _, err = run(args, capsys)
     assert code == 2 and pattern in err and err.count("\n") == 1
+
+
+def test_frf_rk4_check(tmp_path, capsys):
+    csv_path = tmp_path / "f.csv"
+    code, out, err = run(["frf", "--omega", "2:20:60", "--harmonics", "3", "--rk4-points", "4",
+                          "--json", "--csv", str(csv_path)], capsys)
+    assert code == 0, err
+    check = json.loads(out)["rk4_check"]
+    assert check["points"] == 4 and check["max_relative_difference_y1"] < 0.01
+    assert np.genfromtxt(tmp_path / "f_rk4.csv", delimiter=",", names=True).shape == (4,)
