@@ -64,6 +64,17 @@ def _model_options(func: Callable) -> Callable:
                         show_default=True, help="The BIQS or its equivalent SMD.")(func)
 
 
+def _output_options(json_help: str, csv_help: str, plot_help: str) -> Callable:
+    """``--json``, ``--csv FILE`` and ``--plot FILE`` with command-specific help."""
+    def decorate(func: Callable) -> Callable:
+        func = click.option("--plot", "plot_path", type=click.Path(dir_okay=False),
+                            help=plot_help)(func)
+        func = click.option("--csv", "csv_path", type=click.Path(dir_okay=False),
+                            help=csv_help)(func)
+        return click.option("--json", "as_json", is_flag=True, help=json_help)(func)
+    return decorate
+
+
 def _write_columns(csv_path: str, columns: dict[str, np.ndarray]) -> None:
     """A CSV with one named column per array."""
     path = Path(csv_path)
@@ -166,10 +177,8 @@ def info(config: str | None, as_json: bool, **flags: Any) -> None:
 @click.option("--t-end", "t_end", type=float, default=10.0, show_default=True)
 @click.option("--dt", type=float, default=0.01, show_default=True)
 @click.option("--method", type=click.Choice(["rk4", "dop853"]), default="rk4", show_default=True)
-@click.option("--json", "as_json", is_flag=True, help="Print the metrics as JSON.")
-@click.option("--csv", "csv_path", type=click.Path(dir_okay=False), help="Write the time series.")
-@click.option("--plot", "plot_path", type=click.Path(dir_okay=False),
-              help="Write a PNG of the six panels of Fig. 20.")
+@_output_options("Print the metrics as JSON.", "Write the time series.",
+                 "Write a PNG of the six panels of Fig. 20.")
 @_handle_errors
 def impulse(config: str | None, isolator: str, form: str, impulse: float, t_end: float,
             dt: float, method: str, as_json: bool, csv_path: str | None,
@@ -231,10 +240,8 @@ def _omega_grid(text: str) -> np.ndarray:
 @click.option("--rk4-points", type=int, default=0, show_default=True,
               help="Check against the steady state of long RK4 runs at this many frequencies "
                    "(Fig. 8); written to FILE_rk4.csv beside --csv.")
-@click.option("--json", "as_json", is_flag=True, help="Print a JSON summary (peaks, folds).")
-@click.option("--csv", "csv_path", type=click.Path(dir_okay=False), help="Write every point.")
-@click.option("--plot", "plot_path", type=click.Path(dir_okay=False),
-              help="Write a PNG of A_y1, A_y2 and T_d against omega.")
+@_output_options("Print a JSON summary (peaks, folds).", "Write every point.",
+                 "Write a PNG of A_y1, A_y2 and T_d against omega.")
 @_handle_errors
 def frf(config: str | None, isolator: str, form: str, omega_text: str, force: float,
         harmonics: int, method: str, solver: str, compare_smd: bool, rk4_points: int,
