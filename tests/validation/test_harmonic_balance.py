@@ -111,8 +111,8 @@ def test_exact_form_accuracy_in_samples():
             for M in (13, 25, 49, 97, 193)]
     diffs = [np.max(np.abs(a - amps[-1]) / amps[-1]) for a in amps[:-1]]
     assert diffs[0] > diffs[-1]
-    assert diffs[-1] < 1e-12
-    assert diffs[1] < 1e-8                      # the default 32 N + 1 = 97 is converged
+    assert diffs[-1] < 1e-12                    # the default 32 N + 1 = 97 against 193
+    assert diffs[1] < 1e-8                      # even 25 samples are within 1e-8
 
 
 def test_taylor_form_polynomial_aft_is_exact_at_8n_plus_1():
