@@ -213,12 +213,6 @@ class HarmonicBalance:
         f[1] = self.force_amplitude
         return f
 
-    def relative_samples(self, x: np.ndarray, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``u`` and ``u'`` on the AFT grid, shape ``(K, M)``."""
-        a, b = self.split(x)
-        cu = a - b
-        return cu @ self.basis.synthesis.T, omega[:, None] * (cu @ self.basis.synthesis_derivative.T)
-
     def evaluate(self, x: np.ndarray, omega: ArrayLike, *, jacobian: bool = True,
                  omega_derivative: bool = False):
         """Residual ``R(x, w)`` (K, n), and optionally ``dR/dx`` (K, n, n) and ``dR/dw`` (K, n)."""
