@@ -183,3 +183,8 @@ def test_random_designs_conserve_momentum_and_lose_energy(p):
     np.testing.assert_allclose(p.m1 * r.v1 + p.m2 * r.v2, impulse, rtol=1e-11)
     e = energy(iso, r)
     assert np.max(e) <= e[0] * (1 + 1e-6)
+
+
+def test_a_history_too_large_for_memory_is_refused(ref):
+    with pytest.raises(ParameterError, match=r"would store .* GB of time history"):
+        integrate(biqs.BIQS(ref), 1e7, 0.01, impulse=0.6)

@@ -38,6 +38,8 @@ METHODS = ("rk4", "dop853")
 
 #: Largest ``dt |lambda|`` accepted for RK4 (its stability limit is about 2.8).
 RK4_STABILITY_LIMIT = 2.5
+#: The largest time history an integration may store (all arrays together).
+MAX_HISTORY_BYTES = 8e9
 #: Fewer steps than this per fastest linear period gives a :class:`StepSizeWarning`.
 MIN_STEPS_PER_PERIOD = 20
 
@@ -446,6 +448,12 @@ def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
     y = np.ascontiguousarray(np.broadcast_to(y, (4,) + batch))
     steps = np.ceil(t_end_arr / dt_arr - 1e-9).astype(int)
     n_steps = int(np.max(steps))
+    stored = (n_steps + 1) * max(int(np.prod(batch)), 1) * 8 * 14      # bytes of all histories
+    if stored > MAX_HISTORY_BYTES:
+        raise ParameterError(
+            f"t_end / dt = {n_steps} steps x {max(int(np.prod(batch)), 1)} design(s) would store "
+            f"{stored / 1e9:.3g} GB of time history, more than the limit of "
+            f"{MAX_HISTORY_BYTES / 1e9:g} GB; use a larger dt, a shorter t_end or fewer designs")
     per_design = dt_arr.ndim == 1 or t_end_arr.ndim == 1
 
     if method == "rk4":
