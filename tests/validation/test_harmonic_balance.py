@@ -298,3 +298,8 @@ def test_random_designs_small_forcing_is_linear(p):
     assert np.all(f.residual_norm < 1e-9)
     np.testing.assert_allclose(f.amplitude_y1, g.amplitude_y1, rtol=1e-3)
     np.testing.assert_allclose(f.amplitude_y2, g.amplitude_y2, rtol=1e-3)
+
+
+def test_a_workspace_too_large_for_memory_is_refused():
+    with pytest.raises(ParameterError, match=r"harmonics = 200 with 1000 frequencies needs about"):
+        frequency_response(biqs.BIQS(REF), np.linspace(0.3, 30, 1000), 2.0, harmonics=200)

@@ -34,6 +34,8 @@ __all__ = ["FrequencyResponse", "frequency_response", "steady_state_amplitudes",
            "SteadyState", "peaks"]
 
 METHODS = ("sweep", "continuation")
+#: The largest workspace (Jacobians and AFT samples of a batched solve) allowed.
+MAX_WORKSPACE_BYTES = 4e9
 
 
 @dataclass(frozen=True)
@@ -295,6 +297,13 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         raise ParameterError(f"solver must be one of {', '.join(SOLVERS)}, got {solver!r}")
     check_positive("tol", tol)
     hb = HarmonicBalance(model, N, A, samples)
+    batch = omega.size if method == "sweep" else 1
+    need = batch * (8.0 * 4 * hb.size**2 + 8.0 * 8 * hb.basis.samples)
+    if need > MAX_WORKSPACE_BYTES:
+        raise ParameterError(
+            f"harmonics = {N} with {omega.size} frequencies needs about {need / 1e9:.3g} GB of "
+            f"Jacobians, more than the limit of {MAX_WORKSPACE_BYTES / 1e9:g} GB; use fewer "
+            "frequencies per call or a lower order")
     folds: tuple[Fold, ...] = ()
     message = "ok"
     if method == "sweep":
