@@ -174,21 +174,24 @@ def info(config: str | None, as_json: bool, **flags: Any) -> None:
 @_params_options
 @_model_options
 @click.option("--impulse", type=float, default=0.6, show_default=True, help="Impulse on m1 (N s).")
+@click.option("--impulse-m2", "impulse_m2", type=float, default=0.0, show_default=True,
+              help="Impulse on the platform m2 (N s).")
 @click.option("--t-end", "t_end", type=float, default=10.0, show_default=True)
 @click.option("--dt", type=float, default=0.01, show_default=True)
 @click.option("--method", type=click.Choice(["rk4", "dop853"]), default="rk4", show_default=True)
 @_output_options("Print the metrics as JSON.", "Write the time series.",
                  "Write a PNG of the six panels of Fig. 20.")
 @_handle_errors
-def impulse(config: str | None, isolator: str, form: str, impulse: float, t_end: float,
-            dt: float, method: str, as_json: bool, csv_path: str | None,
+def impulse(config: str | None, isolator: str, form: str, impulse: float, impulse_m2: float,
+            t_end: float, dt: float, method: str, as_json: bool, csv_path: str | None,
             plot_path: str | None, **flags: Any) -> None:
     """Response to an impulse on the capture mechanism (Section 4.6)."""
     from .analysis.impulse import impulse_response
 
     p = build_params(config, **flags)
     model = _model(p, isolator, form)
-    r = impulse_response(model, impulse=impulse, t_end=t_end, dt=dt, method=method)
+    r = impulse_response(model, impulse=impulse, t_end=t_end, dt=dt, method=method,
+                         impulse_m2=impulse_m2)
     metrics = r.metrics.as_dict()
     if csv_path:
         names = ["t", "y1", "y2", "v1", "v2", "a1", "a2", "y1_vibration", "y2_vibration"]
@@ -202,6 +205,7 @@ def impulse(config: str | None, isolator: str, form: str, impulse: float, t_end:
             plotting.save(axes.flat[0].figure, plot_path)
     if as_json:
         click.echo(json.dumps({"isolator": isolator, "form": model.form, "impulse": impulse,
+                               "impulse_m2": impulse_m2,
                                "t_end": t_end, "dt": dt, "method": method,
                                "params": p.as_dict(), "metrics": metrics}, indent=2))
         return

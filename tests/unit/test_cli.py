@@ -135,3 +135,11 @@ def test_frf_rk4_check(tmp_path, capsys):
     check = json.loads(out)["rk4_check"]
     assert check["points"] == 4 and check["max_relative_difference_y1"] < 0.01
     assert np.genfromtxt(tmp_path / "f_rk4.csv", delimiter=",", names=True).shape == (4,)
+
+
+def test_impulse_on_the_platform(capsys):
+    code, out, _ = run(["impulse", "--impulse", "0", "--impulse-m2", "1.0", "--json"], capsys)
+    assert code == 0
+    m = json.loads(out)["metrics"]
+    assert m["max_abs_v2"] == pytest.approx(0.01)          # I / m2
+    assert m["drift_velocity"] == pytest.approx(1.0 / 102)
