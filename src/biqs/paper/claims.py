@@ -251,10 +251,21 @@ def _section_4_3_4_4() -> list[Claim]:
     high = f.omega > 8
     ratio = float(np.median(f.amplitude_y1[high] / f.amplitude_y2[high]))
     out.append(_trend("fig8-y2-order", "Section 4.3, Fig. 8(b)",
-                      "A_y2 is about one order of magnitude smaller than A_y1", 5 < ratio < 500,
+                      "A_y2 is about one order of magnitude smaller than A_y1 (real working "
+                      "conditions, i.e. high frequency)", 10**0.5 < ratio < 10**1.5,
                       f"median A_y1/A_y2 = {ratio:.3g} for omega > 8", f"HB{CONVERGED_ORDER}",
-                      explain_ok="(the paper says one order of magnitude here and two to three "
-                      "in Section 4.4.1; the computed ratio grows as omega^2 from ~10 to ~500)"))
+                      f"the ratio is {ratio:.3g}, between two and three orders of magnitude (it "
+                      "grows as omega^2, from ~10 near omega = 3 to ~500 at omega = 30), as "
+                      "Section 4.4.1 says for Fig. 10, not one order"))
+    ratios = np.concatenate([
+        (lambda g: g.amplitude_y1[g.omega > 8] / g.amplitude_y2[g.omega > 8])(
+            frf(REF.replace(n=n))) for n in PAPER_VALUES["n"]])
+    lo, hi = float(np.min(ratios)), float(np.max(ratios))
+    out.append(_trend("fig10-y2-orders", "Section 4.4.1, Fig. 10",
+                      "A_y2 is two to three orders of magnitude smaller than A_y1",
+                      bool(lo > 10**1.5 and hi < 10**3.5),
+                      f"A_y1/A_y2 from {lo:.3g} to {hi:.3g} for omega > 8, n = 2, 3, 4",
+                      f"HB{CONVERGED_ORDER}", "the ratio leaves the two-to-three-orders band"))
     # Section 4.4.1: n
     for n, w_, a_ in ((2, 6.68, 0.047), (3, 4.40, 0.116), (4, 3.12, 0.225)):
         out += _hb_peak_claims(f"n{n}-peak", "Section 4.4.1, Fig. 10", REF.replace(n=n), w_, a_)
