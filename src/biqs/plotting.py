@@ -18,7 +18,7 @@ matplotlib.use("Agg", force=False)
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .analysis.impulse import ImpulseResponse  # noqa: E402
+from .analysis.impulse import IMPULSE_PANELS, ImpulseResponse  # noqa: E402
 
 __all__ = ["style", "impulse_panels", "save", "render", "draw_panel", "response_curve",
            "frequency_response_panels"]
@@ -39,16 +39,6 @@ def save(fig: plt.Figure, path: str | Path) -> Path:
     fig.savefig(path)
     plt.close(fig)
     return path
-
-
-IMPULSE_PANELS = (
-    ("y1_vibration", r"$y_1 - v_d t$ (m)", "(a)"),
-    ("y2_vibration", r"$y_2 - v_d t$ (m)", "(b)"),
-    ("v1", r"$\dot y_1$ (m/s)", "(c)"),
-    ("v2", r"$\dot y_2$ (m/s)", "(d)"),
-    ("a1", r"$\ddot y_1$ (m/s$^2$)", "(e)"),
-    ("a2", r"$\ddot y_2$ (m/s$^2$)", "(f)"),
-)
 
 
 def impulse_panels(results: ImpulseResponse | Sequence[ImpulseResponse],

@@ -19,12 +19,22 @@ from ..models.base import Isolator
 from ..solvers.integrate import TimeResponse, integrate
 
 __all__ = ["ImpulseMetrics", "ImpulseResponse", "impulse_response", "impulse_metrics",
-           "STANDARD_GRAVITY", "DECAY_FRACTION"]
+           "STANDARD_GRAVITY", "DECAY_FRACTION", "IMPULSE_PANELS"]
 
 #: Standard gravity, m/s**2, for accelerations in mg.
 STANDARD_GRAVITY = 9.80665
 #: The decay time is the last time ``|u|`` exceeds this fraction of its maximum.
 DECAY_FRACTION = 0.02
+
+#: The six panels of Fig. 20: attribute of :class:`ImpulseResponse`, axis label, panel tag.
+IMPULSE_PANELS = (
+    ("y1_vibration", r"$y_1 - v_d t$ (m)", "(a)"),
+    ("y2_vibration", r"$y_2 - v_d t$ (m)", "(b)"),
+    ("v1", r"$\dot y_1$ (m/s)", "(c)"),
+    ("v2", r"$\dot y_2$ (m/s)", "(d)"),
+    ("a1", r"$\ddot y_1$ (m/s$^2$)", "(e)"),
+    ("a2", r"$\ddot y_2$ (m/s$^2$)", "(f)"),
+)
 
 
 @dataclass(frozen=True)

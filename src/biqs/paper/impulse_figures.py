@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from ..analysis.impulse import impulse_response
+from ..analysis.impulse import IMPULSE_PANELS, impulse_response
 from ..analysis.studies import ImpulseStudy, impulse_study, make_isolator
 from ..params import Params
 from .spec import Curve, FigureSpec, Panel
@@ -21,14 +21,7 @@ __all__ = ["fig19", "fig20", "fig21", "fig22", "fig23", "fig24", "fig25", "fig26
 
 REF = Params()
 DT = 0.01
-LABELS = {
-    "y1_vibration": (r"$y_1 - v_d t$ (m)", "(a)"),
-    "y2_vibration": (r"$y_2 - v_d t$ (m)", "(b)"),
-    "v1": (r"$\dot y_1$ (m/s)", "(c)"),
-    "v2": (r"$\dot y_2$ (m/s)", "(d)"),
-    "a1": (r"$\ddot y_1$ (m/s$^2$)", "(e)"),
-    "a2": (r"$\ddot y_2$ (m/s$^2$)", "(f)"),
-}
+LABELS = {attr: (ylabel, tag) for attr, ylabel, tag in IMPULSE_PANELS}
 
 #: The parameter studies of Figs. 22-29: (figure, parameter, values, legend format, caption).
 #: The paper does not state the values of l (Fig. 26) and m2 (Fig. 29); those used
