@@ -1,0 +1,59 @@
+"""The time-domain check of harmonic balance: steady states of long RK4 runs (paper Fig. 8)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import as_positive_array, as_real, check_positive_integer
+from ..models.base import Isolator
+from ..models.forcing import Harmonic
+from ..models.linear import fastest_linear_rate
+from ..solvers.integrate import integrate
+
+__all__ = ["SteadyState", "steady_state_amplitudes"]
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """Steady-state amplitudes from long time integration (the paper's Fig. 8 check)."""
+
+    omega: np.ndarray
+    amplitude_y1: np.ndarray
+    amplitude_y2: np.ndarray
+    periods: int
+    steps_per_period: int
+
+
+def steady_state_amplitudes(model: Isolator, omega: ArrayLike, force_amplitude: float = 2.0, *,
+                            periods: int | None = None, settle_time: float = 20.0,
+                            steps_per_period: int = 256) -> SteadyState:
+    """Half peak-to-peak amplitudes over the last period of RK4 runs from rest.
+
+    One batched integration covers every frequency (each with its own step
+    ``T / steps_per_period``); the run lasts ``periods`` periods (default:
+    enough periods to cover ``settle_time`` seconds for the slowest frequency).
+    """
+    omega = as_positive_array("omega", omega)
+    A = as_real("force_amplitude", force_amplitude)
+    spp = check_positive_integer("steps_per_period", steps_per_period)
+    T = 2 * np.pi / omega
+    # at low frequencies the step must also resolve the isolator's own (fastest) period
+    t_fast = 2 * np.pi / float(np.max(fastest_linear_rate(model)))
+    spp_each = np.maximum(spp, np.ceil(40 * T / t_fast)).astype(int)
+    if periods is None:
+        periods_each = np.maximum(np.ceil(settle_time / T), 4).astype(int)
+    else:
+        periods_each = np.full(omega.size, check_positive_integer("periods", periods))
+    dt = T / spp_each
+    r = integrate(model, periods_each * T, dt, forcing=Harmonic(A, omega))
+    amp1, amp2 = np.empty(omega.size), np.empty(omega.size)
+    for b in range(omega.size):
+        end = int(periods_each[b] * spp_each[b]) + 1
+        last = slice(end - spp_each[b] - 1, end)
+        amp1[b] = 0.5 * np.ptp(r.y1[last, b])
+        amp2[b] = 0.5 * np.ptp(r.y2[last, b])
+    return SteadyState(omega=omega, amplitude_y1=amp1, amplitude_y2=amp2,
+                       periods=int(periods_each.max()), steps_per_period=int(spp_each.min()))

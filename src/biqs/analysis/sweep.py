@@ -1,0 +1,199 @@
+"""The sweep strategy: each frequency warm-started from the previous one (paper Section 4.5).
+
+A slow experimental sweep reaches, at each frequency, the periodic response
+that its previous frequency's response leads to: it follows a branch and jumps
+where the branch ends at a fold.  :func:`sweep` reproduces those semantics
+while solving whole batches of frequencies at once (the HB of Section 3.2 is
+batched over frequencies):
+
+1. every point is solved from the linear response (one batched Newton);
+2. one batched pass checks, for every point, that a solve started at its
+   predecessor's solution lands on the same solution
+   (:func:`reached_from_predecessors`);
+3. from the first disagreement (a jump) the sweep goes point by point until it
+   rejoins the batch.
+
+A first point that Newton cannot reach from the linear response is reached by
+raising the force in steps (:func:`solve_by_force_homotopy`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ConvergenceError, GeometryLimitError
+from ..solvers.harmonic_balance import HarmonicBalance
+from ..solvers.nonlinear import SOLVERS, SolveResult
+
+__all__ = ["sweep", "solve_points", "solve_failure", "solve_by_force_homotopy",
+           "reached_from_predecessors", "SAME_SOLUTION", "BASIN_CONTRACTION",
+           "HOMOTOPY_START", "HOMOTOPY_MAX_STEP", "HOMOTOPY_MIN_STEP"]
+
+#: Two solutions are the same when they differ by less than this, relative to the
+#: scale of the unknowns (the solver's tolerance is 1e-10 on the residual, so the
+#: solutions themselves are good to ~1e-9; distinct branches differ by O(1)).
+SAME_SOLUTION = 1e-6
+#: One Newton step from a predecessor that brings it this much closer to a solution
+#: (a four-fold contraction) shows the predecessor in that solution's quadratic basin.
+BASIN_CONTRACTION = 0.25
+#: Force homotopy: the first force fraction, the largest fraction step, and the step
+#: below which the homotopy gives up (six halvings of the first step).
+HOMOTOPY_START = 0.25
+HOMOTOPY_MAX_STEP = 0.5
+HOMOTOPY_MIN_STEP = 1.0 / 64
+
+
+def solve_points(hb: HarmonicBalance, omega: np.ndarray, x0: np.ndarray, solver: str, tol: float,
+           raise_on_failure: bool = False, scales: tuple | None = None) -> SolveResult:
+    xs, fs = hb.scales(omega) if scales is None else scales
+    fun = lambda X, idx, jacobian=True: hb.evaluate(X, omega[idx], jacobian=jacobian)  # noqa: E731
+    return SOLVERS[solver](fun, x0, tol=tol, x_scale=xs, f_scale=fs,
+                           raise_on_failure=raise_on_failure)
+
+
+def solve_failure(hb: HarmonicBalance, omega: float, x: np.ndarray, result: SolveResult,
+             solver: str) -> Exception:
+    """The error for a point that did not converge: geometric when the iterate left the range."""
+    try:
+        hb.check_orbit(x[None], np.array([omega]))
+    except GeometryLimitError as exc:
+        return GeometryLimitError(
+            f"no periodic response found at omega = {omega:.6g}: the {solver} iteration was "
+            f"driven to orbits outside the linkage's valid range ({exc}); the forcing is too "
+            f"large for this design", u=exc.u, bound=exc.bound, where=exc.where)
+    return ConvergenceError(f"the HB solver ({solver}) did not converge at omega = "
+                            f"{omega:.6g}: {result.message}", result)
+
+
+def reached_from_predecessors(hb, omega, X, ok, idx, solver, tol, xs, fs):
+    """Would a solve started at ``X[j-1]`` end at ``X[j]``, for every ``j`` in ``idx``?
+
+    For Newton, one step from each predecessor decides most points: where it
+    contracts the distance to ``X[j]`` at least four-fold, Newton from the
+    predecessor is in the basin of ``X[j]`` (quadratic convergence) and lands
+    there.  The other points are solved in full from their predecessors and
+    compared.  Returns the agreement mask and the iterations spent.
+    """
+    start = X[idx - 1]
+    R, J = hb.evaluate(start, omega[idx])
+    with np.errstate(invalid="ignore", over="ignore"):
+        try:
+            one_step = start - np.linalg.solve(J, R[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            one_step = np.full_like(start, np.nan)
+        before = np.max(np.abs(start - X[idx]) / xs[idx], axis=1)
+        after = np.max(np.abs(one_step - X[idx]) / xs[idx], axis=1)
+    agree = ok[idx] & np.isfinite(after) & ((after <= BASIN_CONTRACTION * before) | (before < 1e-9))
+    if solver != "newton":       # the shortcut speaks for Newton's basin only
+        agree[:] = False
+    iters = np.ones(idx.size, dtype=int)
+    rest = np.flatnonzero(~agree)
+    if rest.size:
+        sub = idx[rest]
+        warm = solve_points(hb, omega[sub], X[sub - 1], solver, tol, scales=(xs[sub], fs[sub]))
+        agree[rest] = warm.success & ok[sub] & same_solution(warm.x, X[sub], xs[sub])
+        iters[rest] = warm.iterations
+    return agree, iters
+
+
+def solve_by_force_homotopy(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float
+                             ) -> SolveResult:
+    """One frequency, reached by raising the force from a quarter of ``A`` in steps.
+
+    Used where Newton from the linear response fails (strong nonlinearity):
+    each step starts from the solution of the previous, smaller force.
+    """
+    A = hb.force_amplitude
+    x = hb.linear_guess(omega) * HOMOTOPY_START
+    fraction, step, result = 0.0, HOMOTOPY_START, None
+    while fraction < 1.0:
+        trial = min(1.0, fraction + step)
+        sub = HarmonicBalance(hb.model, hb.harmonics, trial * A, hb.basis.samples)
+        result = solve_points(sub, omega, x, solver, tol)
+        if result.success[0]:
+            fraction, x = trial, result.x
+            step = min(2 * step, HOMOTOPY_MAX_STEP)
+        else:
+            step *= 0.5
+            if step < HOMOTOPY_MIN_STEP:
+                return result
+    return result
+
+
+def same_solution(x: np.ndarray, y: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """Per point: are the solutions ``x`` and ``y`` (K, n) equal to :data:`SAME_SOLUTION`?"""
+    return np.max(np.abs(x - y) / scale, axis=-1) < SAME_SOLUTION
+
+
+def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """Solutions of a warm-started sweep, computed in batches.
+
+    Semantics are those of a sequential sweep: the point ``j`` is the
+    solution reached from the point ``j - 1``.  First all points are solved
+    at once from the linear solution; then one batched pass solves every
+    point from its predecessor.  Where both agree, the sequential sweep would
+    have found the same solution; from the first disagreement (a jump at a
+    fold) the sweep goes point by point until it rejoins the batch.
+    """
+    K = omega.size
+    guess = hb.linear_guess(omega)
+    xs, fs = hb.scales(omega, guess)
+    first = solve_points(hb, omega, guess, solver, tol, scales=(xs, fs))
+    X, ok = first.x.copy(), first.success & hb.orbit_inside(first.x)
+    iters = first.iterations.copy()
+    if not ok[0]:
+        again = solve_by_force_homotopy(hb, omega[:1], solver, tol)
+        if not again.success[0]:
+            raise solve_failure(hb, float(omega[0]), again.x[0], again, solver)
+        hb.check_orbit(again.x, omega[:1])
+        X[0], ok[0] = again.x[0], True
+    k = 1
+    while k < K:
+        idx = np.arange(k, K)
+        agree, warm_iters = reached_from_predecessors(hb, omega, X, ok, idx, solver, tol, xs, fs)
+        bad = np.flatnonzero(~agree)
+        if bad.size == 0:
+            iters[idx] += warm_iters
+            break
+        m = int(bad[0])
+        iters[idx[:m]] += warm_iters[:m]
+        j = k + m
+        # sequential from the jump until the sweep rejoins the batched solutions
+        while j < K:
+            one = solve_points(hb, omega[j:j + 1], X[j - 1:j], solver, tol)
+            if not one.success[0]:
+                # past a fold the branch ends: like a real sweep, land on the solution
+                # that exists here (the one reached from the linear response)
+                if not ok[j]:
+                    X[j], extra = reach_backwards(hb, omega, X, ok, j, solver, tol, one)
+                    ok[j] = True
+                    iters[j] += extra
+                iters[j] += one.iterations[0]
+                j += 1
+                break
+            hb.check_orbit(one.x, omega[j:j + 1])        # a sweep cannot go past the limit
+            rejoined = ok[j] and same_solution(one.x, X[j:j + 1], xs[j:j + 1])[0]
+            X[j], ok[j], iters[j] = one.x[0], True, one.iterations[0]
+            j += 1
+            if rejoined:
+                break
+        k = j
+    return X, iters
+
+
+def reach_backwards(hb, omega, X, ok, j, solver, tol, failure) -> tuple[np.ndarray, int]:
+    """The solution at ``j`` reached by a short backward sweep from the next solved point."""
+    later = np.flatnonzero(ok[j + 1:])
+    if later.size == 0:
+        raise solve_failure(hb, float(omega[j]), failure.x[0], failure, solver)
+    q = j + 1 + int(later[0])
+    x, total = X[q:q + 1], 0
+    for i in range(q - 1, j - 1, -1):
+        r = solve_points(hb, omega[i:i + 1], x, solver, tol)
+        total += int(r.iterations[0])
+        if not r.success[0]:
+            raise solve_failure(hb, float(omega[i]), r.x[0], r, solver)
+        x = r.x
+    hb.check_orbit(x, omega[j:j + 1])
+    return x[0], total
