@@ -61,12 +61,14 @@ def test_jacobians_match_finite_differences(form):
     rng = np.random.default_rng(3)
     omega = np.array([2.0, 6.7, 15.0])
     x = hb.linear_guess(omega) + 1e-3 * rng.standard_normal((3, hb.size))
-    R, J, Rw = hb.evaluate(x, omega, omega_derivative=True)
+    ev = hb.evaluate(x, omega, omega_derivative=True)
+    J, Rw = ev.jacobian, ev.d_omega
+    R = lambda x_, w_: hb.evaluate(x_, w_, jacobian=False).residual  # noqa: E731
+    assert hb.evaluate(x, omega, jacobian=False).jacobian is None
     h = 1e-7
-    cols = [(hb.evaluate(x + h * e, omega, jacobian=False) - hb.evaluate(x - h * e, omega, jacobian=False))
-            / (2 * h) for e in np.eye(hb.size)]
+    cols = [(R(x + h * e, omega) - R(x - h * e, omega)) / (2 * h) for e in np.eye(hb.size)]
     np.testing.assert_allclose(J, np.stack(cols, axis=-1), rtol=1e-6, atol=1e-6 * np.abs(J).max())
-    Rw_fd = (hb.evaluate(x, omega + h, jacobian=False) - hb.evaluate(x, omega - h, jacobian=False)) / (2 * h)
+    Rw_fd = (R(x, omega + h) - R(x, omega - h)) / (2 * h)
     np.testing.assert_allclose(Rw, Rw_fd, rtol=1e-6, atol=1e-6 * np.abs(Rw).max())
 
 
@@ -137,7 +139,7 @@ def test_exact_and_taylor_agree_at_small_forcing():
 def test_oia_and_newton_reach_the_same_solution():
     hb = HarmonicBalance(biqs.BIQS(REF), 1, 2.0)
     omega = np.linspace(4.0, 9.0, 11)
-    fun = lambda X, idx, jacobian=True: hb.evaluate(X, omega[idx], jacobian=jacobian)  # noqa: E731
+    fun = hb.equations(omega)
     xs, fs = hb.scales(omega)
     x0 = hb.linear_guess(omega)
     a = newton(fun, x0, f_scale=fs)

@@ -168,12 +168,11 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
             raise solve_failure(hb, float(omega[0]), start.x[0], start, "newton")
         hb.check_orbit(start.x, omega[:1])
         xs = np.max(hb.scales(np.array([hb.omega_ref]))[0], axis=0)
-        path = continue_curve(lambda x, w_: tuple(a[0] for a in hb.evaluate(
-            x[None], np.array([w_]), omega_derivative=True)), start.x[0], float(omega[0]),
+        path = continue_curve(hb.curve_equations, start.x[0], float(omega[0]),
             float(omega[-1]), x_scale=xs, f_scale=abs(A), tol=tol, ds=ds, ds_max=ds_max,
             max_points=max_points, check=lambda x, w_: hb.check_orbit(x[None], np.array([w_])))
         X, w, iters, folds, message = path.x, path.omega, path.iterations, path.folds, path.message
-    R = hb.evaluate(X, w, jacobian=False)
+    R = hb.evaluate(X, w, jacobian=False).residual
     residual = np.max(np.abs(R), axis=1) / abs(A)
     a, b = hb.split(X)
     stable = mult = None

@@ -44,11 +44,13 @@ HOMOTOPY_MIN_STEP = 1.0 / 64
 
 
 def solve_points(hb: HarmonicBalance, omega: np.ndarray, x0: np.ndarray, solver: str, tol: float,
-           raise_on_failure: bool = False, scales: tuple | None = None) -> SolveResult:
+                 raise_on_failure: bool = False, scales: tuple | None = None,
+                 max_iter: int | None = None) -> SolveResult:
+    """The HB solutions at the frequencies ``omega`` (K,) from the guesses ``x0`` (K, n)."""
     xs, fs = hb.scales(omega) if scales is None else scales
-    fun = lambda X, idx, jacobian=True: hb.evaluate(X, omega[idx], jacobian=jacobian)  # noqa: E731
-    return SOLVERS[solver](fun, x0, tol=tol, x_scale=xs, f_scale=fs,
-                           raise_on_failure=raise_on_failure)
+    options = {} if max_iter is None else {"max_iter": max_iter}
+    return SOLVERS[solver](hb.equations(omega), x0, tol=tol, x_scale=xs, f_scale=fs,
+                           raise_on_failure=raise_on_failure, **options)
 
 
 def solve_failure(hb: HarmonicBalance, omega: float, x: np.ndarray, result: SolveResult,
@@ -68,24 +70,23 @@ def solve_failure(hb: HarmonicBalance, omega: float, x: np.ndarray, result: Solv
 def reached_from_predecessors(hb, omega, X, ok, idx, solver, tol, xs, fs):
     """Would a solve started at ``X[j-1]`` end at ``X[j]``, for every ``j`` in ``idx``?
 
-    For Newton, one step from each predecessor decides most points: where it
-    contracts the distance to ``X[j]`` at least four-fold, Newton from the
-    predecessor is in the basin of ``X[j]`` (quadratic convergence) and lands
-    there.  The other points are solved in full from their predecessors and
+    For Newton, one step (of :func:`~biqs.solvers.nonlinear.newton`, line
+    search included) from each predecessor decides most points: where it
+    contracts the distance to ``X[j]`` by :data:`BASIN_CONTRACTION` or more,
+    Newton from the predecessor is in the basin of ``X[j]`` (quadratic
+    convergence) and lands there.  The other points are solved in full from their predecessors and
     compared.  Returns the agreement mask and the iterations spent.
     """
     start = X[idx - 1]
-    R, J = hb.evaluate(start, omega[idx])
-    with np.errstate(invalid="ignore", over="ignore"):
-        try:
-            one_step = start - np.linalg.solve(J, R[..., None])[..., 0]
-        except np.linalg.LinAlgError:
-            one_step = np.full_like(start, np.nan)
-        before = np.max(np.abs(start - X[idx]) / xs[idx], axis=1)
-        after = np.max(np.abs(one_step - X[idx]) / xs[idx], axis=1)
-    agree = ok[idx] & np.isfinite(after) & ((after <= BASIN_CONTRACTION * before) | (before < 1e-9))
-    if solver != "newton":       # the shortcut speaks for Newton's basin only
-        agree[:] = False
+    agree = np.zeros(idx.size, dtype=bool)
+    if solver == "newton":       # the shortcut speaks for Newton's basin only
+        one_step = solve_points(hb, omega[idx], start, "newton", tol,
+                                scales=(xs[idx], fs[idx]), max_iter=1).x
+        with np.errstate(invalid="ignore", over="ignore"):
+            before = np.max(np.abs(start - X[idx]) / xs[idx], axis=1)
+            after = np.max(np.abs(one_step - X[idx]) / xs[idx], axis=1)
+        agree = ok[idx] & np.isfinite(after) & ((after <= BASIN_CONTRACTION * before)
+                                                | (before < 1e-9))
     iters = np.ones(idx.size, dtype=int)
     rest = np.flatnonzero(~agree)
     if rest.size:

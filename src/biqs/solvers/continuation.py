@@ -1,15 +1,20 @@
 """Pseudo-arclength continuation of ``R(x, w) = 0`` in ``(x, w)``, built from small parts.
 
+* :class:`ScaledCurve` — the equations in scaled variables ``z = [x / x_scale, w / w_scale]``,
+  so that the arclength weighs displacement coefficients and frequency alike;
 * :func:`tangent` — the unit tangent of the solution curve;
-* :func:`correct` — Newton on the augmented system ``[R; t.(z - z_pred)] = 0``;
-* :class:`StepRule` — the arclength step from the corrector's effort;
-* the stop rule — ``w`` past the end, too many points, or a step below the minimum.
+* :func:`predict` — a step ``ds`` along the tangent;
+* :func:`correct` — :func:`~biqs.solvers.nonlinear.newton` on ``R(z) = 0`` bordered by the
+  constraint ``d.(z - z_pred) = 0`` (the hyperplane through the prediction normal to ``d``);
+* :class:`StepRule` — the step from the path's curvature (the angle between
+  successive tangents) and the corrector's effort;
+* :func:`window_crossing` and :func:`land_on` — the stop rule: the path ends on the
+  edge of the frequency window, its last point corrected exactly onto it;
+* :func:`refine_extremum` — the extremum of a function of the point along a piece of the
+  path (a fold is an extremum of ``w``; a peak one of an amplitude).
 
-Everything is done in scaled variables ``z = [x / x_scale, w / w_scale]`` so
-that the arclength weighs displacement coefficients and frequency alike.  A
-fold (turning point in ``w``) shows as a sign change of the tangent's ``w``
-component between two points; it is located on the segment by linear
-interpolation of that component.
+A fold (turning point in ``w``) shows as a sign change of the tangent's ``w``
+component between two points; it is then refined on that segment.
 """
 
 from __future__ import annotations
@@ -18,28 +23,46 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
 from ..errors import ConvergenceError, GeometryLimitError, ParameterError
+from .nonlinear import newton
 
-__all__ = ["ContinuationResult", "Fold", "StepRule", "tangent", "correct", "continue_curve"]
+__all__ = ["ContinuationResult", "Fold", "StepRule", "ScaledCurve", "Extremum", "tangent",
+           "predict", "correct", "window_crossing", "land_on", "refine_extremum",
+           "continue_curve", "TARGET_ANGLE", "MAX_ANGLE", "JUMP_FRACTION"]
 
 #: ``evaluate(x, w) -> (R, dR/dx, dR/dw)`` for one point, ``x`` of shape (n,).
 Evaluate = Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray, np.ndarray]]
 
+#: The turn of the tangent per step (rad) that the step rule aims at: 0.05 rad (3 degrees)
+#: draws a smooth curve (a chord deviates from the arc by ~ ds * angle / 8).
+TARGET_ANGLE = 0.05
+#: A step whose tangent turns more than this (rad) is rejected and retried shorter.
+MAX_ANGLE = 0.12
+#: A refinement probe that lands farther than this fraction of its segment's length
+#: from the prediction is on another branch (a jump in a sweep), not on the segment.
+JUMP_FRACTION = 0.25
+
 
 @dataclass(frozen=True)
 class Fold:
-    """A turning point of the curve in ``w``: ``index`` is the path point before it."""
+    """A turning point of the curve in ``w``: ``index`` is the path point before it.
+
+    ``omega`` and ``x`` are refined on the segment (the extremum of ``w`` along
+    the path, to the corrector's tolerance) when ``refined`` is True.
+    """
 
     omega: float
     x: np.ndarray = field(repr=False)
     index: int
     kind: str          # "right": a local maximum of w (the curve turns back down); "left": a minimum
+    refined: bool = False
 
 
 @dataclass(frozen=True)
 class ContinuationResult:
-    """Path of a continuation: ``x`` (P, n), ``omega`` (P,), tangents, folds, diagnostics."""
+    """Path of a continuation: ``x`` (P, n), ``omega`` (P,), tangents (P, n+1), folds, diagnostics."""
 
     x: np.ndarray
     omega: np.ndarray
@@ -52,35 +75,57 @@ class ContinuationResult:
     stopped_by_geometry: bool
 
 
-@dataclass
-class StepRule:
-    """Arclength step control: grow when the corrector is quick, shrink when it is slow."""
+class ScaledCurve:
+    """``R(x, w) = 0`` in scaled variables ``z = [x / x_scale, w / w_scale]``, ``R / f_scale``.
 
-    ds: float
-    ds_min: float
-    ds_max: float
-    target_iterations: int = 4
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(x, w) -> (R, dR/dx, dR/dw)`` at one point, ``x`` of shape (n,).
+    x_scale : ndarray (n,)
+    w_scale, f_scale : float
+    """
 
-    def after_success(self, iterations: int) -> None:
-        factor = np.clip(2.0 ** ((self.target_iterations - iterations) / 2.0), 0.5, 2.0)
-        self.ds = float(np.clip(self.ds * factor, self.ds_min, self.ds_max))
+    def __init__(self, evaluate: Evaluate, x_scale: np.ndarray, w_scale: float,
+                 f_scale: float) -> None:
+        self.evaluate = evaluate
+        self.x_scale = np.asarray(x_scale, dtype=float)
+        self.w_scale = float(w_scale)
+        self.f_scale = float(f_scale)
 
-    def after_failure(self) -> bool:
-        """Halve the step; False when it would fall below the minimum."""
-        self.ds *= 0.5
-        return self.ds >= self.ds_min
+    def z(self, x: np.ndarray, w: float) -> np.ndarray:
+        """The scaled point (n+1,) of ``(x, w)``."""
+        return np.concatenate([np.asarray(x, dtype=float) / self.x_scale, [w / self.w_scale]])
+
+    def x(self, z: np.ndarray) -> np.ndarray:
+        """Unknowns of the scaled point(s) ``z`` (..., n+1)."""
+        return z[..., :-1] * self.x_scale
+
+    def omega(self, z: np.ndarray) -> np.ndarray | float:
+        """Frequency of the scaled point(s) ``z``."""
+        return z[..., -1] * self.w_scale
+
+    def equations(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(R, [dR/dx dR/dw])`` scaled: shapes (n,) and (n, n+1)."""
+        R, Jx, Jw = self.evaluate(self.x(z), float(self.omega(z)))
+        J = np.concatenate([Jx * self.x_scale[None, :], (Jw * self.w_scale)[:, None]], axis=1)
+        return R / self.f_scale, J / self.f_scale
+
+    def fun(self, Z: np.ndarray, idx: np.ndarray, jacobian: bool = True):
+        """The equations in the form of :func:`~biqs.solvers.nonlinear.newton` (one problem)."""
+        R, J = self.equations(Z[0])
+        return (R[None], J[None]) if jacobian else R[None]
 
 
-def tangent(J: np.ndarray, Rw: np.ndarray, previous: np.ndarray | None) -> np.ndarray:
-    """Unit tangent ``t`` with ``[J Rw] t = 0``, oriented along ``previous``.
+def tangent(J: np.ndarray, previous: np.ndarray | None) -> np.ndarray:
+    """Unit tangent ``t`` with ``J t = 0`` (``J`` of shape (n, n+1)), oriented along ``previous``.
 
-    Solves ``[J Rw; p^T] t = [0; 1]`` with ``p = previous`` (or the ``w``
+    Solves ``[J; p^T] t = [0; 1]`` with ``p = previous`` (or the ``w``
     direction at the start), then normalises.
     """
     n = J.shape[0]
     p = previous if previous is not None else np.eye(n + 1)[n]
-    A = np.zeros((n + 1, n + 1))
-    A[:n, :n], A[:n, n], A[n] = J, Rw, p
+    A = np.vstack([J, p[None, :]])
     rhs = np.zeros(n + 1)
     rhs[n] = 1.0
     try:
@@ -91,38 +136,198 @@ def tangent(J: np.ndarray, Rw: np.ndarray, previous: np.ndarray | None) -> np.nd
     return t if previous is None or t @ previous >= 0 else -t
 
 
-def correct(evaluate_scaled: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]],
-            z_pred: np.ndarray, t: np.ndarray, tol: float, max_iter: int = 12
-            ) -> tuple[np.ndarray, int, float, bool]:
-    """Newton on ``[R(z); t.(z - z_pred)] = 0``; returns ``(z, iterations, ||R||, converged)``."""
-    z = z_pred.copy()
-    n = z.size - 1
-    for it in range(1, max_iter + 1):
-        R, Jx, Jw = evaluate_scaled(z)
-        if not np.all(np.isfinite(R)):
-            return z, it, np.inf, False
-        norm = float(np.max(np.abs(R)))
-        A = np.zeros((n + 1, n + 1))
-        A[:n, :n], A[:n, n], A[n] = Jx, Jw, t
-        rhs = np.concatenate([R, [t @ (z - z_pred)]])
-        try:
-            dz = np.linalg.solve(A, rhs)
-        except np.linalg.LinAlgError:
-            return z, it, norm, False
-        z = z - dz
-        if norm <= tol and np.max(np.abs(dz)) < 1e-6:
-            return z, it, norm, True
-    R = evaluate_scaled(z)[0]
-    norm = float(np.max(np.abs(R))) if np.all(np.isfinite(R)) else np.inf
-    return z, max_iter, norm, norm <= tol
+def predict(z: np.ndarray, t: np.ndarray, ds: float) -> np.ndarray:
+    """The Euler predictor ``z + ds t``."""
+    return z + ds * t
+
+
+def correct(curve: ScaledCurve, z_pred: np.ndarray, direction: np.ndarray, tol: float,
+            max_iter: int = 12) -> tuple[np.ndarray, int, float, bool]:
+    """Newton on ``[R(z); d.(z - z_pred)] = 0``; returns ``(z, iterations, ||R||, converged)``.
+
+    ``direction`` ``d`` (n+1,) is the normal of the hyperplane the point is
+    sought on: the tangent (pseudo-arclength), a chord, or the ``w`` axis
+    (a solve at the fixed frequency of ``z_pred``).
+    """
+    d = np.asarray(direction, dtype=float)
+    offset = float(d @ z_pred)
+
+    def border(Z: np.ndarray, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return Z @ d - offset, np.broadcast_to(d, Z.shape)
+
+    r = newton(curve.fun, z_pred[None], tol=tol, max_iter=max_iter, raise_on_failure=False,
+               border=border)
+    return r.x[0], int(r.iterations[0]), float(r.residual_norm[0]), bool(r.success[0])
+
+
+@dataclass
+class StepRule:
+    """Arclength step control by curvature and corrector effort.
+
+    After a step whose tangent turned by ``angle`` in ``iterations`` corrector
+    iterations, the next step is scaled by
+    ``min(TARGET_ANGLE / angle, 2 ** ((target_iterations - iterations) / 2))``
+    within ``[1/2, 2]``: on a curve of curvature ``kappa`` the turn is
+    ``kappa ds``, so the path takes about ``TARGET_ANGLE`` per step, and slows
+    down where Newton labours.  A turn above ``max_angle`` rejects the step.
+    """
+
+    ds: float
+    ds_min: float
+    ds_max: float
+    target_angle: float = TARGET_ANGLE
+    max_angle: float = MAX_ANGLE
+    target_iterations: int = 4
+
+    def accepts(self, angle: float) -> bool:
+        """Is a step whose tangent turned by ``angle`` smooth enough to keep?"""
+        return angle <= self.max_angle or self.ds <= self.ds_min
+
+    def after_success(self, iterations: int, angle: float) -> None:
+        by_angle = self.target_angle / max(angle, 1e-12)
+        by_effort = 2.0 ** ((self.target_iterations - iterations) / 2.0)
+        factor = np.clip(min(by_angle, by_effort), 0.5, 2.0)
+        self.ds = float(np.clip(self.ds * factor, self.ds_min, self.ds_max))
+
+    def after_rejection(self, angle: float) -> None:
+        """Shorten a step that turned too much, aiming at ``target_angle``."""
+        self.ds = float(max(self.ds * np.clip(self.target_angle / angle, 0.1, 0.5), self.ds_min))
+
+    def after_failure(self) -> bool:
+        """Halve the step; False when it would fall below the minimum."""
+        self.ds *= 0.5
+        return self.ds >= self.ds_min
+
+
+def window_crossing(w_previous: float, w_new: float, omega_start: float, omega_end: float
+                    ) -> float | None:
+    """The edge of the window that the step ``w_previous -> w_new`` reached or crossed.
+
+    ``omega_end`` when the path arrived; ``omega_start`` when it turned back
+    and left the window on the side it began; None inside.
+    """
+    direction = 1.0 if omega_end > omega_start else -1.0
+    if (w_new - omega_end) * direction >= 0:
+        return omega_end
+    if (w_new - omega_start) * direction < 0 <= (w_previous - omega_start) * direction:
+        return omega_start
+    return None
+
+
+def land_on(curve: ScaledCurve, z_previous: np.ndarray, z_next: np.ndarray, omega: float,
+            tol: float) -> tuple[np.ndarray, bool]:
+    """The point of the path at frequency ``omega`` between two path points.
+
+    Predicted by linear interpolation, corrected at that fixed frequency;
+    returns ``(z, corrected)`` — the interpolation itself when the corrector fails.
+    """
+    w0, w1 = float(curve.omega(z_previous)), float(curve.omega(z_next))
+    s = (omega - w0) / (w1 - w0) if w1 != w0 else 1.0
+    z_pred = z_previous + s * (z_next - z_previous)
+    z_pred[-1] = omega / curve.w_scale
+    z, _, _, ok = correct(curve, z_pred, np.eye(z_pred.size)[-1], tol)
+    return (z, True) if ok else (z_pred, False)
+
+
+@dataclass(frozen=True)
+class Extremum:
+    """The result of :func:`refine_extremum`.
+
+    Attributes
+    ----------
+    z : ndarray (n+1,)
+        The scaled point.
+    value : float
+        The objective there.
+    refined : bool
+        True when it is an extremum located between the nodes to the
+        tolerance, or a node that is an extremum of the whole (searched)
+        piece; False when a segment had to be left out (a jump) or the
+        corrector failed there.
+    at_node : int or None
+        The node index when the extremum is a node (e.g. a boundary maximum).
+    """
+
+    z: np.ndarray
+    value: float
+    refined: bool
+    at_node: int | None
+
+
+def refine_extremum(curve: ScaledCurve, nodes: np.ndarray, objective: Callable[[np.ndarray], float],
+                    *, directions: np.ndarray | None = None, tol: float = 1e-12,
+                    s_tol: float = 1e-10) -> Extremum:
+    """The maximum of ``objective(z)`` along the path through ``nodes`` (m, n+1), m >= 2.
+
+    The piece is parametrised by ``s`` in ``[0, m - 1]``: ``s = j + f`` is the
+    point of the curve on the hyperplane through ``nodes[j] + f (nodes[j+1] -
+    nodes[j])`` with normal ``directions[j]`` (default: the chord; the ``w``
+    axis for a sweep, whose points are solutions at fixed frequency), found by
+    :func:`correct` from that prediction.  Bounded Brent on ``s`` to ``s_tol``.
+    A segment whose midpoint lands off the chord by more than
+    :data:`JUMP_FRACTION` of its length joins two branches (a jump) and is left out.
+    """
+    nodes = np.asarray(nodes, dtype=float)
+    m = nodes.shape[0]
+    if directions is None:
+        chords = np.diff(nodes, axis=0)
+        directions = chords / np.linalg.norm(chords, axis=1, keepdims=True)
+    failures: list[float] = []
+
+    def point(s: float) -> tuple[np.ndarray, bool]:
+        j = min(int(np.floor(s)), m - 2)
+        f = s - j
+        z_pred = nodes[j] + f * (nodes[j + 1] - nodes[j])
+        z, _, _, ok = correct(curve, z_pred, directions[j], tol)
+        length = np.linalg.norm(nodes[j + 1] - nodes[j])
+        return z, ok and np.linalg.norm(z - z_pred) <= JUMP_FRACTION * length
+
+    usable = [point(j + 0.5)[1] for j in range(m - 1)]
+    node_values = np.array([objective(zn) for zn in nodes])
+    # the searched piece: the run of usable segments around the best node
+    best = int(np.nanargmax(node_values))
+    lo = best
+    while lo > 0 and usable[lo - 1]:
+        lo -= 1
+    hi = best
+    while hi < m - 1 and usable[hi]:
+        hi += 1
+    complete = lo == 0 and hi == m - 1
+
+    def minus(s: float) -> float:
+        z, ok = point(s)
+        if not ok:
+            failures.append(s)
+            return np.inf
+        v = objective(z)
+        return -v if np.isfinite(v) else np.inf
+
+    if hi > lo:
+        found = minimize_scalar(minus, bounds=(lo, hi), method="bounded",
+                                options={"xatol": s_tol})
+        z, ok = point(float(found.x))
+        value = objective(z) if ok else -np.inf
+    else:
+        value, ok = -np.inf, False
+    if ok and value > node_values[best]:
+        return Extremum(z=z, value=float(value), refined=complete, at_node=None)
+    # the best node beats every interior point: a maximum at a node of the piece
+    inner = lo < best < hi
+    edge = (best == 0 and lo == 0) or (best == m - 1 and hi == m - 1)
+    return Extremum(z=nodes[best].copy(), value=float(node_values[best]),
+                    refined=complete and (inner or edge), at_node=best)
 
 
 def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega_end: float, *,
                    x_scale: np.ndarray, f_scale: float, tol: float = 1e-10,
                    ds: float = 0.05, ds_min: float = 1e-6, ds_max: float = 0.5,
                    max_points: int = 20000,
-                   check: Callable[[np.ndarray, float], None] | None = None) -> ContinuationResult:
-    """Follow the solution curve from ``(x0, omega_start)`` until ``omega`` passes ``omega_end``.
+                   check: Callable[[np.ndarray, float], None] | None = None,
+                   on_point: Callable[[float], None] | None = None) -> ContinuationResult:
+    """Follow the solution curve from ``(x0, omega_start)`` until it reaches ``omega_end``.
+
+    The last point lies exactly on ``omega_end`` (or on ``omega_start``, if
+    the curve turns back out of the window), corrected there by :func:`land_on`.
 
     Parameters
     ----------
@@ -137,31 +342,21 @@ def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega
     check : callable, optional
         ``check(x, w)`` raises (e.g. :class:`GeometryLimitError`) when a point is
         not admissible; continuation then stops there with a message.
+    on_point : callable, optional
+        Called with ``w`` after every accepted point (progress).
     """
     if omega_start == omega_end:
         raise ParameterError("omega_start and omega_end must differ")
     direction = 1.0 if omega_end > omega_start else -1.0
-    w_scale = max(abs(omega_start), abs(omega_end))
-    xs = np.asarray(x_scale, dtype=float)
-
-    def scaled(z: np.ndarray):
-        x, w = z[:-1] * xs, z[-1] * w_scale
-        R, Jx, Jw = evaluate(x, w)
-        return R / f_scale, Jx * xs[None, :] / f_scale, Jw * w_scale / f_scale
-
-    # first point: a plain Newton solve at fixed omega
-    x = np.array(x0, dtype=float)
-    for it in range(50):
-        R, Jx, _ = evaluate(x, omega_start)
-        if np.max(np.abs(R)) / f_scale <= tol:
-            break
-        x = x - np.linalg.solve(Jx, R)
-    else:
+    curve = ScaledCurve(evaluate, x_scale, abs(omega_end - omega_start), f_scale)
+    e_w = np.eye(len(x0) + 1)[-1]
+    # first point: Newton at fixed omega (the corrector on the hyperplane w = omega_start)
+    z, _, _, ok = correct(curve, curve.z(x0, omega_start), e_w, tol, max_iter=50)
+    if not ok:
         raise ConvergenceError(f"continuation could not solve its first point at omega = "
                                f"{omega_start:.6g}")
-    z = np.concatenate([x / xs, [omega_start / w_scale]])
-    R, Jx, Jw = scaled(z)
-    t = tangent(Jx, Jw, None)
+    R, J = curve.equations(z)
+    t = tangent(J, None)
     if t[-1] * direction < 0:
         t = -t
     path, tangents, iters, norms = [z], [t], [0], [float(np.max(np.abs(R)))]
@@ -173,10 +368,10 @@ def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega
         if len(path) >= max_points:
             message = f"stopped after {max_points} points before omega_end"
             break
-        z_new, it, norm, ok = correct(scaled, z + rule.ds * t, t, tol)
+        z_new, it, norm, ok = correct(curve, predict(z, t, rule.ds), t, tol)
         if ok and check is not None:
             try:
-                check(z_new[:-1] * xs, z_new[-1] * w_scale)
+                check(curve.x(z_new), float(curve.omega(z_new)))
             except GeometryLimitError as exc:
                 message = f"stopped: {exc}"
                 geometry = True
@@ -184,35 +379,46 @@ def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega
         if not ok:
             rejected += 1
             if not rule.after_failure():
-                message = (f"stopped at omega = {z[-1] * w_scale:.6g}: the corrector failed with "
+                message = (f"stopped at omega = {curve.omega(z):.6g}: the corrector failed with "
                            f"the smallest step {ds_min:g}")
                 break
             continue
-        R, Jx, Jw = scaled(z_new)
-        t_new = tangent(Jx, Jw, t)
+        t_new = tangent(curve.equations(z_new)[1], t)
+        angle = float(np.arccos(np.clip(t_new @ t, -1.0, 1.0)))
+        if not rule.accepts(angle):
+            rejected += 1
+            rule.after_rejection(angle)
+            continue
+        edge = window_crossing(float(curve.omega(z)), float(curve.omega(z_new)),
+                               omega_start, omega_end)
+        if edge is not None:
+            z_new, corrected = land_on(curve, z, z_new, edge, tol)
+            t_new = tangent(curve.equations(z_new)[1], t)
+            norm = float(np.max(np.abs(curve.equations(z_new)[0])))
+            if edge != omega_end:
+                message = (f"stopped: the curve turned back and left the frequency window at "
+                           f"omega = {edge:.6g}")
+            if not corrected:
+                message += " (last point interpolated)"
         z, t = z_new, t_new
         path.append(z)
         tangents.append(t)
         iters.append(it)
         norms.append(norm)
-        rule.after_success(it)
-        if (z[-1] * w_scale - omega_end) * direction >= 0:
+        if on_point is not None:
+            on_point(float(curve.omega(z)))
+        if edge is not None:
             break
-        if (z[-1] * w_scale - omega_start) * direction < 0 and \
-                abs(z[-1] * w_scale - omega_start) > 0.5 * abs(omega_end - omega_start):
-            message = (f"stopped: the curve turned back and left the frequency window below "
-                       f"omega = {z[-1] * w_scale:.6g}")
-            break
+        rule.after_success(it, angle)
     Z, T = np.array(path), np.array(tangents)
     folds = []
-    for i in range(len(path) - 1):
-        a, b = T[i, -1], T[i + 1, -1]
-        if a * b < 0:
-            s = a / (a - b)
-            zf = Z[i] + s * (Z[i + 1] - Z[i])
-            kind = "right" if a > 0 else "left"      # omega has a local max / min there
-            folds.append(Fold(omega=float(zf[-1] * w_scale), x=zf[:-1] * xs, index=i, kind=kind))
-    return ContinuationResult(x=Z[:, :-1] * xs, omega=Z[:, -1] * w_scale, tangents=T,
+    for i in np.flatnonzero(T[:-1, -1] * T[1:, -1] < 0):
+        kind = "right" if T[i, -1] > 0 else "left"      # omega has a local max / min there
+        sign = 1.0 if kind == "right" else -1.0
+        ext = refine_extremum(curve, Z[i:i + 2], lambda z_, s_=sign: s_ * z_[-1], tol=tol)
+        folds.append(Fold(omega=float(curve.omega(ext.z)), x=curve.x(ext.z), index=int(i),
+                          kind=kind, refined=ext.refined and ext.at_node is None))
+    return ContinuationResult(x=curve.x(Z), omega=curve.omega(Z), tangents=T,
                               folds=tuple(folds), iterations=np.array(iters),
-                              residual_norm=np.array(norms) * 1.0, steps_rejected=rejected,
+                              residual_norm=np.array(norms), steps_rejected=rejected,
                               message=message, stopped_by_geometry=geometry)

@@ -31,13 +31,32 @@ from .._validation import as_real, check_positive_integer
 from ..errors import GeometryLimitError, ParameterError
 from ..models.base import Isolator
 
-__all__ = ["HarmonicBasis", "HarmonicBalance", "default_samples", "half_peak_to_peak"]
+__all__ = ["HarmonicBasis", "HarmonicBalance", "Evaluation", "default_samples", "half_peak_to_peak"]
 
 
 def default_samples(model: Isolator, harmonics: int) -> int:
     """AFT samples per period: exact ``8N + 1`` for polynomial models, ``32N + 1`` otherwise."""
     polynomial = getattr(model, "form", "exact") != "exact"
     return (8 if polynomial else 32) * harmonics + 1
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """The HB equations at ``K`` points: what :meth:`HarmonicBalance.evaluate` returns.
+
+    Attributes
+    ----------
+    residual : ndarray (K, n)
+        ``R(x, w)``, the Galerkin balances (Section 3.2), ``n = 2 (2N + 1)``.
+    jacobian : ndarray (K, n, n) or None
+        ``dR/dx`` (None when not requested).
+    d_omega : ndarray (K, n) or None
+        ``dR/dw`` (None when not requested).
+    """
+
+    residual: np.ndarray
+    jacobian: np.ndarray | None = None
+    d_omega: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -214,8 +233,18 @@ class HarmonicBalance:
         return f
 
     def evaluate(self, x: np.ndarray, omega: ArrayLike, *, jacobian: bool = True,
-                 omega_derivative: bool = False):
-        """Residual ``R(x, w)`` (K, n), and optionally ``dR/dx`` (K, n, n) and ``dR/dw`` (K, n)."""
+                 omega_derivative: bool = False) -> Evaluation:
+        """Residual ``R(x, w)`` (K, n), and optionally ``dR/dx`` (K, n, n) and ``dR/dw`` (K, n).
+
+        Parameters
+        ----------
+        x : ndarray (K, n) or (n,)
+            HB coefficients ``[a_0..a_2N, b_0..b_2N]``.
+        omega : array_like, broadcastable to (K,)
+            Forcing frequencies.
+        jacobian, omega_derivative : bool
+            Also compute ``dR/dx`` and ``dR/dw``.
+        """
         x = np.atleast_2d(np.asarray(x, dtype=float))
         omega = np.broadcast_to(np.asarray(omega, dtype=float), x.shape[:1])
         basis, n = self.basis, self.basis.size
@@ -240,7 +269,7 @@ class HarmonicBalance:
             r2 = r2.copy()
             r2[:, 0] = self.gauge_scale * (self.m1 * a[:, 0] + self.m2 * b[:, 0])
         R = np.concatenate([r1, r2], axis=1)
-        out = [R]
+        J = Rw = None
         if jacobian:
             # d qc / d cu = P diag(dQ/du) E + w P diag(dQ/du') E D1
             weights = np.concatenate([dq_du, omega[:, None] * dq_ddu], axis=1)
@@ -255,7 +284,6 @@ class HarmonicBalance:
                 J[:, n, :] = 0.0
                 J[:, n, 0] = self.gauge_scale * self.m1
                 J[:, n, n] = self.gauge_scale * self.m2
-            out.append(J)
         if omega_derivative:
             dqc_dw = (dq_ddu * du_theta) @ P.T
             r1w = 2 * omega[:, None] * self.m1 * (a @ basis.derivative2.T) + dqc_dw
@@ -263,8 +291,27 @@ class HarmonicBalance:
             if self.free:
                 r2w = r2w.copy()
                 r2w[:, 0] = 0.0
-            out.append(np.concatenate([r1w, r2w], axis=1))
-        return tuple(out) if len(out) > 1 else R
+            Rw = np.concatenate([r1w, r2w], axis=1)
+        return Evaluation(residual=R, jacobian=J, d_omega=Rw)
+
+    def equations(self, omega: ArrayLike):
+        """The HB equations at the frequencies ``omega`` (K,) in the form of :mod:`.nonlinear`.
+
+        Returns ``fun(X, idx, jacobian=True) -> (R, dR/dx)`` (or ``R`` alone)
+        for the problems ``idx``, i.e. the frequencies ``omega[idx]``.
+        """
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+
+        def fun(X: np.ndarray, idx: np.ndarray, jacobian: bool = True):
+            ev = self.evaluate(X, omega[idx], jacobian=jacobian)
+            return (ev.residual, ev.jacobian) if jacobian else ev.residual
+        return fun
+
+    def curve_equations(self, x: np.ndarray, omega: float
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(R, dR/dx, dR/dw)`` at one point ``x`` (n,): the form continuation takes."""
+        ev = self.evaluate(x[None], np.array([omega]), omega_derivative=True)
+        return ev.residual[0], ev.jacobian[0], ev.d_omega[0]
 
     def linear_guess(self, omega: ArrayLike) -> np.ndarray:
         """Exact HB solution of the linearised isolator (first harmonic only)."""

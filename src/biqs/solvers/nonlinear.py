@@ -7,7 +7,11 @@ array of length ``k``) of ``K`` independent problems stacked on the first axis,
 so that a whole frequency sweep is solved in one call.
 
 * :func:`newton` — Newton-Raphson with a backtracking (Armijo) line search;
-  converges quadratically.
+  converges quadratically.  With ``border`` it solves a bordered system: ``fun``
+  gives ``m = n - 1`` equations in ``n`` unknowns and ``border(X, idx) -> (g, G)``
+  the last one, ``g(x) = 0`` with gradient ``G`` — pseudo-arclength
+  continuation passes its arclength constraint this way, so one Newton
+  corrector serves plain solves, the sweep's probes and continuation.
 * :func:`oia` — the paper's optimal iterative algorithm (Liu & Atluri 2011,
   ref. [42]), which never inverts the Jacobian: with ``g = B^T F``,
   ``v1 = B F``, ``v2 = B g``::
@@ -36,6 +40,8 @@ from ..errors import ConvergenceError, ParameterError
 __all__ = ["SolveResult", "newton", "oia", "SOLVERS"]
 
 Fun = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+#: ``border(X, idx) -> (g, G)``: one extra equation per problem, ``g`` (k,), ``G = dg/dx`` (k, n).
+Border = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
 
 
 @dataclass(frozen=True)
@@ -70,7 +76,8 @@ class SolveResult:
         return bool(np.all(self.success))
 
 
-def _prepare(x0: np.ndarray, x_scale, f_scale, tol: float, max_iter: int):
+def _prepare(x0: np.ndarray, x_scale, f_scale, tol: float, max_iter: int, rows: int = 0):
+    """``x`` (K, n), ``x_scale`` (K, n) and ``f_scale`` (K, n - rows): ``rows`` bordered rows."""
     x = np.array(x0, dtype=float, ndmin=2)
     if x.ndim != 2:
         raise ParameterError(f"x0 must have shape (K, n), got {np.shape(x0)}")
@@ -78,8 +85,21 @@ def _prepare(x0: np.ndarray, x_scale, f_scale, tol: float, max_iter: int):
     if int(max_iter) < 1:
         raise ParameterError(f"max_iter must be >= 1, got {max_iter!r}")
     xs = np.broadcast_to(np.asarray(1.0 if x_scale is None else x_scale, dtype=float), x.shape)
-    fs = np.broadcast_to(np.asarray(1.0 if f_scale is None else f_scale, dtype=float), x.shape)
+    shape = (x.shape[0], x.shape[1] - rows)
+    fs = np.broadcast_to(np.asarray(1.0 if f_scale is None else f_scale, dtype=float), shape)
     return x, xs, fs
+
+
+def _bordered(fun: Fun, border: Border) -> Fun:
+    """``fun`` with the equation of ``border`` appended as its last row."""
+    def full(X: np.ndarray, idx: np.ndarray, jacobian: bool = True):
+        g, G = border(X, idx)
+        if not jacobian:
+            return np.concatenate([fun(X, idx, jacobian=False), g[:, None]], axis=1)
+        F, B = fun(X, idx)
+        return (np.concatenate([F, g[:, None]], axis=1),
+                np.concatenate([B, G[:, None, :]], axis=1))
+    return full
 
 
 def _finish(x, success, iterations, norm, n_eval, solver, raise_on_failure, tol):
@@ -105,13 +125,16 @@ def _scaled_norm(F: np.ndarray, fs: np.ndarray) -> np.ndarray:
 
 def newton(fun: Fun, x0: np.ndarray, *,
            tol: float = 1e-10, max_iter: int = 50, x_scale=None, f_scale=None,
-           raise_on_failure: bool = True, max_backtracks: int = 12) -> SolveResult:
+           raise_on_failure: bool = True, max_backtracks: int = 12,
+           border: Border | None = None) -> SolveResult:
     """Batched Newton-Raphson with a backtracking line search.
 
     Parameters
     ----------
     fun : callable
-        ``fun(X, idx) -> (F, B)`` for the problems ``idx``, ``X`` of shape ``(len(idx), n)``.
+        ``fun(X, idx) -> (F, B)`` for the problems ``idx``, ``X`` of shape
+        ``(len(idx), n)``; ``F`` (k, m), ``B`` (k, m, n) with ``m = n``, or
+        ``m = n - 1`` with ``border``.
     x0 : ndarray (K, n) or (n,)
         Initial guesses.
     tol : float
@@ -123,8 +146,15 @@ def newton(fun: Fun, x0: np.ndarray, *,
     raise_on_failure : bool
         Raise :class:`~biqs.errors.ConvergenceError` when a problem fails
         (default), or return the result with ``success`` False.
+    border : callable, optional
+        ``border(X, idx) -> (g, G)``: a last equation ``g = 0`` (k,) with its
+        gradient ``G`` (k, n), e.g. the arclength constraint of continuation;
+        its residual is not scaled.
     """
-    x, xs, fs = _prepare(x0, x_scale, f_scale, tol, max_iter)
+    x, xs, fs = _prepare(x0, x_scale, f_scale, tol, max_iter, rows=0 if border is None else 1)
+    if border is not None:
+        fun = _bordered(fun, border)
+        fs = np.concatenate([fs, np.ones((x.shape[0], 1))], axis=1)
     K = x.shape[0]
     F, B = fun(x, np.arange(K))
     n_eval = 1
