@@ -47,7 +47,7 @@ def test_the_path_is_smooth():
 
 
 def test_frequency_response_continuation_stays_in_the_window():
-    f = frequency_response(biqs.BIQS(SOFT), [8.0, 5.0], 0.5, harmonics=3, method="continuation")
+    f = frequency_response(biqs.BIQS(SOFT), [8.0, 5.0], 0.5, harmonics=3, strategy="continuation")
     assert f.omega[0] == 8.0 and f.omega[-1] == 5.0
     assert f.omega.min() >= 5.0 and f.omega.max() <= 8.0
 

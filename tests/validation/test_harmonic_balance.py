@@ -169,7 +169,7 @@ SOFT = biqs.Params(c=0.02, Cd=0.0)   # lightly damped: the response folds back a
 @pytest.mark.slow
 def test_continuation_through_folds_matches_up_and_down_sweeps():
     iso = biqs.BIQS(SOFT)
-    cont = frequency_response(iso, [8.0, 5.0], 0.5, harmonics=5, method="continuation", ds_max=0.02)
+    cont = frequency_response(iso, [8.0, 5.0], 0.5, harmonics=5, strategy="continuation", ds_max=0.02)
     assert len(cont.folds) == 2
     lo, hi = sorted(f.omega for f in cont.folds)
     assert 6.2 < lo < hi < 6.9
@@ -206,7 +206,7 @@ def test_duffing_backbone_and_folds():
     m1, m2, c, k, k3 = 1.0, 1e6, 0.05, 1.0, 0.5
     iso = PolynomialIsolator(m1, m2, damping=(c,), elastic=(0.0, k, 0.0, k3))
     F = 0.05
-    f = frequency_response(iso, [0.5, 2.0], F, harmonics=1, method="continuation", ds_max=0.05)
+    f = frequency_response(iso, [0.5, 2.0], F, harmonics=1, strategy="continuation", ds_max=0.05)
     meq = m1 * m2 / (m1 + m2)
     a, b = f.coefficients[:, :3], f.coefficients[:, 3:]
     U = np.hypot(a[:, 1] - b[:, 1], a[:, 2] - b[:, 2])
@@ -258,7 +258,7 @@ def test_kb_positive_works():
     (dict(omega=[0.0]), ParameterError, "omega must be finite and > 0"),
     (dict(omega=[float("nan")]), ParameterError, "omega must be finite"),
     (dict(omega=[5.0], harmonics=0), ParameterError, "harmonics must be a positive integer"),
-    (dict(omega=[5.0], method="shooting"), ParameterError, "method must be one of"),
+    (dict(omega=[5.0], strategy="shooting"), ParameterError, "strategy must be one of"),
     (dict(omega=[5.0], solver="broyden"), ParameterError, "solver must be one of"),
     (dict(omega=[5.0], force_amplitude=0.0), ParameterError, "force_amplitude must be non-zero"),
 ])
@@ -273,7 +273,7 @@ def test_unreachable_amplitude_raises_geometry_error():
     with pytest.raises(GeometryLimitError, match=r"at omega = 4\.\d+ reaches u = 0\.4\d*, outside the "
                                                  r"linkage's valid range.*cannot be reached"):
         frequency_response(biqs.BIQS(REF), np.linspace(12.0, 3.0, 91), 10.0, harmonics=3)
-    cont = frequency_response(biqs.BIQS(REF), [12.0, 2.0], 10.0, harmonics=3, method="continuation")
+    cont = frequency_response(biqs.BIQS(REF), [12.0, 2.0], 10.0, harmonics=3, strategy="continuation")
     assert "outside the linkage's valid range" in cont.message and cont.omega[-1] > 2.0
 
 

@@ -1,6 +1,17 @@
-"""Analyses built on the solvers: impulse responses, frequency responses, studies."""
+"""Analyses built on the solvers: impulse responses, frequency responses, studies.
 
+* :mod:`.impulse` — responses to an impulse (Section 4.3);
+* :mod:`.frequency_response` — the HB driver and its result (Sections 4.1-4.5), with
+  :mod:`.sweep` (the sweep strategy), :mod:`.curves` (peaks, refinement) and
+  :mod:`.steady_state` (the RK4 check of Fig. 8);
+* :mod:`.studies` — one parameter varied over a list of values.
+"""
+
+from .curves import Peak
+from .frequency_response import FrequencyResponse, frequency_response
 from .impulse import ImpulseMetrics, ImpulseResponse, impulse_metrics, impulse_response
+from .steady_state import SteadyState, SteadyStateComparison, steady_state_amplitudes
 
-__all__ = ["impulse_response", "impulse_metrics", "ImpulseResponse", "ImpulseMetrics"]
-# (frequency responses: biqs.analysis.frequency_response; parameter studies: biqs.analysis.studies)
+__all__ = ["impulse_response", "impulse_metrics", "ImpulseResponse", "ImpulseMetrics",
+           "frequency_response", "FrequencyResponse", "Peak", "steady_state_amplitudes",
+           "SteadyState", "SteadyStateComparison"]

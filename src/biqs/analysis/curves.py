@@ -1,32 +1,197 @@
-"""Curve tools: peaks of sampled curves."""
+"""Curve tools: peaks and maxima of a frequency response, refined between its points.
+
+A grid maximum is only as good as the grid (a 1000-point sweep of 0.3-30 rad/s
+puts the transmissibility peak of the reference design 7 % low).  The
+:class:`CurveRefiner` re-solves the harmonic balance (Section 3.2) between the
+points around a grid maximum and locates the maximum by bounded Brent
+(:func:`~biqs.solvers.continuation.refine_extremum`):
+
+* on a sweep, each probe is the HB solution at a fixed intermediate frequency,
+  warm-started from the interpolation of its neighbours — a plain Newton solve;
+* on a continuation path, each probe is the point of the path on the
+  hyperplane normal to the chord through the interpolation, so that peaks and
+  folds are found along the path even where it turns back.
+
+The result is a :class:`Peak`; ``refined`` says whether it is located to
+:data:`REFINE_TOLERANCE` between the points (False only where the curve jumps
+next to it, as a sweep does at a fold).  :func:`peaks` is the older grid-level
+tool (parabola through three points), kept for callers of that function.
+"""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-__all__ = ["peaks"]
+from ..errors import ParameterError
+from ..solvers.continuation import ScaledCurve, refine_extremum
+from ..solvers.harmonic_balance import HarmonicBalance, half_peak_to_peak
+from ..solvers.stability import floquet_multipliers, is_stable
+
+__all__ = ["Peak", "CurveRefiner", "QUANTITIES", "REFINE_TOLERANCE", "curve_scaling", "peaks"]
+
+#: The quantities whose peaks and maxima are reported.
+QUANTITIES = ("amplitude_y1", "amplitude_y2", "transmissibility")
+#: Relative accuracy of a refined peak's frequency: the Brent search stops when the
+#: bracket is this small relative to the segment (so ``omega`` is good to ~1e-9
+#: relative), and the probes are solved to a residual of 1e-12 of the force.
+REFINE_TOLERANCE = 1e-6
+PROBE_RESIDUAL = 1e-12
+_S_TOLERANCE = 1e-3 * REFINE_TOLERANCE
+
+
+@dataclass(frozen=True)
+class Peak:
+    """A maximum of one quantity of a frequency response.
+
+    Attributes
+    ----------
+    quantity : str
+        One of :data:`QUANTITIES`.
+    omega : float
+        Its frequency (rad/s).
+    value : float
+        The quantity there.
+    refined : bool
+        Located between the curve's points by re-solving the HB (to
+        :data:`REFINE_TOLERANCE` relative); False when the curve jumps next to
+        it and the value is the grid's.
+    grid_index : int
+        The curve point that was the grid maximum.
+    stable : bool or None
+        Floquet stability of the periodic response there (None when the
+        response was solved without stability).
+    boundary : bool
+        The maximum is an end point of the curve (the quantity still rises
+        beyond the frequency range): a maximum of the range, not of the response.
+    """
+
+    quantity: str
+    omega: float
+    value: float
+    refined: bool
+    grid_index: int
+    stable: bool | None
+    boundary: bool = False
+
+    def as_dict(self) -> dict:
+        """Plain numbers for JSON."""
+        return {"omega": float(self.omega), "value": float(self.value),
+                "refined": bool(self.refined), "boundary": bool(self.boundary),
+                "stable": None if self.stable is None else bool(self.stable)}
+
+
+def curve_scaling(hb: HarmonicBalance, omega_start: float, omega_end: float
+                  ) -> tuple[np.ndarray, float, float]:
+    """``(x_scale, w_scale, f_scale)`` of the scaled curve between two frequencies.
+
+    ``x_scale`` (n,): the linear response's size at the resonance ``hb.omega_ref``;
+    ``w_scale``: the window's width; ``f_scale``: the force amplitude.
+    """
+    xs = np.max(hb.scales(np.array([hb.omega_ref]))[0], axis=0)
+    width = abs(omega_end - omega_start) or abs(omega_start)
+    return xs, width, abs(hb.force_amplitude)
+
+
+class CurveRefiner:
+    """Refines the maxima of a solved curve (a sweep or a continuation path).
+
+    Parameters
+    ----------
+    hb : HarmonicBalance
+        The equations the curve solves.
+    omega : ndarray (P,)
+        The curve's frequencies.
+    coefficients : ndarray (P, n)
+        Its HB coefficients.
+    along_path : bool
+        True for a continuation path (probes normal to the chords), False for a
+        sweep (probes at fixed frequency).
+    stability : bool
+        Compute the Floquet stability of each refined maximum.
+    """
+
+    def __init__(self, hb: HarmonicBalance, omega: np.ndarray, coefficients: np.ndarray, *,
+                 along_path: bool, stability: bool) -> None:
+        self.hb = hb
+        self.omega = np.asarray(omega, dtype=float)
+        self.curve = ScaledCurve(hb.curve_equations, *curve_scaling(hb, self.omega[0],
+                                                                    self.omega[-1]))
+        self.Z = np.array([self.curve.z(x, w) for x, w in zip(coefficients, self.omega)])
+        self.along_path = along_path
+        self.stability = stability
+
+    def value(self, quantity: str, x: np.ndarray) -> float:
+        """``quantity`` of the periodic response with coefficients ``x`` (n,)."""
+        a, b = self.hb.split(x[None])
+        N = self.hb.harmonics
+        if quantity == "amplitude_y1":
+            return float(half_peak_to_peak(a, N)[0])
+        if quantity == "amplitude_y2":
+            return float(half_peak_to_peak(b, N)[0])
+        if quantity == "transmissibility":
+            with np.errstate(divide="ignore", invalid="ignore"):
+                return float(half_peak_to_peak(b, N)[0] / half_peak_to_peak(a, N)[0])
+        raise ParameterError(f"quantity must be one of {', '.join(QUANTITIES)}, got {quantity!r}")
+
+    def maximum_near(self, quantity: str, k: int) -> Peak:
+        """The maximum of ``quantity`` between the points ``k - 1`` and ``k + 1``, refined."""
+        P = self.omega.size
+        lo, hi = max(k - 1, 0), min(k + 1, P - 1)
+        nodes = self.Z[lo:hi + 1]
+        if nodes.shape[0] < 2:            # a single point: nothing to refine
+            x = self.curve.x(nodes[0])
+            return Peak(quantity, float(self.omega[k]), self.value(quantity, x), True, k,
+                        self._stable(x, float(self.omega[k])), boundary=True)
+        directions = None
+        if not self.along_path:
+            directions = np.tile(np.eye(nodes.shape[1])[-1], (nodes.shape[0] - 1, 1))
+        ext = refine_extremum(self.curve, nodes, lambda z: self.value(quantity, self.curve.x(z)),
+                              directions=directions, tol=PROBE_RESIDUAL, s_tol=_S_TOLERANCE)
+        node = None if ext.at_node is None else lo + ext.at_node
+        boundary = node in (0, P - 1)
+        x, w = self.curve.x(ext.z), float(self.curve.omega(ext.z))
+        if node is not None:
+            w = float(self.omega[node])
+        return Peak(quantity, w, ext.value, ext.refined, k, self._stable(x, w), boundary=boundary)
+
+    def _stable(self, x: np.ndarray, omega: float) -> bool | None:
+        if not self.stability:
+            return None
+        return bool(is_stable(floquet_multipliers(self.hb, x[None], np.array([omega])))[0])
+
+
+def local_maxima(values: np.ndarray) -> np.ndarray:
+    """Indices ``i`` of the interior grid maxima: ``v[i-1] <= v[i] > v[i+1]``."""
+    v = np.asarray(values, dtype=float)
+    i = np.arange(1, v.size - 1)
+    with np.errstate(invalid="ignore"):
+        return i[(v[i] >= v[i - 1]) & (v[i] > v[i + 1])]
 
 
 def peaks(omega: np.ndarray, values: np.ndarray, omega_min: float | None = None
           ) -> list[tuple[float, float]]:
-    """Interior local maxima ``(omega, value)`` of a curve, refined by a parabola.
+    """Interior local maxima ``(omega, value)`` of sampled values, by a parabola through 3 points.
 
+    A grid-level estimate for any sampled curve; the peaks of a frequency
+    response refined by re-solving are :meth:`FrequencyResponse.peaks
+    <biqs.analysis.frequency_response.FrequencyResponse.peaks>`.
     ``omega_min`` skips the rise towards ``omega -> 0`` of a free-floating system.
     """
     out = []
-    for i in range(1, len(values) - 1):
-        if values[i] >= values[i - 1] and values[i] > values[i + 1]:
-            if omega_min is not None and omega[i] < omega_min:
-                continue
-            x0, x1, x2 = omega[i - 1:i + 2]
-            y0, y1, y2 = values[i - 1:i + 2]
-            den = (x0 - x1) * (x0 - x2) * (x1 - x2)
-            A_ = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den
-            B_ = (x2**2 * (y0 - y1) + x1**2 * (y2 - y0) + x0**2 * (y1 - y2)) / den
-            if A_ < 0:
-                xv = -B_ / (2 * A_)
-                C_ = y1 - A_ * x1**2 - B_ * x1
-                out.append((float(xv), float(A_ * xv**2 + B_ * xv + C_)))
-            else:
-                out.append((float(omega[i]), float(values[i])))
+    for i in local_maxima(values):
+        if omega_min is not None and omega[i] < omega_min:
+            continue
+        x0, x1, x2 = omega[i - 1:i + 2]
+        y0, y1, y2 = values[i - 1:i + 2]
+        den = (x0 - x1) * (x0 - x2) * (x1 - x2)
+        A_ = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / den
+        B_ = (x2**2 * (y0 - y1) + x1**2 * (y2 - y0) + x0**2 * (y1 - y2)) / den
+        if A_ < 0:
+            xv = -B_ / (2 * A_)
+            C_ = y1 - A_ * x1**2 - B_ * x1
+            out.append((float(xv), float(A_ * xv**2 + B_ * xv + C_)))
+        else:
+            out.append((float(omega[i]), float(values[i])))
     return out

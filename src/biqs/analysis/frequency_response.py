@@ -1,23 +1,27 @@
 """Periodic response to ``F = A cos(w t)`` by harmonic balance (paper Sections 3.2, 4.1-4.5).
 
 :func:`frequency_response` solves the HB equations of any order for any
-isolator, either at each given frequency (``method="sweep"``: each point
-warm-started from the previous one, as a slow experimental sweep does — it
-jumps at a fold) or along the solution curve (``method="continuation"``:
-pseudo-arclength through folds).  It reports amplitudes (half peak-to-peak),
-first-harmonic magnitudes, mean offsets, the displacement transmissibility
+isolator with one of two strategies: ``strategy="sweep"`` solves at each given
+frequency, each point warm-started from the previous one as a slow
+experimental sweep does (it jumps at a fold; :mod:`.sweep`), and
+``strategy="continuation"`` follows the solution curve by pseudo-arclength
+through folds (:mod:`biqs.solvers.continuation`).  The
+:class:`FrequencyResponse` holds amplitudes (half peak-to-peak), first-harmonic
+magnitudes, mean offsets, the displacement transmissibility
 ``T_d = A_y2 / A_y1`` (Section 4.4.4), the HB coefficients, the residual and
-the Floquet stability of every point.
-
-The sweep strategy lives in :mod:`.sweep`, the curve tools (peaks,
-refinement) in :mod:`.curves`, the time-domain check of Fig. 8
-(:func:`steady_state_amplitudes`) in :mod:`.steady_state`; their public names
-are re-exported here.
+the Floquet stability of every point, and owns its summaries: peaks and maxima
+refined between the points (:mod:`.curves`), the text and JSON the CLI prints,
+CSV columns, and the comparison with long RK4 runs (:mod:`.steady_state`,
+Fig. 8).  :func:`steady_state_amplitudes`, :class:`SteadyState` and
+:func:`peaks` are re-exported here.
 """
 
 from __future__ import annotations
 
+import sys
+import warnings
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -29,14 +33,20 @@ from ..solvers.continuation import Fold, continue_curve
 from ..solvers.harmonic_balance import HarmonicBalance, half_peak_to_peak
 from ..solvers.nonlinear import SOLVERS
 from ..solvers.stability import floquet_multipliers, is_stable
-from .curves import peaks
-from .steady_state import SteadyState, steady_state_amplitudes
+from .curves import QUANTITIES, CurveRefiner, Peak, curve_scaling, local_maxima, peaks
+from .steady_state import SteadyState, SteadyStateComparison, steady_state_amplitudes
 from .sweep import solve_by_force_homotopy, solve_failure, solve_points, sweep
 
-__all__ = ["FrequencyResponse", "frequency_response", "steady_state_amplitudes",
-           "SteadyState", "peaks"]   # the last three re-exported from .steady_state and .curves
+__all__ = ["FrequencyResponse", "frequency_response", "STRATEGIES", "Peak",
+           "SteadyStateComparison",
+           "steady_state_amplitudes", "SteadyState", "peaks"]  # re-exported: .steady_state, .curves
 
-METHODS = ("sweep", "continuation")
+STRATEGIES = ("sweep", "continuation")
+#: A run is "long" (worth a progress bar on a terminal) above this many multiply-adds of
+#: AFT Jacobians, ``points * unknowns**2 * samples`` — about two seconds on one core.
+LONG_WORK = 1e8
+#: The path points a continuation is assumed to take, for that estimate.
+TYPICAL_PATH_POINTS = 500
 #: The largest workspace (Jacobians and AFT samples of a batched solve) allowed.
 MAX_WORKSPACE_BYTES = 4e9
 
@@ -56,8 +66,9 @@ class FrequencyResponse:
     residual_norm : ``max |R| / A`` per point
     stable : Floquet stability per point (None when not computed)
     max_multiplier : largest Floquet multiplier modulus per point
-    folds : turning points (continuation)
+    folds : turning points (continuation), refined along the path
     iterations : solver iterations per point
+    strategy : ``"sweep"`` or ``"continuation"``
     """
 
     omega: np.ndarray
@@ -77,10 +88,145 @@ class FrequencyResponse:
     harmonics: int
     samples: int
     force_amplitude: float
-    method: str
+    strategy: str
     solver: str
     message: str
     model: Isolator = field(repr=False, compare=False)
+    _refined: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    @property
+    def method(self) -> str:
+        """Deprecated alias of :attr:`strategy`."""
+        warnings.warn("FrequencyResponse.method is deprecated; use .strategy", DeprecationWarning,
+                      stacklevel=2)
+        return self.strategy
+
+    def _refiner(self) -> CurveRefiner:
+        if "refiner" not in self._refined:
+            hb = HarmonicBalance(self.model, self.harmonics, self.force_amplitude, self.samples)
+            self._refined["refiner"] = CurveRefiner(
+                hb, self.omega, self.coefficients, along_path=self.strategy == "continuation",
+                stability=self.stable is not None)
+        return self._refined["refiner"]
+
+    def _values(self, quantity: str) -> np.ndarray:
+        if quantity not in QUANTITIES:
+            raise ParameterError(f"quantity must be one of {', '.join(QUANTITIES)}, "
+                                 f"got {quantity!r}")
+        return getattr(self, quantity)
+
+    def _local_peaks(self, quantity: str) -> tuple[Peak, ...]:
+        key = ("peaks", quantity)
+        if key not in self._refined:
+            idx = local_maxima(self._values(quantity))
+            self._refined[key] = tuple(self._refiner().maximum_near(quantity, int(k)) for k in idx)
+        return self._refined[key]
+
+    def peaks(self, quantity: str = "amplitude_y1", omega_min: float | None = None,
+              omega_max: float | None = None) -> tuple[Peak, ...]:
+        """Local maxima of ``quantity`` (interior ones), refined between the points.
+
+        On a continuation path the maxima are along the path (a branch that
+        turns back can have its own).  ``omega_min``/``omega_max`` keep the
+        peaks whose refined frequency lies in that range (e.g. to skip the
+        rise towards ``omega -> 0`` of a free-floating system).
+
+        Parameters
+        ----------
+        quantity : {"amplitude_y1", "amplitude_y2", "transmissibility"}
+        omega_min, omega_max : float, optional
+
+        Examples
+        --------
+        >>> import biqs, numpy as np
+        >>> f = biqs.frequency_response(biqs.SMD.equivalent(biqs.Params()), np.linspace(4, 9, 11))
+        >>> p = f.peaks()[0]
+        >>> p.refined, round(p.omega, 4)
+        (True, 6.8287)
+        """
+        lo = -np.inf if omega_min is None else omega_min
+        hi = np.inf if omega_max is None else omega_max
+        return tuple(p for p in self._local_peaks(quantity) if lo <= p.omega <= hi)
+
+    def maximum(self, quantity: str = "transmissibility") -> Peak:
+        """The global maximum of ``quantity`` over the curve, refined between the points.
+
+        A maximum at an end point of the frequency range is reported with
+        ``boundary=True`` (the quantity still rises beyond the range).
+        """
+        key = ("maximum", quantity)
+        if key not in self._refined:
+            values = self._values(quantity)
+            candidates = list(self._local_peaks(quantity))
+            ends = (0, values.size - 1)
+            if values.size < 3 or not candidates or np.nanargmax(values) in ends:
+                k = int(np.nanargmax(values))
+                candidates.append(self._refiner().maximum_near(quantity, k))
+            self._refined[key] = max(candidates, key=lambda p: p.value)
+        return self._refined[key]
+
+    def summary(self) -> dict:
+        """The curve in plain numbers (JSON): refined peaks, maxima and folds, diagnostics.
+
+        Keys: ``peaks_y1``, ``peaks_y2`` (lists of ``{"omega", "amplitude",
+        "refined", "stable"}``), ``max_transmissibility`` and ``maxima`` (one
+        per quantity: ``{"omega", "value", "refined", "boundary", "stable"}``),
+        ``folds`` (``{"omega", "kind", "refined"}``), ``unstable_points``,
+        ``max_residual``, ``points``, ``harmonics``, ``samples``, ``strategy``,
+        ``solver``, ``message``.
+        """
+        def peak_list(quantity: str) -> list[dict]:
+            return [{"omega": p.omega, "amplitude": p.value, "refined": p.refined,
+                     "stable": p.stable} for p in self.peaks(quantity)]
+
+        maxima = {q: self.maximum(q).as_dict() for q in QUANTITIES}
+        return {
+            "peaks_y1": peak_list("amplitude_y1"), "peaks_y2": peak_list("amplitude_y2"),
+            "max_transmissibility": maxima["transmissibility"], "maxima": maxima,
+            "folds": [{"omega": fd.omega, "kind": fd.kind, "refined": fd.refined}
+                      for fd in self.folds],
+            "unstable_points": int(np.sum(~self.stable)) if self.stable is not None else None,
+            "max_residual": float(np.max(self.residual_norm)),
+            "points": int(self.omega.size), "harmonics": self.harmonics, "samples": self.samples,
+            "strategy": self.strategy, "solver": self.solver, "message": self.message,
+        }
+
+    def summary_lines(self, label: str = "") -> list[str]:
+        """The summary as text lines (what ``biqs frf`` prints), headed by ``label``."""
+        s = self.summary()
+
+        def tag(refined: bool, boundary: bool = False) -> str:
+            return ("refined" if refined else "grid value, next to a jump") + \
+                (", at the end of the range" if boundary else "")
+
+        lines = [f"{label.upper() + ': ' if label else ''}{s['points']} points, "
+                 f"HB{s['harmonics']} ({s['strategy']}), max residual {s['max_residual']:.2e}, "
+                 f"{s['message']}"]
+        for pk in s["peaks_y1"]:
+            lines.append(f"  peak of A_y1: {pk['amplitude']:.6g} at omega = {pk['omega']:.6g} "
+                         f"({tag(pk['refined'])})")
+        mt = s["max_transmissibility"]
+        lines.append(f"  max T_d: {mt['value']:.6g} at omega = {mt['omega']:.6g} "
+                     f"({tag(mt['refined'], mt['boundary'])})")
+        for fd in s["folds"]:
+            lines.append(f"  fold ({fd['kind']}) at omega = {fd['omega']:.6g} "
+                         f"({tag(fd['refined'])})")
+        return lines
+
+    def compare_steady_state(self, points: int, **options) -> SteadyStateComparison:
+        """The Fig. 8 check: RK4 steady states at ``points`` frequencies across the curve.
+
+        The frequencies are evenly spaced over the curve's range; the HB
+        amplitudes there are interpolated between the curve's points (sorted by
+        ``omega``).  ``options`` go to :func:`steady_state_amplitudes`.
+        """
+        n = check_positive_integer("points", points)
+        steady = steady_state_amplitudes(self.model, np.linspace(self.omega.min(), self.omega.max(),
+                                                                 n), self.force_amplitude, **options)
+        order = np.argsort(self.omega)
+        at = [np.interp(steady.omega, self.omega[order], v[order])
+              for v in (self.amplitude_y1, self.amplitude_y2)]
+        return SteadyStateComparison(steady=steady, hb_amplitude_y1=at[0], hb_amplitude_y2=at[1])
 
     def as_columns(self) -> dict[str, np.ndarray]:
         """Per-point columns (for CSV)."""
@@ -101,10 +247,23 @@ class FrequencyResponse:
         return cols
 
 
+def _progress_bar(progress: bool | None, points: int | None, work: float):
+    """A tqdm bar on stderr (points solved), or None: see :func:`frequency_response`."""
+    if progress is None:
+        progress = bool(getattr(sys.stderr, "isatty", lambda: False)()) and work > LONG_WORK
+    if not progress:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=points, file=sys.stderr, unit="point", desc="frequency response",
+                leave=True)
+
+
 def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float = 2.0,
-                       harmonics: int = 1, method: str = "sweep", solver: str = "newton", *,
+                       harmonics: int = 1, strategy: str = "sweep", solver: str = "newton", *,
                        samples: int | None = None, tol: float = 1e-10, stability: bool = True,
-                       ds: float = 0.02, ds_max: float = 0.2, max_points: int = 20000
+                       ds: float = 0.02, ds_max: float = 0.2, max_points: int = 20000,
+                       progress: bool | None = None, method: str | None = None
                        ) -> FrequencyResponse:
     """Periodic response of an isolator to ``F = A cos(w t)`` by harmonic balance.
 
@@ -114,64 +273,76 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         One design (BIQS of any form, SMD, ...).
     omega : array_like
         Forcing frequencies (rad/s), finite and ``> 0``.  For
-        ``"continuation"`` the curve is followed from ``omega[0]`` to ``omega[-1]``.
+        ``"continuation"`` the curve is followed from ``omega[0]`` to
+        ``omega[-1]`` (exactly: the last point lies on ``omega[-1]``).
     force_amplitude : float
         ``A``.
     harmonics : int
         HB order ``N >= 1``.
-    method : {"sweep", "continuation"}
+    strategy : {"sweep", "continuation"}
+        How the frequencies are visited (module docstring).
     solver : {"newton", "oia"}
         Nonlinear solver of the sweep (continuation always uses Newton on the
-        augmented system).
+        bordered system).
     samples : int, optional
         AFT samples per period.
     tol : float
         Residual tolerance, relative to ``A``.
     stability : bool
         Compute Floquet multipliers.
+    ds, ds_max, max_points
+        Continuation: first and largest arclength step, most path points.
+    progress : bool or None
+        A tqdm bar on stderr counting the points solved: True always, False
+        never, None (default) only when stderr is a terminal and the work is
+        long (:data:`LONG_WORK`).
+    method : str, optional
+        Deprecated alias of ``strategy`` (DeprecationWarning).
 
     Raises
     ------
     ParameterError, ConvergenceError, GeometryLimitError
     """
+    if method is not None:
+        warnings.warn("frequency_response(method=...) is deprecated; use strategy=...",
+                      DeprecationWarning, stacklevel=2)
+        strategy = method
     omega = as_positive_array("omega", omega)
     A = as_real("force_amplitude", force_amplitude)
     if A == 0.0:
         raise ParameterError("force_amplitude must be non-zero")
     N = check_positive_integer("harmonics", harmonics)
-    if method not in METHODS:
-        raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    if strategy not in STRATEGIES:
+        raise ParameterError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}")
     if solver not in SOLVERS:
         raise ParameterError(f"solver must be one of {', '.join(SOLVERS)}, got {solver!r}")
     check_positive("tol", tol)
     hb = HarmonicBalance(model, N, A, samples)
-    batch = omega.size if method == "sweep" else 1
+    batch = omega.size if strategy == "sweep" else 1
     need = batch * (8.0 * 4 * hb.size**2 + 8.0 * 8 * hb.basis.samples)
     if need > MAX_WORKSPACE_BYTES:
         raise ParameterError(
             f"harmonics = {N} with {omega.size} frequencies needs about {need / 1e9:.3g} GB of "
             f"Jacobians, more than the limit of {MAX_WORKSPACE_BYTES / 1e9:g} GB; use fewer "
             "frequencies per call or a lower order")
+    points = omega.size if strategy == "sweep" else TYPICAL_PATH_POINTS
+    bar = _progress_bar(progress, omega.size if strategy == "sweep" else None,
+                        points * hb.size**2 * hb.basis.samples)
+    solved: Callable | None = None if bar is None else (lambda n=1, *_: bar.update(n))
     folds: tuple[Fold, ...] = ()
     message = "ok"
-    if method == "sweep":
-        X, iters = sweep(hb, omega, solver, tol)
-        hb.check_orbit(X, omega)
-        w = omega
-    else:
-        if omega.size < 2:
-            raise ParameterError("continuation needs omega[0] and omega[-1] (two values at least)")
-        start = solve_points(hb, omega[:1], hb.linear_guess(omega[:1]), "newton", tol)
-        if not start.success[0]:
-            start = solve_by_force_homotopy(hb, omega[:1], "newton", tol)
-        if not start.success[0]:
-            raise solve_failure(hb, float(omega[0]), start.x[0], start, "newton")
-        hb.check_orbit(start.x, omega[:1])
-        xs = np.max(hb.scales(np.array([hb.omega_ref]))[0], axis=0)
-        path = continue_curve(hb.curve_equations, start.x[0], float(omega[0]),
-            float(omega[-1]), x_scale=xs, f_scale=abs(A), tol=tol, ds=ds, ds_max=ds_max,
-            max_points=max_points, check=lambda x, w_: hb.check_orbit(x[None], np.array([w_])))
-        X, w, iters, folds, message = path.x, path.omega, path.iterations, path.folds, path.message
+    try:
+        if strategy == "sweep":
+            X, iters = sweep(hb, omega, solver, tol, on_points=solved)
+            hb.check_orbit(X, omega)
+            w = omega
+        else:
+            X, w, iters, folds, message = _continuation(hb, omega, tol, ds, ds_max, max_points,
+                                                        None if bar is None else
+                                                        (lambda _w: bar.update(1)))
+    finally:
+        if bar is not None:
+            bar.close()
     R = hb.evaluate(X, w, jacobian=False).residual
     residual = np.max(np.abs(R), axis=1) / abs(A)
     a, b = hb.split(X)
@@ -189,5 +360,24 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         mean_y1=a[:, 0].copy(), mean_y2=b[:, 0].copy(), transmissibility=td, coefficients=X,
         residual_norm=residual, stable=stable, max_multiplier=mult, folds=folds,
         iterations=np.asarray(iters), harmonics=N, samples=hb.basis.samples, force_amplitude=A,
-        method=method, solver=solver if method == "sweep" else "newton", message=message,
+        strategy=strategy, solver=solver if strategy == "sweep" else "newton", message=message,
         model=model)
+
+
+def _continuation(hb: HarmonicBalance, omega: np.ndarray, tol: float, ds: float, ds_max: float,
+                  max_points: int, on_point: Callable[[float], None] | None):
+    """The continuation strategy: the first point solved, then the path to ``omega[-1]``."""
+    if omega.size < 2:
+        raise ParameterError("continuation needs omega[0] and omega[-1] (two values at least)")
+    start = solve_points(hb, omega[:1], hb.linear_guess(omega[:1]), "newton", tol)
+    if not start.success[0]:
+        start = solve_by_force_homotopy(hb, omega[:1], "newton", tol)
+    if not start.success[0]:
+        raise solve_failure(hb, float(omega[0]), start.x[0], start, "newton")
+    hb.check_orbit(start.x, omega[:1])
+    xs, _, fs = curve_scaling(hb, float(omega[0]), float(omega[-1]))
+    path = continue_curve(hb.curve_equations, start.x[0], float(omega[0]), float(omega[-1]),
+                          x_scale=xs, f_scale=fs, tol=tol, ds=ds, ds_max=ds_max,
+                          max_points=max_points, on_point=on_point,
+                          check=lambda x, w_: hb.check_orbit(x[None], np.array([w_])))
+    return path.x, path.omega, path.iterations, path.folds, path.message

@@ -13,7 +13,7 @@ from ..models.forcing import Harmonic
 from ..models.linear import fastest_linear_rate
 from ..solvers.integrate import integrate
 
-__all__ = ["SteadyState", "steady_state_amplitudes"]
+__all__ = ["SteadyState", "SteadyStateComparison", "steady_state_amplitudes"]
 
 
 @dataclass(frozen=True)
@@ -57,3 +57,49 @@ def steady_state_amplitudes(model: Isolator, omega: ArrayLike, force_amplitude: 
         amp2[b] = 0.5 * np.ptp(r.y2[last, b])
     return SteadyState(omega=omega, amplitude_y1=amp1, amplitude_y2=amp2,
                        periods=int(periods_each.max()), steps_per_period=int(spp_each.min()))
+
+
+@dataclass(frozen=True)
+class SteadyStateComparison:
+    """HB amplitudes against the steady states of long RK4 runs (the paper's Fig. 8 check).
+
+    Attributes
+    ----------
+    steady : SteadyState
+        The RK4 steady states, at ``P`` frequencies.
+    hb_amplitude_y1, hb_amplitude_y2 : ndarray (P,)
+        The HB curve's amplitudes at those frequencies (linear interpolation
+        between its points, along increasing ``omega``).
+    """
+
+    steady: SteadyState
+    hb_amplitude_y1: np.ndarray
+    hb_amplitude_y2: np.ndarray
+
+    @property
+    def relative_difference_y1(self) -> np.ndarray:
+        """``|A_HB / A_RK4 - 1|`` of ``y1`` per frequency (P,)."""
+        return np.abs(self.hb_amplitude_y1 / self.steady.amplitude_y1 - 1)
+
+    @property
+    def relative_difference_y2(self) -> np.ndarray:
+        """``|A_HB / A_RK4 - 1|`` of ``y2`` per frequency (P,)."""
+        return np.abs(self.hb_amplitude_y2 / self.steady.amplitude_y2 - 1)
+
+    def summary(self) -> dict:
+        """``points`` and the largest relative differences (plain numbers for JSON)."""
+        return {"points": int(self.steady.omega.size),
+                "max_relative_difference_y1": float(np.max(self.relative_difference_y1)),
+                "max_relative_difference_y2": float(np.max(self.relative_difference_y2))}
+
+    def summary_lines(self) -> list[str]:
+        """The check in one line of text."""
+        s = self.summary()
+        return [f"RK4 check at {s['points']} frequencies: A_y1 within "
+                f"{100 * s['max_relative_difference_y1']:.3g} % of the HB curve"]
+
+    def as_columns(self) -> dict[str, np.ndarray]:
+        """Per-frequency columns (for CSV): the RK4 amplitudes (and HB's beside them)."""
+        return {"omega": self.steady.omega, "amplitude_y1": self.steady.amplitude_y1,
+                "amplitude_y2": self.steady.amplitude_y2,
+                "hb_amplitude_y1": self.hb_amplitude_y1, "hb_amplitude_y2": self.hb_amplitude_y2}

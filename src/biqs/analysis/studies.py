@@ -110,26 +110,30 @@ class FrequencyStudy:
 
     def peaks(self, which: str = "amplitude_y1", omega_min: float | None = None
               ) -> list[list[tuple[float, float]]]:
-        """Interior maxima ``(omega, value)`` of each design's curve."""
-        from .frequency_response import peaks
+        """Interior maxima ``(omega, value)`` of each design's curve, refined between the points.
 
-        return [peaks(f.omega, getattr(f, which), omega_min) for f in self.responses]
+        The pairs of :meth:`FrequencyResponse.peaks
+        <biqs.analysis.frequency_response.FrequencyResponse.peaks>` (see there
+        for the :class:`~biqs.analysis.curves.Peak` with its ``refined`` flag).
+        """
+        return [[(p.omega, p.value) for p in f.peaks(which, omega_min)] for f in self.responses]
 
 
 def frequency_study(base: Params, parameter: str, values: ArrayLike, omega: ArrayLike, *,
                     force_amplitude: float = 2.0, harmonics: int = 1, isolator: str = "biqs",
-                    form: str = "exact", method: str = "sweep", solver: str = "newton",
+                    form: str = "exact", strategy: str = "sweep", solver: str = "newton",
                     stability: bool = False) -> FrequencyStudy:
     """Frequency responses for ``parameter`` over ``values`` (Figs. 10-15).
 
     Each design's curve is solved in one batched harmonic-balance sweep over
-    all frequencies (:func:`~biqs.analysis.frequency_response.frequency_response`).
+    all frequencies (:func:`~biqs.analysis.frequency_response.frequency_response`;
+    ``strategy`` is its ``"sweep"`` or ``"continuation"``).
     """
     from .frequency_response import frequency_response
 
     designs = designs_varying(base, parameter, values)
     responses = tuple(frequency_response(make_isolator(p, isolator, form), omega, force_amplitude,
-                                         harmonics, method, solver, stability=stability)
+                                         harmonics, strategy, solver, stability=stability)
                       for p in designs)
     return FrequencyStudy(parameter=parameter, values=np.atleast_1d(np.asarray(values, dtype=float)),
                           designs=tuple(designs), responses=responses)

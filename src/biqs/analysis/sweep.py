@@ -19,6 +19,8 @@ raising the force in steps (:func:`solve_by_force_homotopy`).
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 
 from ..errors import ConvergenceError, GeometryLimitError
@@ -126,8 +128,8 @@ def same_solution(x: np.ndarray, y: np.ndarray, scale: np.ndarray) -> np.ndarray
     return np.max(np.abs(x - y) / scale, axis=-1) < SAME_SOLUTION
 
 
-def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float
-           ) -> tuple[np.ndarray, np.ndarray]:
+def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
+          on_points: Callable[[int], None] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Solutions of a warm-started sweep, computed in batches.
 
     Semantics are those of a sequential sweep: the point ``j`` is the
@@ -136,7 +138,11 @@ def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float
     point from its predecessor.  Where both agree, the sequential sweep would
     have found the same solution; from the first disagreement (a jump at a
     fold) the sweep goes point by point until it rejoins the batch.
+
+    Returns the solutions (K, n) and the iterations per point (K,);
+    ``on_points(count)`` is told each time ``count`` more points are final.
     """
+    done = on_points if on_points is not None else (lambda count: None)
     K = omega.size
     guess = hb.linear_guess(omega)
     xs, fs = hb.scales(omega, guess)
@@ -149,6 +155,7 @@ def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float
             raise solve_failure(hb, float(omega[0]), again.x[0], again, solver)
         hb.check_orbit(again.x, omega[:1])
         X[0], ok[0] = again.x[0], True
+    done(1)
     k = 1
     while k < K:
         idx = np.arange(k, K)
@@ -156,9 +163,11 @@ def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float
         bad = np.flatnonzero(~agree)
         if bad.size == 0:
             iters[idx] += warm_iters
+            done(idx.size)
             break
         m = int(bad[0])
         iters[idx[:m]] += warm_iters[:m]
+        done(m)
         j = k + m
         # sequential from the jump until the sweep rejoins the batched solutions
         while j < K:
@@ -172,11 +181,13 @@ def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float
                     iters[j] += extra
                 iters[j] += one.iterations[0]
                 j += 1
+                done(1)
                 break
             hb.check_orbit(one.x, omega[j:j + 1])        # a sweep cannot go past the limit
             rejoined = ok[j] and same_solution(one.x, X[j:j + 1], xs[j:j + 1])[0]
             X[j], ok[j], iters[j] = one.x[0], True, one.iterations[0]
             j += 1
+            done(1)
             if rejoined:
                 break
         k = j
