@@ -5,13 +5,16 @@
   :mod:`.sweep` (the sweep strategy), :mod:`.curves` (peaks, refinement) and
   :mod:`.steady_state` (the RK4 check of Fig. 8);
 * :mod:`.studies` — one parameter varied over a list of values.
+
+The function :func:`biqs.frequency_response` is not re-exported here, where
+its name would hide the module :mod:`biqs.analysis.frequency_response`.
 """
 
 from .curves import Peak
-from .frequency_response import FrequencyResponse, frequency_response
+from .frequency_response import FrequencyResponse
 from .impulse import ImpulseMetrics, ImpulseResponse, impulse_metrics, impulse_response
 from .steady_state import SteadyState, SteadyStateComparison, steady_state_amplitudes
 
 __all__ = ["impulse_response", "impulse_metrics", "ImpulseResponse", "ImpulseMetrics",
-           "frequency_response", "FrequencyResponse", "Peak", "steady_state_amplitudes",
+           "FrequencyResponse", "Peak", "steady_state_amplitudes",
            "SteadyState", "SteadyStateComparison"]
