@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import biqs
+from biqs.analysis.curves import curve_scaling
 from biqs.analysis.frequency_response import frequency_response
 from biqs.solvers.continuation import (MAX_ANGLE, ScaledCurve, StepRule, continue_curve, correct,
                                        window_crossing)
@@ -54,22 +55,28 @@ def test_frequency_response_continuation_stays_in_the_window():
 
 def test_folds_are_refined_to_the_extremum_of_omega():
     """A fold is where omega is extremal along the path: a dense re-solve around it agrees."""
-    hb, path, curve = _path(8.0, 5.0, harmonics=3)
-    for fold in path.folds:
+    f = frequency_response(biqs.BIQS(SOFT), [8.0, 5.0], 0.5, harmonics=3, strategy="continuation",
+                           stability=False)
+    hb = HarmonicBalance(biqs.BIQS(SOFT), 3, 0.5)
+    curve = ScaledCurve(hb.curve_equations, *curve_scaling(hb, 8.0, 5.0))
+    assert len(f.folds) == 2
+    for fold in f.folds:
         assert fold.refined
         i = fold.index
-        z0 = curve.z(path.x[i], path.omega[i])
-        z1 = curve.z(path.x[i + 1], path.omega[i + 1])
+        z0 = curve.z(f.coefficients[i], f.omega[i])
+        z1 = curve.z(f.coefficients[i + 1], f.omega[i + 1])
         chord = (z1 - z0) / np.linalg.norm(z1 - z0)
         ws = []
         for f_ in np.linspace(0.0, 1.0, 2001):
-            z, _, _, ok = correct(curve, z0 + f_ * (z1 - z0), chord, 1e-12)
-            assert ok
-            ws.append(curve.omega(z))
+            c = correct(curve, z0 + f_ * (z1 - z0), chord, 1e-12)
+            assert c.converged
+            ws.append(curve.omega(c.z))
         dense = max(ws) if fold.kind == "right" else min(ws)
         assert fold.omega == pytest.approx(dense, rel=1e-6)
         R = hb.evaluate(fold.x, fold.omega, jacobian=False).residual
         assert np.max(np.abs(R)) / 0.5 < 1e-9
+    s = f.summary()
+    assert all(fd["refined"] for fd in s["folds"])
 
 
 def test_step_rule_follows_curvature():

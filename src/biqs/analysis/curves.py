@@ -4,7 +4,7 @@ A grid maximum is only as good as the grid (a 1000-point sweep of 0.3-30 rad/s
 puts the transmissibility peak of the reference design 7 % low).  The
 :class:`CurveRefiner` re-solves the harmonic balance (Section 3.2) between the
 points around a grid maximum and locates the maximum by bounded Brent
-(:func:`~biqs.solvers.continuation.refine_extremum`):
+(:func:`refine_extremum`, probes by :func:`~biqs.solvers.continuation.correct`):
 
 * on a sweep, each probe is the HB solution at a fixed intermediate frequency,
   warm-started from the interpolation of its neighbours — a plain Newton solve;
@@ -12,7 +12,8 @@ points around a grid maximum and locates the maximum by bounded Brent
   hyperplane normal to the chord through the interpolation, so that peaks and
   folds are found along the path even where it turns back.
 
-The result is a :class:`Peak`; ``refined`` says whether it is located to
+Folds of a path are refined the same way, as extrema of ``w`` along it
+(:meth:`CurveRefiner.fold`).  The result is a :class:`Peak`; ``refined`` says whether it is located to
 :data:`REFINE_TOLERANCE` between the points (False only where the curve jumps
 next to it, as a sweep does at a fold).  :func:`peaks` is the older grid-level
 tool (parabola through three points), kept for callers of that function.
@@ -20,25 +21,32 @@ tool (parabola through three points), kept for callers of that function.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import Callable
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
 from ..errors import ParameterError
-from ..solvers.continuation import ScaledCurve, refine_extremum
+from ..solvers.continuation import Fold, ScaledCurve, correct
 from ..solvers.harmonic_balance import HarmonicBalance, half_peak_to_peak
 from ..solvers.stability import floquet_multipliers, is_stable
 
-__all__ = ["Peak", "CurveRefiner", "QUANTITIES", "REFINE_TOLERANCE", "curve_scaling", "peaks"]
+__all__ = ["Peak", "CurveRefiner", "Extremum", "refine_extremum", "QUANTITIES",
+           "REFINE_TOLERANCE", "JUMP_FRACTION", "curve_scaling", "local_maxima", "peaks"]
 
 #: The quantities whose peaks and maxima are reported.
 QUANTITIES = ("amplitude_y1", "amplitude_y2", "transmissibility")
 #: Relative accuracy of a refined peak's frequency: the Brent search stops when the
-#: bracket is this small relative to the segment (so ``omega`` is good to ~1e-9
-#: relative), and the probes are solved to a residual of 1e-12 of the force.
+#: bracket is 1e-3 of this relative to the segment, and the probes are solved to a
+#: residual of 1e-12 of the force, so the value is good to ~1e-12 and the frequency
+#: to ~1e-6 of the peak's width (the value's flatness at a maximum is the limit).
 REFINE_TOLERANCE = 1e-6
 PROBE_RESIDUAL = 1e-12
 _S_TOLERANCE = 1e-3 * REFINE_TOLERANCE
+#: A refinement probe that lands farther than this fraction of its segment's length
+#: from the prediction is on another branch (a jump in a sweep), not on the segment.
+JUMP_FRACTION = 0.25
 
 
 @dataclass(frozen=True)
@@ -80,6 +88,95 @@ class Peak:
         return {"omega": float(self.omega), "value": float(self.value),
                 "refined": bool(self.refined), "boundary": bool(self.boundary),
                 "stable": None if self.stable is None else bool(self.stable)}
+
+
+@dataclass(frozen=True)
+class Extremum:
+    """The result of :func:`refine_extremum`.
+
+    Attributes
+    ----------
+    z : ndarray (n+1,)
+        The scaled point.
+    value : float
+        The objective there.
+    refined : bool
+        True when it is an extremum located between the nodes to the
+        tolerance, or a node that is an extremum of the whole (searched)
+        piece; False when a segment had to be left out (a jump) or the
+        corrector failed there.
+    at_node : int or None
+        The node index when the extremum is a node (e.g. a boundary maximum).
+    """
+
+    z: np.ndarray
+    value: float
+    refined: bool
+    at_node: int | None
+
+
+def refine_extremum(curve: ScaledCurve, nodes: np.ndarray, objective: Callable[[np.ndarray], float],
+                    *, directions: np.ndarray | None = None, tol: float = 1e-12,
+                    s_tol: float = 1e-10) -> Extremum:
+    """The maximum of ``objective(z)`` along the path through ``nodes`` (m, n+1), m >= 2.
+
+    The piece is parametrised by ``s`` in ``[0, m - 1]``: ``s = j + f`` is the
+    point of the curve on the hyperplane through ``nodes[j] + f (nodes[j+1] -
+    nodes[j])`` with normal ``directions[j]`` (default: the chord; the ``w``
+    axis for a sweep, whose points are solutions at fixed frequency), found by
+    :func:`correct` from that prediction.  Bounded Brent on ``s`` to ``s_tol``.
+    A segment whose midpoint lands off the chord by more than
+    :data:`JUMP_FRACTION` of its length joins two branches (a jump) and is left out.
+    """
+    nodes = np.asarray(nodes, dtype=float)
+    m = nodes.shape[0]
+    if directions is None:
+        chords = np.diff(nodes, axis=0)
+        directions = chords / np.linalg.norm(chords, axis=1, keepdims=True)
+    failures: list[float] = []
+
+    def point(s: float) -> tuple[np.ndarray, bool]:
+        j = min(int(np.floor(s)), m - 2)
+        f = s - j
+        z_pred = nodes[j] + f * (nodes[j + 1] - nodes[j])
+        c = correct(curve, z_pred, directions[j], tol)
+        length = np.linalg.norm(nodes[j + 1] - nodes[j])
+        return c.z, c.converged and np.linalg.norm(c.z - z_pred) <= JUMP_FRACTION * length
+
+    usable = [point(j + 0.5)[1] for j in range(m - 1)]
+    node_values = np.array([objective(zn) for zn in nodes])
+    # the searched piece: the run of usable segments around the best node
+    best = int(np.nanargmax(node_values))
+    lo = best
+    while lo > 0 and usable[lo - 1]:
+        lo -= 1
+    hi = best
+    while hi < m - 1 and usable[hi]:
+        hi += 1
+    complete = lo == 0 and hi == m - 1
+
+    def minus(s: float) -> float:
+        z, ok = point(s)
+        if not ok:
+            failures.append(s)
+            return np.inf
+        v = objective(z)
+        return -v if np.isfinite(v) else np.inf
+
+    if hi > lo:
+        found = minimize_scalar(minus, bounds=(lo, hi), method="bounded",
+                                options={"xatol": s_tol})
+        z, ok = point(float(found.x))
+        value = objective(z) if ok else -np.inf
+    else:
+        value, ok = -np.inf, False
+    if ok and value > node_values[best]:
+        return Extremum(z=z, value=float(value), refined=complete, at_node=None)
+    # the best node beats every interior point: a maximum at a node of the piece
+    inner = lo < best < hi
+    edge = (best == 0 and lo == 0) or (best == m - 1 and hi == m - 1)
+    return Extremum(z=nodes[best].copy(), value=float(node_values[best]),
+                    refined=complete and (inner or edge), at_node=best)
 
 
 def curve_scaling(hb: HarmonicBalance, omega_start: float, omega_end: float
@@ -155,6 +252,16 @@ class CurveRefiner:
         if node is not None:
             w = float(self.omega[node])
         return Peak(quantity, w, ext.value, ext.refined, k, self._stable(x, w), boundary=boundary)
+
+    def fold(self, fold: Fold) -> Fold:
+        """``fold`` (between the points ``fold.index`` and ``+ 1``) refined: the extremum of ``w``."""
+        sign = 1.0 if fold.kind == "right" else -1.0
+        ext = refine_extremum(self.curve, self.Z[fold.index:fold.index + 2],
+                              lambda z: sign * z[-1], tol=PROBE_RESIDUAL, s_tol=_S_TOLERANCE)
+        if not ext.refined or ext.at_node is not None:
+            return fold
+        return replace(fold, omega=float(self.curve.omega(ext.z)), x=self.curve.x(ext.z),
+                       refined=True)
 
     def _stable(self, x: np.ndarray, omega: float) -> bool | None:
         if not self.stability:

@@ -340,6 +340,8 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
             X, w, iters, folds, message = _continuation(hb, omega, tol, ds, ds_max, max_points,
                                                         None if bar is None else
                                                         (lambda _w: bar.update(1)))
+            refiner = CurveRefiner(hb, w, X, along_path=True, stability=False)
+            folds = tuple(refiner.fold(fd) for fd in folds)
     finally:
         if bar is not None:
             bar.close()

@@ -29,7 +29,7 @@ from ..solvers.nonlinear import SOLVERS, SolveResult
 
 __all__ = ["sweep", "solve_points", "solve_failure", "solve_by_force_homotopy",
            "reached_from_predecessors", "SAME_SOLUTION", "BASIN_CONTRACTION",
-           "HOMOTOPY_START", "HOMOTOPY_MAX_STEP", "HOMOTOPY_MIN_STEP"]
+           "HOMOTOPY_START", "HOMOTOPY_MAX_STEP", "HOMOTOPY_MIN_STEP", "ALREADY_THERE"]
 
 #: Two solutions are the same when they differ by less than this, relative to the
 #: scale of the unknowns (the solver's tolerance is 1e-10 on the residual, so the
@@ -43,6 +43,8 @@ BASIN_CONTRACTION = 0.25
 HOMOTOPY_START = 0.25
 HOMOTOPY_MAX_STEP = 0.5
 HOMOTOPY_MIN_STEP = 1.0 / 64
+#: A predecessor closer than this (scaled) to a solution already is that solution.
+ALREADY_THERE = 1e-9
 
 
 def solve_points(hb: HarmonicBalance, omega: np.ndarray, x0: np.ndarray, solver: str, tol: float,
@@ -88,7 +90,7 @@ def reached_from_predecessors(hb, omega, X, ok, idx, solver, tol, xs, fs):
             before = np.max(np.abs(start - X[idx]) / xs[idx], axis=1)
             after = np.max(np.abs(one_step - X[idx]) / xs[idx], axis=1)
         agree = ok[idx] & np.isfinite(after) & ((after <= BASIN_CONTRACTION * before)
-                                                | (before < 1e-9))
+                                                | (before < ALREADY_THERE))
     iters = np.ones(idx.size, dtype=int)
     rest = np.flatnonzero(~agree)
     if rest.size:

@@ -9,12 +9,11 @@
 * :class:`StepRule` — the step from the path's curvature (the angle between
   successive tangents) and the corrector's effort;
 * :func:`window_crossing` and :func:`land_on` — the stop rule: the path ends on the
-  edge of the frequency window, its last point corrected exactly onto it;
-* :func:`refine_extremum` — the extremum of a function of the point along a piece of the
-  path (a fold is an extremum of ``w``; a peak one of an amplitude).
+  edge of the frequency window, its last point corrected exactly onto it.
 
 A fold (turning point in ``w``) shows as a sign change of the tangent's ``w``
-component between two points; it is then refined on that segment.
+component between two points; it is located there by linear interpolation of
+that component (:mod:`biqs.analysis.curves` refines it along the path).
 """
 
 from __future__ import annotations
@@ -23,14 +22,13 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from ..errors import ConvergenceError, GeometryLimitError, ParameterError
 from .nonlinear import newton
 
-__all__ = ["ContinuationResult", "Fold", "StepRule", "ScaledCurve", "Extremum", "tangent",
-           "predict", "correct", "window_crossing", "land_on", "refine_extremum",
-           "continue_curve", "TARGET_ANGLE", "MAX_ANGLE", "JUMP_FRACTION"]
+__all__ = ["ContinuationResult", "Fold", "StepRule", "ScaledCurve", "Correction", "tangent",
+           "predict", "correct", "window_crossing", "land_on", "continue_curve",
+           "TARGET_ANGLE", "MAX_ANGLE"]
 
 #: ``evaluate(x, w) -> (R, dR/dx, dR/dw)`` for one point, ``x`` of shape (n,).
 Evaluate = Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray, np.ndarray]]
@@ -40,17 +38,14 @@ Evaluate = Callable[[np.ndarray, float], tuple[np.ndarray, np.ndarray, np.ndarra
 TARGET_ANGLE = 0.05
 #: A step whose tangent turns more than this (rad) is rejected and retried shorter.
 MAX_ANGLE = 0.12
-#: A refinement probe that lands farther than this fraction of its segment's length
-#: from the prediction is on another branch (a jump in a sweep), not on the segment.
-JUMP_FRACTION = 0.25
 
 
 @dataclass(frozen=True)
 class Fold:
     """A turning point of the curve in ``w``: ``index`` is the path point before it.
 
-    ``omega`` and ``x`` are refined on the segment (the extremum of ``w`` along
-    the path, to the corrector's tolerance) when ``refined`` is True.
+    ``omega`` and ``x`` are interpolated on the segment, or refined there (the
+    extremum of ``w`` along the path) when ``refined`` is True.
     """
 
     omega: float
@@ -141,9 +136,19 @@ def predict(z: np.ndarray, t: np.ndarray, ds: float) -> np.ndarray:
     return z + ds * t
 
 
+@dataclass(frozen=True)
+class Correction:
+    """A corrected point: ``z`` (n+1,), Newton ``iterations``, ``max |R|`` (scaled), ``converged``."""
+
+    z: np.ndarray
+    iterations: int
+    residual_norm: float
+    converged: bool
+
+
 def correct(curve: ScaledCurve, z_pred: np.ndarray, direction: np.ndarray, tol: float,
-            max_iter: int = 12) -> tuple[np.ndarray, int, float, bool]:
-    """Newton on ``[R(z); d.(z - z_pred)] = 0``; returns ``(z, iterations, ||R||, converged)``.
+            max_iter: int = 12) -> Correction:
+    """Newton on ``[R(z); d.(z - z_pred)] = 0`` from ``z_pred``.
 
     ``direction`` ``d`` (n+1,) is the normal of the hyperplane the point is
     sought on: the tangent (pseudo-arclength), a chord, or the ``w`` axis
@@ -157,7 +162,8 @@ def correct(curve: ScaledCurve, z_pred: np.ndarray, direction: np.ndarray, tol: 
 
     r = newton(curve.fun, z_pred[None], tol=tol, max_iter=max_iter, raise_on_failure=False,
                border=border)
-    return r.x[0], int(r.iterations[0]), float(r.residual_norm[0]), bool(r.success[0])
+    return Correction(z=r.x[0], iterations=int(r.iterations[0]),
+                      residual_norm=float(r.residual_norm[0]), converged=bool(r.success[0]))
 
 
 @dataclass
@@ -225,97 +231,8 @@ def land_on(curve: ScaledCurve, z_previous: np.ndarray, z_next: np.ndarray, omeg
     s = (omega - w0) / (w1 - w0) if w1 != w0 else 1.0
     z_pred = z_previous + s * (z_next - z_previous)
     z_pred[-1] = omega / curve.w_scale
-    z, _, _, ok = correct(curve, z_pred, np.eye(z_pred.size)[-1], tol)
-    return (z, True) if ok else (z_pred, False)
-
-
-@dataclass(frozen=True)
-class Extremum:
-    """The result of :func:`refine_extremum`.
-
-    Attributes
-    ----------
-    z : ndarray (n+1,)
-        The scaled point.
-    value : float
-        The objective there.
-    refined : bool
-        True when it is an extremum located between the nodes to the
-        tolerance, or a node that is an extremum of the whole (searched)
-        piece; False when a segment had to be left out (a jump) or the
-        corrector failed there.
-    at_node : int or None
-        The node index when the extremum is a node (e.g. a boundary maximum).
-    """
-
-    z: np.ndarray
-    value: float
-    refined: bool
-    at_node: int | None
-
-
-def refine_extremum(curve: ScaledCurve, nodes: np.ndarray, objective: Callable[[np.ndarray], float],
-                    *, directions: np.ndarray | None = None, tol: float = 1e-12,
-                    s_tol: float = 1e-10) -> Extremum:
-    """The maximum of ``objective(z)`` along the path through ``nodes`` (m, n+1), m >= 2.
-
-    The piece is parametrised by ``s`` in ``[0, m - 1]``: ``s = j + f`` is the
-    point of the curve on the hyperplane through ``nodes[j] + f (nodes[j+1] -
-    nodes[j])`` with normal ``directions[j]`` (default: the chord; the ``w``
-    axis for a sweep, whose points are solutions at fixed frequency), found by
-    :func:`correct` from that prediction.  Bounded Brent on ``s`` to ``s_tol``.
-    A segment whose midpoint lands off the chord by more than
-    :data:`JUMP_FRACTION` of its length joins two branches (a jump) and is left out.
-    """
-    nodes = np.asarray(nodes, dtype=float)
-    m = nodes.shape[0]
-    if directions is None:
-        chords = np.diff(nodes, axis=0)
-        directions = chords / np.linalg.norm(chords, axis=1, keepdims=True)
-    failures: list[float] = []
-
-    def point(s: float) -> tuple[np.ndarray, bool]:
-        j = min(int(np.floor(s)), m - 2)
-        f = s - j
-        z_pred = nodes[j] + f * (nodes[j + 1] - nodes[j])
-        z, _, _, ok = correct(curve, z_pred, directions[j], tol)
-        length = np.linalg.norm(nodes[j + 1] - nodes[j])
-        return z, ok and np.linalg.norm(z - z_pred) <= JUMP_FRACTION * length
-
-    usable = [point(j + 0.5)[1] for j in range(m - 1)]
-    node_values = np.array([objective(zn) for zn in nodes])
-    # the searched piece: the run of usable segments around the best node
-    best = int(np.nanargmax(node_values))
-    lo = best
-    while lo > 0 and usable[lo - 1]:
-        lo -= 1
-    hi = best
-    while hi < m - 1 and usable[hi]:
-        hi += 1
-    complete = lo == 0 and hi == m - 1
-
-    def minus(s: float) -> float:
-        z, ok = point(s)
-        if not ok:
-            failures.append(s)
-            return np.inf
-        v = objective(z)
-        return -v if np.isfinite(v) else np.inf
-
-    if hi > lo:
-        found = minimize_scalar(minus, bounds=(lo, hi), method="bounded",
-                                options={"xatol": s_tol})
-        z, ok = point(float(found.x))
-        value = objective(z) if ok else -np.inf
-    else:
-        value, ok = -np.inf, False
-    if ok and value > node_values[best]:
-        return Extremum(z=z, value=float(value), refined=complete, at_node=None)
-    # the best node beats every interior point: a maximum at a node of the piece
-    inner = lo < best < hi
-    edge = (best == 0 and lo == 0) or (best == m - 1 and hi == m - 1)
-    return Extremum(z=nodes[best].copy(), value=float(node_values[best]),
-                    refined=complete and (inner or edge), at_node=best)
+    c = correct(curve, z_pred, np.eye(z_pred.size)[-1], tol)
+    return (c.z, True) if c.converged else (z_pred, False)
 
 
 def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega_end: float, *,
@@ -351,10 +268,11 @@ def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega
     curve = ScaledCurve(evaluate, x_scale, abs(omega_end - omega_start), f_scale)
     e_w = np.eye(len(x0) + 1)[-1]
     # first point: Newton at fixed omega (the corrector on the hyperplane w = omega_start)
-    z, _, _, ok = correct(curve, curve.z(x0, omega_start), e_w, tol, max_iter=50)
-    if not ok:
+    first = correct(curve, curve.z(x0, omega_start), e_w, tol, max_iter=50)
+    if not first.converged:
         raise ConvergenceError(f"continuation could not solve its first point at omega = "
                                f"{omega_start:.6g}")
+    z = first.z
     R, J = curve.equations(z)
     t = tangent(J, None)
     if t[-1] * direction < 0:
@@ -368,7 +286,8 @@ def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega
         if len(path) >= max_points:
             message = f"stopped after {max_points} points before omega_end"
             break
-        z_new, it, norm, ok = correct(curve, predict(z, t, rule.ds), t, tol)
+        step = correct(curve, predict(z, t, rule.ds), t, tol)
+        z_new, it, norm, ok = step.z, step.iterations, step.residual_norm, step.converged
         if ok and check is not None:
             try:
                 check(curve.x(z_new), float(curve.omega(z_new)))
@@ -413,11 +332,10 @@ def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega
     Z, T = np.array(path), np.array(tangents)
     folds = []
     for i in np.flatnonzero(T[:-1, -1] * T[1:, -1] < 0):
-        kind = "right" if T[i, -1] > 0 else "left"      # omega has a local max / min there
-        sign = 1.0 if kind == "right" else -1.0
-        ext = refine_extremum(curve, Z[i:i + 2], lambda z_, s_=sign: s_ * z_[-1], tol=tol)
-        folds.append(Fold(omega=float(curve.omega(ext.z)), x=curve.x(ext.z), index=int(i),
-                          kind=kind, refined=ext.refined and ext.at_node is None))
+        ta, tb = T[i, -1], T[i + 1, -1]
+        zf = Z[i] + ta / (ta - tb) * (Z[i + 1] - Z[i])      # where the w-component vanishes
+        kind = "right" if ta > 0 else "left"                # omega has a local max / min there
+        folds.append(Fold(omega=float(curve.omega(zf)), x=curve.x(zf), index=int(i), kind=kind))
     return ContinuationResult(x=curve.x(Z), omega=curve.omega(Z), tangents=T,
                               folds=tuple(folds), iterations=np.array(iters),
                               residual_norm=np.array(norms), steps_rejected=rejected,
