@@ -33,7 +33,8 @@ from ..solvers.harmonic_balance import HarmonicBalance, half_peak_to_peak
 from ..solvers.stability import floquet_multipliers, is_stable
 
 __all__ = ["Peak", "CurveRefiner", "Extremum", "refine_extremum", "QUANTITIES",
-           "REFINE_TOLERANCE", "JUMP_FRACTION", "curve_scaling", "local_maxima", "peaks"]
+           "REFINE_TOLERANCE", "JUMP_FRACTION", "curve_scaling", "local_maxima", "peaks",
+           "response_quantities"]
 
 #: The quantities whose peaks and maxima are reported.
 QUANTITIES = ("amplitude_y1", "amplitude_y2", "transmissibility")
@@ -133,7 +134,6 @@ def refine_extremum(curve: ScaledCurve, nodes: np.ndarray, objective: Callable[[
     if directions is None:
         chords = np.diff(nodes, axis=0)
         directions = chords / np.linalg.norm(chords, axis=1, keepdims=True)
-    failures: list[float] = []
 
     def point(s: float) -> tuple[np.ndarray, bool]:
         j = min(int(np.floor(s)), m - 2)
@@ -158,7 +158,6 @@ def refine_extremum(curve: ScaledCurve, nodes: np.ndarray, objective: Callable[[
     def minus(s: float) -> float:
         z, ok = point(s)
         if not ok:
-            failures.append(s)
             return np.inf
         v = objective(z)
         return -v if np.isfinite(v) else np.inf
@@ -177,6 +176,19 @@ def refine_extremum(curve: ScaledCurve, nodes: np.ndarray, objective: Callable[[
     edge = (best == 0 and lo == 0) or (best == m - 1 and hi == m - 1)
     return Extremum(z=nodes[best].copy(), value=float(node_values[best]),
                     refined=complete and (inner or edge), at_node=best)
+
+
+def response_quantities(hb: HarmonicBalance, X: np.ndarray) -> dict[str, np.ndarray]:
+    """The :data:`QUANTITIES` of the periodic responses with HB coefficients ``X`` (P, n).
+
+    Half peak-to-peak amplitudes ``A_y1``, ``A_y2`` and ``T_d = A_y2 / A_y1``
+    (Section 4.4.4), each of shape (P,).
+    """
+    a, b = hb.split(X)
+    amp1, amp2 = half_peak_to_peak(a, hb.harmonics), half_peak_to_peak(b, hb.harmonics)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        td = amp2 / amp1
+    return {"amplitude_y1": amp1, "amplitude_y2": amp2, "transmissibility": td}
 
 
 def curve_scaling(hb: HarmonicBalance, omega_start: float, omega_end: float
@@ -221,16 +233,10 @@ class CurveRefiner:
 
     def value(self, quantity: str, x: np.ndarray) -> float:
         """``quantity`` of the periodic response with coefficients ``x`` (n,)."""
-        a, b = self.hb.split(x[None])
-        N = self.hb.harmonics
-        if quantity == "amplitude_y1":
-            return float(half_peak_to_peak(a, N)[0])
-        if quantity == "amplitude_y2":
-            return float(half_peak_to_peak(b, N)[0])
-        if quantity == "transmissibility":
-            with np.errstate(divide="ignore", invalid="ignore"):
-                return float(half_peak_to_peak(b, N)[0] / half_peak_to_peak(a, N)[0])
-        raise ParameterError(f"quantity must be one of {', '.join(QUANTITIES)}, got {quantity!r}")
+        if quantity not in QUANTITIES:
+            raise ParameterError(f"quantity must be one of {', '.join(QUANTITIES)}, "
+                                 f"got {quantity!r}")
+        return float(response_quantities(self.hb, x[None])[quantity][0])
 
     def maximum_near(self, quantity: str, k: int) -> Peak:
         """The maximum of ``quantity`` between the points ``k - 1`` and ``k + 1``, refined."""

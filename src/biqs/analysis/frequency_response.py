@@ -30,10 +30,11 @@ from .._validation import as_positive_array, as_real, check_positive, check_posi
 from ..errors import ParameterError
 from ..models.base import Isolator
 from ..solvers.continuation import Fold, continue_curve
-from ..solvers.harmonic_balance import HarmonicBalance, half_peak_to_peak
+from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.nonlinear import SOLVERS
 from ..solvers.stability import floquet_multipliers, is_stable
-from .curves import QUANTITIES, CurveRefiner, Peak, curve_scaling, local_maxima, peaks
+from .curves import (QUANTITIES, CurveRefiner, Peak, curve_scaling, local_maxima, peaks,
+                     response_quantities)
 from .steady_state import SteadyState, SteadyStateComparison, steady_state_amplitudes
 from .sweep import solve_by_force_homotopy, solve_failure, solve_points, sweep
 
@@ -353,13 +354,12 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         mu = floquet_multipliers(hb, X, w)
         mult = np.max(np.abs(mu), axis=1)
         stable = is_stable(mu)
-    amp1, amp2 = half_peak_to_peak(a, N), half_peak_to_peak(b, N)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        td = amp2 / amp1
+    q = response_quantities(hb, X)
     return FrequencyResponse(
-        omega=w, amplitude_y1=amp1, amplitude_y2=amp2,
+        omega=w, amplitude_y1=q["amplitude_y1"], amplitude_y2=q["amplitude_y2"],
         first_harmonic_y1=np.hypot(a[:, 1], a[:, 2]), first_harmonic_y2=np.hypot(b[:, 1], b[:, 2]),
-        mean_y1=a[:, 0].copy(), mean_y2=b[:, 0].copy(), transmissibility=td, coefficients=X,
+        mean_y1=a[:, 0].copy(), mean_y2=b[:, 0].copy(), transmissibility=q["transmissibility"],
+        coefficients=X,
         residual_norm=residual, stable=stable, max_multiplier=mult, folds=folds,
         iterations=np.asarray(iters), harmonics=N, samples=hb.basis.samples, force_amplitude=A,
         strategy=strategy, solver=solver if strategy == "sweep" else "newton", message=message,
@@ -377,9 +377,9 @@ def _continuation(hb: HarmonicBalance, omega: np.ndarray, tol: float, ds: float,
     if not start.success[0]:
         raise solve_failure(hb, float(omega[0]), start.x[0], start, "newton")
     hb.check_orbit(start.x, omega[:1])
-    xs, _, fs = curve_scaling(hb, float(omega[0]), float(omega[-1]))
+    xs, ws, fs = curve_scaling(hb, float(omega[0]), float(omega[-1]))
     path = continue_curve(hb.curve_equations, start.x[0], float(omega[0]), float(omega[-1]),
-                          x_scale=xs, f_scale=fs, tol=tol, ds=ds, ds_max=ds_max,
+                          x_scale=xs, w_scale=ws, f_scale=fs, tol=tol, ds=ds, ds_max=ds_max,
                           max_points=max_points, on_point=on_point,
                           check=lambda x, w_: hb.check_orbit(x[None], np.array([w_])))
     return path.x, path.omega, path.iterations, path.folds, path.message

@@ -236,7 +236,8 @@ def land_on(curve: ScaledCurve, z_previous: np.ndarray, z_next: np.ndarray, omeg
 
 
 def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega_end: float, *,
-                   x_scale: np.ndarray, f_scale: float, tol: float = 1e-10,
+                   x_scale: np.ndarray, f_scale: float, w_scale: float | None = None,
+                   tol: float = 1e-10,
                    ds: float = 0.05, ds_min: float = 1e-6, ds_max: float = 0.5,
                    max_points: int = 20000,
                    check: Callable[[np.ndarray, float], None] | None = None,
@@ -253,7 +254,8 @@ def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega
     x0 : ndarray (n,)
         A solution (or a good guess) at ``omega_start``.
     x_scale : ndarray (n,)
-        Scale of the unknowns; ``f_scale`` the scale of the residual.
+        Scale of the unknowns; ``f_scale`` the scale of the residual;
+        ``w_scale`` that of the frequency (default: the window's width).
     ds, ds_min, ds_max : float
         Initial, smallest and largest arclength step (scaled variables).
     check : callable, optional
@@ -265,7 +267,8 @@ def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega
     if omega_start == omega_end:
         raise ParameterError("omega_start and omega_end must differ")
     direction = 1.0 if omega_end > omega_start else -1.0
-    curve = ScaledCurve(evaluate, x_scale, abs(omega_end - omega_start), f_scale)
+    curve = ScaledCurve(evaluate, x_scale, abs(omega_end - omega_start) if w_scale is None
+                        else w_scale, f_scale)
     e_w = np.eye(len(x0) + 1)[-1]
     # first point: Newton at fixed omega (the corrector on the hyperplane w = omega_start)
     first = correct(curve, curve.z(x0, omega_start), e_w, tol, max_iter=50)
