@@ -1,0 +1,58 @@
+"""The ``biqs`` command line: ``biqs info | impulse | frf | reproduce``.
+
+The commands only parse, call the library and print.  Bad input — an unknown
+flag, an unknown config key, a value out of range, a geometry that breaks, a
+solver that fails — prints one line on stderr and exits with status 2; there is
+never a traceback.
+
+Layout: :mod:`~biqs.cli.options` (shared options, config loading),
+:mod:`~biqs.cli.output` (writing files), :mod:`~biqs.cli.messages` (errors and
+number formatting) and one module per command.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import click
+
+from .. import __version__
+from ..errors import BiqsError
+from . import frf, impulse, info, reproduce
+from .messages import CliError
+from .options import PARAM_KEYS, build_params
+
+__all__ = ["cli", "main", "CliError", "build_params", "PARAM_KEYS"]
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="biqs")
+def cli() -> None:
+    """Nonlinear dynamics of BIQS spacecraft vibration isolators."""
+
+
+for _command in (info.info, impulse.impulse, frf.frf, reproduce.reproduce):
+    cli.add_command(_command)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point: run the command line, turning every error into one stderr line."""
+    args = sys.argv[1:] if argv is None else list(argv)
+    if not args:
+        with click.Context(cli, info_name="biqs") as ctx:
+            click.echo(cli.get_help(ctx))
+        return 0
+    try:
+        cli.main(args=args, prog_name="biqs", standalone_mode=False)
+    except click.exceptions.Exit as exc:
+        return int(exc.exit_code)
+    except click.exceptions.Abort:
+        click.echo("biqs: error: aborted", err=True)
+        return 1
+    except click.ClickException as exc:
+        click.echo(f"biqs: error: {exc.format_message()}", err=True)
+        return 2
+    except (BiqsError, ValueError) as exc:
+        click.echo(f"biqs: error: {exc}", err=True)
+        return 2
+    return 0
