@@ -1,0 +1,20 @@
+"""``python -m biqs`` and the one-line warning format, run as a user would (subprocess)."""
+
+import subprocess
+import sys
+
+import biqs
+
+
+def _run(*args):
+    return subprocess.run([sys.executable, "-m", "biqs", *args], capture_output=True, text=True,
+                          timeout=300)
+
+
+def test_python_m_biqs_runs_the_cli():
+    r = _run("--version")
+    assert r.returncode == 0 and biqs.__version__ in r.stdout
+    r = _run("info", "--n", "3")
+    assert r.returncode == 0 and "Omega2 = 4.76095" in r.stdout
+    r = _run("impulse", "--n", "0")
+    assert r.returncode == 2 and r.stderr.startswith("biqs: error: ")
