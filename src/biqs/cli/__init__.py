@@ -55,4 +55,7 @@ def main(argv: list[str] | None = None) -> int:
     except (BiqsError, ValueError) as exc:
         click.echo(f"biqs: error: {exc}", err=True)
         return 2
+    except OSError as exc:      # a file the commands did not check (they all should)
+        click.echo(f"biqs: error: {exc.filename or 'output'}: {exc.strerror or exc}", err=True)
+        return 2
     return 0

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 from typing import Any
 
 import click
@@ -14,7 +13,7 @@ from ..analysis.frequency_response import (FrequencyResponse, SteadyState, frequ
 from ..models import SMD
 from .messages import CliError, fmt, handle_errors
 from .options import build_params, make_model, model_options, output_options, params_options
-from .output import write_columns, write_figure
+from .output import prepare_output, write_columns, write_figure
 
 __all__ = ["frf", "omega_grid", "frf_summaries"]
 
@@ -130,8 +129,20 @@ def _print_text(summary: dict, check: dict | None) -> None:
 @handle_errors
 def frf(config: str | None, isolator: str, form: str, omega_text: str, force: float,
         harmonics: int, method: str, solver: str, compare_smd: bool, rk4_points: int,
-        as_json: bool, csv_path: str | None, plot_path: str | None, **flags: Any) -> None:
+        as_json: bool, csv_path: str | None, plot_path: str | None, overwrite: bool,
+        **flags: Any) -> None:
     """Frequency response to F = A cos(omega t) by harmonic balance (Sections 3.2, 4.1-4.5)."""
+    csv_out = prepare_output(csv_path, "--csv", overwrite, stdout=True)
+    plot_out = prepare_output(plot_path, "--plot", overwrite)
+    to_stdout = csv_out is not None and csv_out.path is None
+    if to_stdout and as_json:
+        raise CliError("--csv - and --json both write to standard output; give --csv a file name")
+    rk4_out = None
+    if csv_out and rk4_points:
+        if to_stdout:
+            raise CliError("--rk4-points writes its table beside the --csv file; "
+                           "give --csv a file name, not -")
+        rk4_out = prepare_output(str(csv_out.sibling("_rk4.csv")), "--csv", overwrite)
     p = build_params(config, **flags)
     omega = omega_grid(omega_text)
     model = make_model(p, isolator, form)
@@ -147,13 +158,12 @@ def frf(config: str | None, isolator: str, form: str, omega_text: str, force: fl
         w = curves[isolator].omega
         steady = steady_state_amplitudes(model, np.linspace(w.min(), w.max(), rk4_points), force)
     summary, check, columns = frf_summaries(curves, isolator, steady)
-    if csv_path:
-        if steady is not None:
-            write_columns(str(Path(csv_path).with_name(Path(csv_path).stem + "_rk4.csv")),
-                          {"omega": steady.omega, "amplitude_y1": steady.amplitude_y1,
-                           "amplitude_y2": steady.amplitude_y2})
-        write_columns(csv_path, columns)
-    if plot_path:
+    if rk4_out and steady is not None:
+        write_columns(rk4_out, {"omega": steady.omega, "amplitude_y1": steady.amplitude_y1,
+                                "amplitude_y2": steady.amplitude_y2})
+    if csv_out:
+        write_columns(csv_out, columns)
+    if plot_out:
         from .. import plotting
 
         with plotting.style():
@@ -166,9 +176,10 @@ def frf(config: str | None, isolator: str, form: str, omega_text: str, force: fl
                     ax.plot(steady.omega, values, "o", color="k", markersize=3,
                             label="RK4 steady state")
                 axes[0].legend()
-            write_figure(axes[0].figure, plot_path)
+            write_figure(axes[0].figure, plot_out)
     if as_json:
         click.echo(json.dumps({"force": force, "params": p.as_dict(), "curves": summary,
                                "rk4_check": check}, indent=2))
         return
-    _print_text(summary, check)
+    if not to_stdout:       # else standard output carries the CSV only
+        _print_text(summary, check)

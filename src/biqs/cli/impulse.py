@@ -8,9 +8,9 @@ from typing import Any
 import click
 
 from ..analysis.impulse import impulse_response
-from .messages import fmt, handle_errors
+from .messages import CliError, fmt, handle_errors
 from .options import build_params, make_model, model_options, output_options, params_options
-from .output import write_columns, write_figure
+from .output import prepare_output, write_columns, write_figure
 
 __all__ = ["impulse", "CSV_COLUMNS"]
 
@@ -32,27 +32,34 @@ CSV_COLUMNS = ("t", "y1", "y2", "v1", "v2", "a1", "a2", "y1_vibration", "y2_vibr
 @handle_errors
 def impulse(config: str | None, isolator: str, form: str, impulse: float, impulse_m2: float,
             t_end: float, dt: float, method: str, as_json: bool, csv_path: str | None,
-            plot_path: str | None, **flags: Any) -> None:
+            plot_path: str | None, overwrite: bool, **flags: Any) -> None:
     """Response to an impulse on the capture mechanism (Section 4.6)."""
+    csv_out = prepare_output(csv_path, "--csv", overwrite, stdout=True)
+    plot_out = prepare_output(plot_path, "--plot", overwrite)
+    to_stdout = csv_out is not None and csv_out.path is None
+    if to_stdout and as_json:
+        raise CliError("--csv - and --json both write to standard output; give --csv a file name")
     p = build_params(config, **flags)
     model = make_model(p, isolator, form)
     r = impulse_response(model, impulse=impulse, t_end=t_end, dt=dt, method=method,
                          impulse_m2=impulse_m2)
     metrics = r.metrics.as_dict()
-    if csv_path:
-        write_columns(csv_path, {name: getattr(r, name) for name in CSV_COLUMNS})
-    if plot_path:
+    if csv_out:
+        write_columns(csv_out, {name: getattr(r, name) for name in CSV_COLUMNS})
+    if plot_out:
         from .. import plotting
 
         with plotting.style():
             axes = plotting.impulse_panels(
                 r, title=f"{isolator.upper()} ({model.form}), impulse I = {impulse:g}")
-            write_figure(axes.flat[0].figure, plot_path)
+            write_figure(axes.flat[0].figure, plot_out)
     if as_json:
         click.echo(json.dumps({"isolator": isolator, "form": model.form, "impulse": impulse,
                                "impulse_m2": impulse_m2,
                                "t_end": t_end, "dt": dt, "method": method,
                                "params": p.as_dict(), "metrics": metrics}, indent=2))
         return
+    if to_stdout:
+        return      # standard output carries the CSV only
     for name, value in metrics.items():
         click.echo(f"{name:16s} {fmt(value)}")

@@ -19,7 +19,8 @@ from ..models.base import Isolator
 from ..params import Params
 from .messages import CliError
 
-__all__ = ["PARAM_KEYS", "params_options", "model_options", "output_options", "build_params",
+__all__ = ["PARAM_KEYS", "params_options", "model_options", "output_options", "overwrite_option",
+           "build_params",
            "make_model"]
 
 #: Config-file keys and flags, mapped to Params fields.
@@ -55,13 +56,20 @@ def model_options(func: Callable) -> Callable:
                         show_default=True, help="The BIQS or its equivalent SMD.")(func)
 
 
+def overwrite_option(func: Callable) -> Callable:
+    """``--overwrite``: allow replacing existing output files (see :mod:`biqs.cli.output`)."""
+    return click.option("--overwrite", is_flag=True,
+                        help="Replace output files that exist (refused otherwise).")(func)
+
+
 def output_options(json_help: str, csv_help: str, plot_help: str) -> Callable:
-    """``--json``, ``--csv FILE`` and ``--plot FILE`` with command-specific help."""
+    """``--json``, ``--csv FILE|-``, ``--plot FILE`` and ``--overwrite``, with command-specific help."""
     def decorate(func: Callable) -> Callable:
+        func = overwrite_option(func)
         func = click.option("--plot", "plot_path", type=click.Path(dir_okay=False),
                             help=plot_help)(func)
-        func = click.option("--csv", "csv_path", type=click.Path(dir_okay=False),
-                            help=csv_help)(func)
+        func = click.option("--csv", "csv_path", type=click.Path(dir_okay=False, allow_dash=True),
+                            help=csv_help + " '-' writes it to standard output (alone).")(func)
         return click.option("--json", "as_json", is_flag=True, help=json_help)(func)
     return decorate
 

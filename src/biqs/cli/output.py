@@ -1,27 +1,197 @@
-"""Writing the files a command asks for (``--csv``, ``--plot``)."""
+"""Writing the files a command asks for (``--csv``, ``--plot``, ``reproduce --out``).
+
+Policy, the same for every command:
+
+* Each output is checked *before* the computation (:func:`prepare_output`,
+  :func:`prepare_folder`), so a bad path fails at once, not after minutes.
+* A file is written to a temporary file in its own folder and renamed onto its
+  name only when complete: a failure (disk full, interrupted) leaves no
+  partial file and leaves an older file of that name intact.
+* An existing file is never replaced unless the command was given
+  ``--overwrite``.  Devices and pipes (``/dev/stdout``, ``/dev/null``) are
+  written in place, as a shell redirection would.
+* ``-`` (where allowed) is standard output.
+* Missing folders on the way are created (at write time, not at the check).
+
+Every failure is a :class:`~biqs.cli.messages.CliError` naming the file and
+the reason: one line on stderr, exit status 2.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import csv
+import os
+import stat
+import tempfile
+from dataclasses import dataclass
 from pathlib import Path
+from typing import IO, Iterator
 
+import click
 import numpy as np
 
-__all__ = ["write_columns", "write_figure"]
+from .messages import CliError
+
+__all__ = ["Output", "prepare_output", "prepare_folder", "write_columns", "write_figure"]
+
+#: The name that means standard output.
+STDOUT = "-"
 
 
-def write_columns(csv_path: str, columns: dict[str, np.ndarray]) -> None:
-    """A CSV with one named column per array."""
-    path = Path(csv_path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("w", newline="") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(list(columns))
-        writer.writerows(np.column_stack([np.asarray(v, dtype=float) for v in columns.values()]).tolist())
+@dataclass(frozen=True)
+class Output:
+    """A file a command will write, checked by :func:`prepare_output`.
+
+    Attributes
+    ----------
+    path : the file, or None for standard output
+    option : the option that named it (for messages), e.g. ``"--csv"``
+    """
+
+    path: Path | None
+    option: str
+
+    @property
+    def name(self) -> str:
+        """The file's name as the user gave it (``"standard output"`` for ``-``)."""
+        return "standard output" if self.path is None else str(self.path)
+
+    def sibling(self, suffix: str) -> Path:
+        """``FILE<suffix>`` beside this file, e.g. ``f.csv`` -> ``f_rk4.csv``."""
+        assert self.path is not None
+        return self.path.with_name(self.path.stem + suffix)
 
 
-def write_figure(fig, plot_path: str) -> None:
-    """A figure as PNG (through :func:`biqs.plotting.save`)."""
+def _is_special(path: Path) -> bool:
+    """A device, pipe or socket: written in place, never replaced."""
+    try:
+        mode = path.stat().st_mode
+    except OSError:
+        return False
+    return not stat.S_ISREG(mode) and not stat.S_ISDIR(mode)
+
+
+def _check_folder(folder: Path, what: str) -> None:
+    """Refuse unless files can be created in ``folder`` (or the folders to be made in it).
+
+    Creating and removing a probe file is the test (permission bits do not
+    stop root, while ``/proc`` or a read-only mount do).
+    """
+    existing = folder
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        raise CliError(f"cannot write {what}: {existing} is not a folder")
+    try:
+        fd, probe = tempfile.mkstemp(dir=existing, prefix=".biqs-probe-")
+    except OSError as exc:
+        raise CliError(f"cannot write {what}: cannot create files in {existing} "
+                       f"({exc.strerror or exc})") from None
+    os.close(fd)
+    os.unlink(probe)
+
+
+def prepare_output(text: str | None, option: str, overwrite: bool, *,
+                   stdout: bool = False) -> Output | None:
+    """Check an output path before the work starts.
+
+    Parameters
+    ----------
+    text : the path as given (None: no such output)
+    option : the option's name, for messages
+    overwrite : whether an existing file may be replaced
+    stdout : whether ``-`` (standard output) is allowed
+
+    Raises
+    ------
+    CliError
+        ``-`` where not allowed, a folder, an existing file without
+        ``overwrite``, or a folder where files cannot be created.
+    """
+    if text is None:
+        return None
+    if text == STDOUT:
+        if not stdout:
+            raise CliError(f"{option} needs a file name; it cannot write to standard output")
+        return Output(None, option)
+    path = Path(text)
+    if path.is_dir():
+        raise CliError(f"cannot write {path}: it is a folder")
+    if not _is_special(path):
+        if path.exists() and not overwrite:
+            raise CliError(f"{path} exists; pass --overwrite to replace it")
+        _check_folder(path.parent, str(path))
+    return Output(path, option)
+
+
+def prepare_folder(folder: str | Path) -> Path:
+    """Check an output folder (existing or to be made) before the work starts."""
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise CliError(f"cannot write to {folder}: it is not a folder")
+    _check_folder(folder, f"to {folder}")
+    return folder
+
+
+def _file_mode() -> int:
+    """The permission bits a new file gets (``0o666`` less the umask)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
+@contextlib.contextmanager
+def _replacing(path: Path) -> Iterator[Path]:
+    """A path to write instead of ``path``; renamed onto it when the block succeeds.
+
+    A device or pipe is yielded itself (written in place).  On any failure
+    the temporary file is removed and the error becomes a :class:`CliError`.
+    """
+    if _is_special(path):
+        try:
+            yield path
+        except OSError as exc:
+            raise CliError(f"cannot write {path}: {exc.strerror or exc}") from None
+        return
+    tmp: str | None = None
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.",
+                                   suffix=path.suffix or ".tmp")
+        os.close(fd)
+        os.chmod(tmp, _file_mode())
+        yield Path(tmp)
+        os.replace(tmp, path)
+        tmp = None
+    except OSError as exc:
+        raise CliError(f"cannot write {path}: {exc.strerror or exc}") from None
+    finally:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+
+
+def _write_csv(fh: IO[str], columns: dict[str, np.ndarray]) -> None:
+    writer = csv.writer(fh)
+    writer.writerow(list(columns))
+    writer.writerows(np.column_stack([np.asarray(v, dtype=float)
+                                      for v in columns.values()]).tolist())
+
+
+def write_columns(output: Output, columns: dict[str, np.ndarray]) -> None:
+    """A CSV with one named column per array (each of shape (P,)); ``-`` is standard output."""
+    if output.path is None:
+        _write_csv(click.get_text_stream("stdout"), columns)
+        return
+    with _replacing(output.path) as target, target.open("w", newline="") as fh:
+        _write_csv(fh, columns)
+
+
+def write_figure(fig, output: Output) -> None:
+    """A figure through :func:`biqs.plotting.save` (format from the file's suffix, e.g. PNG)."""
     from .. import plotting
 
-    plotting.save(fig, plot_path)
+    assert output.path is not None
+    with _replacing(output.path) as target:
+        plotting.save(fig, target)

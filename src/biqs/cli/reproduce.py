@@ -1,4 +1,13 @@
-"""``biqs reproduce``: the paper's figures and the claims report."""
+"""``biqs reproduce``: the paper's figures and the claims report.
+
+Overwriting: ``reproduce --out DIR`` writes ``DIR/figNN.png``,
+``DIR/data/figNN*.csv``, ``DIR/data/figures.json`` and (with the claims)
+``DIR/claims.md`` and ``DIR/claims.json``.  It rewrites these freely in a
+folder that an earlier ``biqs reproduce`` made (one holding
+``data/figures.json``), so ``make reproduce`` can run again and again; in any
+other folder it refuses to replace an existing file of those names unless
+``--overwrite`` is given.  Other files in DIR are never touched.
+"""
 
 from __future__ import annotations
 
@@ -7,8 +16,13 @@ from pathlib import Path
 import click
 
 from .messages import CliError, handle_errors
+from .options import overwrite_option
+from .output import prepare_folder
 
-__all__ = ["reproduce", "figure_list"]
+__all__ = ["reproduce", "figure_list", "MANIFEST"]
+
+#: The file that marks a folder as written by ``biqs reproduce`` (relative to ``--out``).
+MANIFEST = Path("data") / "figures.json"
 
 
 def figure_list(text: str | None) -> list[int] | None:
@@ -29,6 +43,16 @@ def figure_list(text: str | None) -> list[int] | None:
     return numbers
 
 
+def _files_to_replace(out: Path, numbers: list[int], claims: bool) -> list[Path]:
+    """The existing files of ``out`` that a run making ``numbers`` would write."""
+    found = []
+    for number in numbers:
+        found += [p for p in [out / f"fig{number:02d}.png"] if p.exists()]
+        found += sorted((out / "data").glob(f"fig{number:02d}*.csv"))
+    names = [MANIFEST] + ([Path("claims.md"), Path("claims.json")] if claims else [])
+    return found + [out / name for name in names if (out / name).exists()]
+
+
 @click.command()
 @click.option("--out", "out", type=click.Path(file_okay=False), default="results", show_default=True,
               help="Folder for figNN.png, data/ and the claims report.")
@@ -37,16 +61,32 @@ def figure_list(text: str | None) -> list[int] | None:
 @click.option("--no-progress", is_flag=True, help="Do not show a progress bar.")
 @click.option("--claims/--no-claims", default=None,
               help="Write the claims report (default: when all figures are made).")
+@overwrite_option
 @handle_errors
 def reproduce(out: str, figures: str | None, quick: bool, no_progress: bool,
-              claims: bool | None) -> None:
-    """Reproduce the paper's figures (PNG + CSV) and the claims report under OUT."""
-    from ..paper import reproduce as run
+              claims: bool | None, overwrite: bool) -> None:
+    """Reproduce the paper's figures (PNG + CSV) and the claims report under OUT.
 
-    summary = run(out, figure_list(figures), quick=quick, progress=not no_progress, claims=claims)
+    OUT may be rewritten by later runs; in a folder not made by biqs reproduce,
+    existing files of the same names are replaced only with --overwrite.
+    """
+    from ..paper import FIGURES, reproduce as run
+
+    numbers = figure_list(figures)
+    folder = prepare_folder(out)
+    if not overwrite and not (folder / MANIFEST).exists():
+        wanted = sorted(FIGURES) if numbers is None else numbers
+        clash = _files_to_replace(folder, wanted, claims if claims is not None else numbers is None)
+        if clash:
+            raise CliError(f"{clash[0]} exists and {folder} was not made by biqs reproduce "
+                           f"(no {MANIFEST}); pass --overwrite to replace its files")
+    try:
+        summary = run(folder, numbers, quick=quick, progress=not no_progress, claims=claims)
+    except OSError as exc:
+        raise CliError(f"cannot write {exc.filename or folder}: {exc.strerror or exc}") from None
     total = sum(item["seconds"] for item in summary.values())
     for number, item in summary.items():
         name = "claims " if number == 0 else f"Fig. {number:2d}"
         click.echo(f"{name}  {item['seconds']:6.2f} s  {item['png']}")
     count = sum(1 for number in summary if number)
-    click.echo(f"{count} figures in {total:.1f} s; data in {Path(out) / 'data'}")
+    click.echo(f"{count} figures in {total:.1f} s; data in {folder / 'data'}")
