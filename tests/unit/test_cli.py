@@ -143,3 +143,17 @@ def test_impulse_on_the_platform(capsys):
     m = json.loads(out)["metrics"]
     assert m["max_abs_v2"] == pytest.approx(0.01)          # I / m2
     assert m["drift_velocity"] == pytest.approx(1.0 / 102)
+
+
+@pytest.mark.filterwarnings("default::biqs.errors.StepSizeWarning")
+def test_warning_is_one_line_in_process(capsys):
+    code, out, err = run(["impulse", "--dt", "0.2"], capsys)
+    assert code == 0 and "max_abs_a1" in out
+    assert err.startswith("biqs: warning: dt = 0.2") and err.count("\n") == 1
+    assert "StepSizeWarning" not in err and ".py:" not in err
+
+
+def test_warning_as_error_is_one_line(capsys):
+    # make test turns StepSizeWarning into an error (pyproject filterwarnings), as -W error does
+    code, _, err = run(["impulse", "--dt", "0.2"], capsys)
+    assert code == 2 and err.startswith("biqs: error: dt = 0.2") and err.count("\n") == 1

@@ -18,3 +18,11 @@ def test_python_m_biqs_runs_the_cli():
     assert r.returncode == 0 and "Omega2 = 4.76095" in r.stdout
     r = _run("impulse", "--n", "0")
     assert r.returncode == 2 and r.stderr.startswith("biqs: error: ")
+
+
+def test_a_warning_prints_as_one_line():
+    r = _run("impulse", "--dt", "0.2")
+    assert r.returncode == 0
+    assert r.stderr.startswith("biqs: warning: dt = 0.2 gives only 4.4 RK4 steps")
+    assert r.stderr.count("\n") == 1
+    assert "StepSizeWarning" not in r.stderr and ".py:" not in r.stderr

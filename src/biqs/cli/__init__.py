@@ -19,7 +19,7 @@ import click
 from .. import __version__
 from ..errors import BiqsError
 from . import frf, impulse, info, reproduce
-from .messages import CliError
+from .messages import CliError, one_line, warnings_as_lines
 from .options import PARAM_KEYS, build_params
 
 __all__ = ["cli", "main", "CliError", "build_params", "PARAM_KEYS"]
@@ -27,8 +27,10 @@ __all__ = ["cli", "main", "CliError", "build_params", "PARAM_KEYS"]
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="biqs")
-def cli() -> None:
+@click.pass_context
+def cli(ctx: click.Context) -> None:
     """Nonlinear dynamics of BIQS spacecraft vibration isolators."""
+    ctx.with_resource(warnings_as_lines())
 
 
 for _command in (info.info, impulse.impulse, frf.frf, reproduce.reproduce):
@@ -53,9 +55,13 @@ def main(argv: list[str] | None = None) -> int:
         click.echo(f"biqs: error: {exc.format_message()}", err=True)
         return 2
     except (BiqsError, ValueError) as exc:
-        click.echo(f"biqs: error: {exc}", err=True)
+        click.echo(f"biqs: error: {one_line(exc)}", err=True)
+        return 2
+    except Warning as exc:      # a warning turned into an error (python -W error)
+        click.echo(f"biqs: error: {one_line(exc)}", err=True)
         return 2
     except OSError as exc:      # a file the commands did not check (they all should)
-        click.echo(f"biqs: error: {exc.filename or 'output'}: {exc.strerror or exc}", err=True)
+        click.echo(f"biqs: error: {exc.filename or 'output'}: {one_line(exc.strerror or exc)}",
+                   err=True)
         return 2
     return 0

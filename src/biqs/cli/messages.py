@@ -7,20 +7,52 @@ that cannot be written, a solver that fails — reaches the terminal as one line
 
 from __future__ import annotations
 
+import contextlib
 import functools
-from typing import Any, Callable
+import re
+import warnings
+from typing import Any, Callable, Iterator, TextIO
 
 import click
 
 from ..errors import BiqsError
 
-__all__ = ["CliError", "handle_errors", "fmt"]
+__all__ = ["CliError", "handle_errors", "fmt", "one_line", "warnings_as_lines"]
+
+#: A NumPy scalar's repr, e.g. ``np.float64(0.0)``: printed as its number.
+_NUMPY_SCALAR = re.compile(r"np\.(?:float|int|uint|complex)\d*\((.*?)\)")
+
+
+def one_line(text: object) -> str:
+    """A message as one line with plain numbers (``np.float64(0.0)`` -> ``0.0``)."""
+    return " ".join(_NUMPY_SCALAR.sub(r"\1", str(text)).split())
 
 
 class CliError(click.ClickException):
     """A one-line error with exit status 2."""
 
     exit_code = 2
+
+    def __init__(self, message: object) -> None:
+        super().__init__(one_line(message))
+
+
+def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                  file: TextIO | None = None, line: str | None = None) -> None:
+    """:func:`warnings.showwarning` for the CLI: ``biqs: warning: ...``, one line, no source."""
+    click.echo(f"biqs: warning: {one_line(message)}", err=True)
+
+
+@contextlib.contextmanager
+def warnings_as_lines() -> Iterator[None]:
+    """Within the block every warning shown prints as one line ``biqs: warning: ...``.
+
+    The warning filters are left as they are (``python -W error`` or
+    ``PYTHONWARNINGS=ignore`` still apply); only the display changes.
+    """
+    with warnings.catch_warnings():
+        warnings.showwarning = _show_warning
+        yield
 
 
 def handle_errors(func: Callable) -> Callable:
