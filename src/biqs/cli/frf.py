@@ -10,6 +10,7 @@ import numpy as np
 
 from ..analysis.frequency_response import (FrequencyResponse, SteadyState, frequency_response,
                                            steady_state_amplitudes)
+from ..errors import ParameterError
 from ..models import SMD
 from .messages import CliError, fmt, handle_errors
 from .options import build_params, make_model, model_options, output_options, params_options
@@ -94,6 +95,22 @@ def frf_summaries(curves: dict[str, FrequencyResponse], isolator: str,
     return summary, check, columns
 
 
+def _rk4_check(model, omega: np.ndarray, force: float, points: int) -> SteadyState:
+    """Steady states of long RK4 runs at ``points`` frequencies across ``omega`` (Fig. 8).
+
+    A limit of the library (e.g. the memory of the time histories) is
+    reported with advice in the options of ``frf``, not the library's arguments.
+    """
+    try:
+        return steady_state_amplitudes(model, np.linspace(omega.min(), omega.max(), points),
+                                       force)
+    except ParameterError as exc:
+        reason, advice, _ = str(exc).partition("; use ")
+        hint = ("; use fewer --rk4-points or a higher lowest --omega (the lowest frequency "
+                "needs the longest runs)") if advice else ""
+        raise CliError(f"the RK4 check of --rk4-points {points}: {reason}{hint}") from None
+
+
 def _print_text(summary: dict, check: dict | None) -> None:
     if check is not None:
         click.echo(f"RK4 check at {check['points']} frequencies: A_y1 within "
@@ -113,7 +130,8 @@ def _print_text(summary: dict, check: dict | None) -> None:
 @params_options
 @model_options
 @click.option("--omega", "omega_text", default="0.3:30:1000", show_default=True,
-              help="Frequencies: START:STOP:COUNT or a list (rad/s).")
+              help="Frequencies: START:STOP:COUNT or a list (rad/s). Continuation follows the "
+                   "curve from the first to the last (it sets its own points).")
 @click.option("--force", "force", type=float, default=2.0, show_default=True,
               help="Force amplitude A of F = A cos(omega t).")
 @click.option("--harmonics", type=int, default=1, show_default=True, help="HB order N.")
@@ -145,18 +163,23 @@ def frf(config: str | None, isolator: str, form: str, omega_text: str, force: fl
         rk4_out = prepare_output(str(csv_out.sibling("_rk4.csv")), "--csv", overwrite)
     p = build_params(config, **flags)
     omega = omega_grid(omega_text)
+    if method == "continuation" and ":" not in omega_text and omega.size > 2:
+        raise CliError(f"--method continuation follows the curve from the first to the last "
+                       f"--omega and would ignore the {omega.size - 2} value(s) between; "
+                       f"give two values, e.g. --omega {omega_text.split(',')[0].strip()},"
+                       f"{omega_text.split(',')[-1].strip()}")
+    if compare_smd and isolator == "smd":
+        raise CliError("--compare-smd compares the BIQS with its SMD; with --isolator smd "
+                       "there is nothing to compare (drop one of them)")
+    if rk4_points < 0:
+        raise CliError(f"--rk4-points must be >= 0, got {rk4_points}")
     model = make_model(p, isolator, form)
     curves = {isolator: frequency_response(model, omega, force, harmonics, method, solver)}
-    if compare_smd and isolator != "smd":
+    if compare_smd:
         # on the same points as the BIQS (the continuation path, if that was asked for)
         curves["smd"] = frequency_response(SMD.equivalent(p), curves[isolator].omega, force,
                                            harmonics, "sweep")
-    steady = None
-    if rk4_points < 0:
-        raise CliError(f"--rk4-points must be >= 0, got {rk4_points}")
-    if rk4_points:
-        w = curves[isolator].omega
-        steady = steady_state_amplitudes(model, np.linspace(w.min(), w.max(), rk4_points), force)
+    steady = _rk4_check(model, curves[isolator].omega, force, rk4_points) if rk4_points else None
     summary, check, columns = frf_summaries(curves, isolator, steady)
     if rk4_out and steady is not None:
         write_columns(rk4_out, {"omega": steady.omega, "amplitude_y1": steady.amplitude_y1,

@@ -50,8 +50,9 @@ def params_options(func: Callable) -> Callable:
 
 def model_options(func: Callable) -> Callable:
     """``--isolator`` and ``--form``, shared by the analysis commands."""
-    func = click.option("--form", type=click.Choice(FORMS), default="exact", show_default=True,
-                        help="BIQS model: exact Eqs. (13)-(14) or a Taylor form.")(func)
+    func = click.option("--form", type=click.Choice(FORMS), default=None,
+                        help="BIQS model: exact Eqs. (13)-(14) or a Taylor form "
+                             f"(not with --isolator smd).  [default: {FORMS[0]}]")(func)
     return click.option("--isolator", type=click.Choice(["biqs", "smd"]), default="biqs",
                         show_default=True, help="The BIQS or its equivalent SMD.")(func)
 
@@ -87,9 +88,12 @@ def build_params(config: str | None, **flags: Any) -> Params:
     values: dict[str, Any] = {}
     if config is not None:
         try:
-            data = tomllib.loads(Path(config).read_text())
+            data = tomllib.loads(Path(config).read_bytes().decode("utf-8"))
         except OSError as exc:
             raise CliError(f"cannot read config file {config}: {exc.strerror}") from None
+        except UnicodeDecodeError as exc:
+            raise CliError(f"config file {config} is not TOML text: byte 0x{exc.object[exc.start]:02x} "
+                           f"at position {exc.start} is not UTF-8") from None
         except tomllib.TOMLDecodeError as exc:
             raise CliError(f"config file {config} is not valid TOML: {exc}") from None
         unknown = sorted(set(data) - set(PARAM_KEYS))
@@ -104,6 +108,17 @@ def build_params(config: str | None, **flags: Any) -> Params:
     return Params().replace(**fields)
 
 
-def make_model(params: Params, isolator: str, form: str) -> Isolator:
-    """The isolator chosen by ``--isolator`` and ``--form``."""
-    return SMD.equivalent(params) if isolator == "smd" else BIQS(params, form=form)
+def make_model(params: Params, isolator: str, form: str | None) -> Isolator:
+    """The isolator chosen by ``--isolator`` and ``--form`` (None: the exact BIQS form).
+
+    Raises
+    ------
+    CliError
+        ``--form`` given with ``--isolator smd`` (the SMD is linear: it has no form).
+    """
+    if isolator == "smd":
+        if form is not None:
+            raise CliError(f"--form {form} applies to the BIQS only; the equivalent SMD is "
+                           "linear (drop --form or use --isolator biqs)")
+        return SMD.equivalent(params)
+    return BIQS(params, form=form or FORMS[0])

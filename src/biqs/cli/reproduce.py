@@ -26,21 +26,28 @@ MANIFEST = Path("data") / "figures.json"
 
 
 def figure_list(text: str | None) -> list[int] | None:
-    """``5,8,19-29`` as figure numbers; None (all figures) for None."""
+    """``5,8,19-29`` as figure numbers (sorted, each once); None (all figures) for None.
+
+    Raises
+    ------
+    CliError
+        Empty text, a part that is not a number or ``LOW-HIGH``, or a range
+        with ``LOW > HIGH``.
+    """
     if text is None:
         return None
-    numbers = []
-    for part in text.split(","):
-        part = part.strip()
+    usage = f"--figures must be numbers or ranges like 5,8,19-29, got {text!r}"
+    numbers: set[int] = set()
+    for part in (p.strip() for p in text.split(",")):
         try:
-            if "-" in part:
-                lo, hi = (int(x) for x in part.split("-"))
-                numbers += list(range(lo, hi + 1))
-            elif part:
-                numbers.append(int(part))
+            low, dash, high = part.partition("-")
+            lo, hi = int(low), int(high if dash else low)
         except ValueError:
-            raise CliError(f"--figures must be numbers or ranges like 5,8,19-29, got {text!r}") from None
-    return numbers
+            raise CliError(usage) from None
+        if lo > hi:
+            raise CliError(f"--figures range {part} is empty ({lo} > {hi}); write {hi}-{lo}")
+        numbers.update(range(lo, hi + 1))
+    return sorted(numbers)
 
 
 def _files_to_replace(out: Path, numbers: list[int], claims: bool) -> list[Path]:
