@@ -15,6 +15,7 @@ from ..models import SMD
 from .messages import CliError, fmt, handle_errors
 from .options import build_params, make_model, model_options, output_options, params_options
 from .output import prepare_output, write_columns, write_figure
+from .progress import call_with_progress, progress_option
 
 __all__ = ["frf", "omega_grid", "frf_summaries"]
 
@@ -95,15 +96,17 @@ def frf_summaries(curves: dict[str, FrequencyResponse], isolator: str,
     return summary, check, columns
 
 
-def _rk4_check(model, omega: np.ndarray, force: float, points: int) -> SteadyState:
+def _rk4_check(model, omega: np.ndarray, force: float, points: int,
+               progress: bool | None) -> SteadyState:
     """Steady states of long RK4 runs at ``points`` frequencies across ``omega`` (Fig. 8).
 
     A limit of the library (e.g. the memory of the time histories) is
     reported with advice in the options of ``frf``, not the library's arguments.
     """
     try:
-        return steady_state_amplitudes(model, np.linspace(omega.min(), omega.max(), points),
-                                       force)
+        return call_with_progress(steady_state_amplitudes, model,
+                                  np.linspace(omega.min(), omega.max(), points), force,
+                                  progress=progress)
     except ParameterError as exc:
         reason, advice, _ = str(exc).partition("; use ")
         hint = ("; use fewer --rk4-points or a higher lowest --omega (the lowest frequency "
@@ -144,11 +147,12 @@ def _print_text(summary: dict, check: dict | None) -> None:
                    "(Fig. 8); written to FILE_rk4.csv beside --csv.")
 @output_options("Print a JSON summary (peaks, folds).", "Write every point.",
                 "Write a PNG of A_y1, A_y2 and T_d against omega.")
+@progress_option
 @handle_errors
 def frf(config: str | None, isolator: str, form: str, omega_text: str, force: float,
         harmonics: int, method: str, solver: str, compare_smd: bool, rk4_points: int,
         as_json: bool, csv_path: str | None, plot_path: str | None, overwrite: bool,
-        **flags: Any) -> None:
+        progress: bool | None, **flags: Any) -> None:
     """Frequency response to F = A cos(omega t) by harmonic balance (Sections 3.2, 4.1-4.5)."""
     csv_out = prepare_output(csv_path, "--csv", overwrite, stdout=True)
     plot_out = prepare_output(plot_path, "--plot", overwrite)
@@ -174,12 +178,15 @@ def frf(config: str | None, isolator: str, form: str, omega_text: str, force: fl
     if rk4_points < 0:
         raise CliError(f"--rk4-points must be >= 0, got {rk4_points}")
     model = make_model(p, isolator, form)
-    curves = {isolator: frequency_response(model, omega, force, harmonics, method, solver)}
+    curves = {isolator: call_with_progress(frequency_response, model, omega, force, harmonics,
+                                           method, solver, progress=progress)}
     if compare_smd:
         # on the same points as the BIQS (the continuation path, if that was asked for)
-        curves["smd"] = frequency_response(SMD.equivalent(p), curves[isolator].omega, force,
-                                           harmonics, "sweep")
-    steady = _rk4_check(model, curves[isolator].omega, force, rk4_points) if rk4_points else None
+        curves["smd"] = call_with_progress(frequency_response, SMD.equivalent(p),
+                                           curves[isolator].omega, force, harmonics, "sweep",
+                                           progress=progress)
+    steady = (_rk4_check(model, curves[isolator].omega, force, rk4_points, progress)
+              if rk4_points else None)
     summary, check, columns = frf_summaries(curves, isolator, steady)
     if rk4_out and steady is not None:
         write_columns(rk4_out, {"omega": steady.omega, "amplitude_y1": steady.amplitude_y1,

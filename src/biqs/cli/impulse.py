@@ -11,6 +11,7 @@ from ..analysis.impulse import impulse_response
 from .messages import CliError, fmt, handle_errors
 from .options import build_params, make_model, model_options, output_options, params_options
 from .output import prepare_output, write_columns, write_figure
+from .progress import call_with_progress, progress_option
 
 __all__ = ["impulse", "CSV_COLUMNS"]
 
@@ -29,10 +30,12 @@ CSV_COLUMNS = ("t", "y1", "y2", "v1", "v2", "a1", "a2", "y1_vibration", "y2_vibr
 @click.option("--method", type=click.Choice(["rk4", "dop853"]), default="rk4", show_default=True)
 @output_options("Print the metrics as JSON.", "Write the time series.",
                 "Write a PNG of the six panels of Fig. 20.")
+@progress_option
 @handle_errors
 def impulse(config: str | None, isolator: str, form: str, impulse: float, impulse_m2: float,
             t_end: float, dt: float, method: str, as_json: bool, csv_path: str | None,
-            plot_path: str | None, overwrite: bool, **flags: Any) -> None:
+            plot_path: str | None, overwrite: bool, progress: bool | None,
+            **flags: Any) -> None:
     """Response to an impulse on the capture mechanism (Section 4.6)."""
     csv_out = prepare_output(csv_path, "--csv", overwrite, stdout=True)
     plot_out = prepare_output(plot_path, "--plot", overwrite)
@@ -41,8 +44,8 @@ def impulse(config: str | None, isolator: str, form: str, impulse: float, impuls
         raise CliError("--csv - and --json both write to standard output; give --csv a file name")
     p = build_params(config, **flags)
     model = make_model(p, isolator, form)
-    r = impulse_response(model, impulse=impulse, t_end=t_end, dt=dt, method=method,
-                         impulse_m2=impulse_m2)
+    r = call_with_progress(impulse_response, model, impulse=impulse, t_end=t_end, dt=dt,
+                           method=method, impulse_m2=impulse_m2, progress=progress)
     metrics = r.metrics.as_dict()
     if csv_out:
         write_columns(csv_out, {name: getattr(r, name) for name in CSV_COLUMNS})

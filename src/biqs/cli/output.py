@@ -23,12 +23,12 @@ import contextlib
 import csv
 import os
 import stat
+import sys
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Iterator
 
-import click
 import numpy as np
 
 from .messages import CliError
@@ -182,7 +182,7 @@ def _write_csv(fh: IO[str], columns: dict[str, np.ndarray]) -> None:
 def write_columns(output: Output, columns: dict[str, np.ndarray]) -> None:
     """A CSV with one named column per array (each of shape (P,)); ``-`` is standard output."""
     if output.path is None:
-        _write_csv(click.get_text_stream("stdout"), columns)
+        _write_csv(sys.stdout, columns)
         return
     with _replacing(output.path) as target, target.open("w", newline="") as fh:
         _write_csv(fh, columns)

@@ -18,6 +18,7 @@ import click
 from .messages import CliError, handle_errors
 from .options import overwrite_option
 from .output import prepare_folder
+from .progress import call_with_progress, progress_on_terminal, progress_option
 
 __all__ = ["reproduce", "figure_list", "MANIFEST"]
 
@@ -65,12 +66,12 @@ def _files_to_replace(out: Path, numbers: list[int], claims: bool) -> list[Path]
               help="Folder for figNN.png, data/ and the claims report.")
 @click.option("--figures", "figures", help="Figures to make, e.g. 5,8,19-29 (default: all).")
 @click.option("--quick", is_flag=True, help="Low resolution (for a fast look; not the paper's).")
-@click.option("--no-progress", is_flag=True, help="Do not show a progress bar.")
+@progress_option
 @click.option("--claims/--no-claims", default=None,
               help="Write the claims report (default: when all figures are made).")
 @overwrite_option
 @handle_errors
-def reproduce(out: str, figures: str | None, quick: bool, no_progress: bool,
+def reproduce(out: str, figures: str | None, quick: bool, progress: bool | None,
               claims: bool | None, overwrite: bool) -> None:
     """Reproduce the paper's figures (PNG + CSV) and the claims report under OUT.
 
@@ -88,7 +89,10 @@ def reproduce(out: str, figures: str | None, quick: bool, no_progress: bool,
             raise CliError(f"{clash[0]} exists and {folder} was not made by biqs reproduce "
                            f"(no {MANIFEST}); pass --overwrite to replace its files")
     try:
-        summary = run(folder, numbers, quick=quick, progress=not no_progress, claims=claims)
+        # reproduce's bar counts figures; a run of them is always long, so by default it
+        # shows whenever stderr is a terminal
+        summary = call_with_progress(run, folder, numbers, quick=quick, claims=claims,
+                                     progress=progress_on_terminal(progress))
     except OSError as exc:
         raise CliError(f"cannot write {exc.filename or folder}: {exc.strerror or exc}") from None
     total = sum(item["seconds"] for item in summary.values())
