@@ -110,3 +110,20 @@ def test_reproduce_rewrites_its_own_folder_only(tmp_path, capsys):
     code, _, err = run(["reproduce", "--out", str(foreign), "--figures", "5", "--quick",
                         "--no-progress", "--overwrite"], capsys)
     assert code == 0 and (foreign / "fig05.png").read_bytes() != b"my own figure"
+
+
+def test_dev_stdout_is_standard_output_and_dev_null_is_written_in_place(capsys):
+    code, out, err = run(["impulse", "--t-end", "1", "--csv", "/dev/stdout"], capsys)
+    assert code == 0, err
+    assert out.splitlines()[0].startswith("t,y1,y2") and len(out.splitlines()) == 102
+    code, out, err = run(["impulse", "--t-end", "1", "--csv", "/dev/null"], capsys)
+    assert code == 0 and "max_abs_a1" in out and os.path.exists("/dev/null")
+
+
+def test_a_symlinked_output_replaces_its_target(tmp_path, capsys):
+    real, link = tmp_path / "real.csv", tmp_path / "link.csv"
+    real.write_text("old\n")
+    link.symlink_to(real)
+    code, _, err = run(["impulse", "--t-end", "1", "--csv", str(link), "--overwrite"], capsys)
+    assert code == 0, err
+    assert link.is_symlink() and real.read_text().startswith("t,y1")

@@ -10,7 +10,7 @@ Policy, the same for every command:
 * An existing file is never replaced unless the command was given
   ``--overwrite``.  Devices and pipes (``/dev/stdout``, ``/dev/null``) are
   written in place, as a shell redirection would.
-* ``-`` (where allowed) is standard output.
+* ``-`` (where allowed) is standard output, and so is ``/dev/stdout``.
 * Missing folders on the way are created (at write time, not at the check).
 
 Every failure is a :class:`~biqs.cli.messages.CliError` naming the file and
@@ -37,6 +37,10 @@ __all__ = ["Output", "prepare_output", "prepare_folder", "write_columns", "write
 
 #: The name that means standard output.
 STDOUT = "-"
+#: Other names of standard output, written as ``-`` (through the same stream).
+STDOUT_NAMES = ("/dev/stdout", "/dev/fd/1", "/proc/self/fd/1")
+#: Part of the name of a file being written (``.NAME.biqs-tmp-XXXX.SUFFIX``), ignored by git.
+TEMPORARY = "biqs-tmp-"
 
 
 @dataclass(frozen=True)
@@ -64,12 +68,22 @@ class Output:
 
 
 def _is_special(path: Path) -> bool:
-    """A device, pipe or socket: written in place, never replaced."""
+    """A device, pipe or socket, or a name under ``/dev`` (``/dev/stdout``): written in place.
+
+    Such a name stands for a stream the shell set up, never for a file to
+    replace; it is opened and written like a shell redirection does.
+    """
     try:
         mode = path.stat().st_mode
     except OSError:
         return False
-    return not stat.S_ISREG(mode) and not stat.S_ISDIR(mode)
+    return (not stat.S_ISREG(mode) and not stat.S_ISDIR(mode)) \
+        or path.absolute().parts[1:2] == ("dev",)
+
+
+def _final(path: Path) -> Path:
+    """The file a write replaces: a symbolic link's target, not the link."""
+    return path.resolve() if path.is_symlink() else path
 
 
 def _check_folder(folder: Path, what: str) -> None:
@@ -84,7 +98,7 @@ def _check_folder(folder: Path, what: str) -> None:
     if not existing.is_dir():
         raise CliError(f"cannot write {what}: {existing} is not a folder")
     try:
-        fd, probe = tempfile.mkstemp(dir=existing, prefix=".biqs-probe-")
+        fd, probe = tempfile.mkstemp(dir=existing, prefix=f".{TEMPORARY}probe-")
     except OSError as exc:
         raise CliError(f"cannot write {what}: cannot create files in {existing} "
                        f"({exc.strerror or exc})") from None
@@ -111,7 +125,7 @@ def prepare_output(text: str | None, option: str, overwrite: bool, *,
     """
     if text is None:
         return None
-    if text == STDOUT:
+    if text == STDOUT or text in STDOUT_NAMES:
         if not stdout:
             raise CliError(f"{option} needs a file name; it cannot write to standard output")
         return Output(None, option)
@@ -121,7 +135,7 @@ def prepare_output(text: str | None, option: str, overwrite: bool, *,
     if not _is_special(path):
         if path.exists() and not overwrite:
             raise CliError(f"{path} exists; pass --overwrite to replace it")
-        _check_folder(path.parent, str(path))
+        _check_folder(_final(path).parent, str(path))
     return Output(path, option)
 
 
@@ -155,14 +169,15 @@ def _replacing(path: Path) -> Iterator[Path]:
             raise CliError(f"cannot write {path}: {exc.strerror or exc}") from None
         return
     tmp: str | None = None
+    final = _final(path)
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.",
-                                   suffix=path.suffix or ".tmp")
+        final.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=final.parent, prefix=f".{final.name}.{TEMPORARY}",
+                                   suffix=final.suffix or ".tmp")
         os.close(fd)
         os.chmod(tmp, _file_mode())
         yield Path(tmp)
-        os.replace(tmp, path)
+        os.replace(tmp, final)
         tmp = None
     except OSError as exc:
         raise CliError(f"cannot write {path}: {exc.strerror or exc}") from None
@@ -184,7 +199,9 @@ def write_columns(output: Output, columns: dict[str, np.ndarray]) -> None:
     if output.path is None:
         _write_csv(sys.stdout, columns)
         return
-    with _replacing(output.path) as target, target.open("w", newline="") as fh:
+    # in place (a device, /dev/stdout): append, so as not to truncate what the shell opened
+    mode = "a" if _is_special(output.path) else "w"
+    with _replacing(output.path) as target, target.open(mode, newline="") as fh:
         _write_csv(fh, columns)
 
 
