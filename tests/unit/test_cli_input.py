@@ -3,13 +3,7 @@
 import numpy as np
 import pytest
 
-from biqs.cli import main
-
-
-def run(args, capsys):
-    code = main(args)
-    out, err = capsys.readouterr()
-    return code, out, err
+from .test_cli import run
 
 
 @pytest.mark.parametrize("args,pattern", [

@@ -8,13 +8,7 @@ import pytest
 
 import biqs.cli.impulse
 import biqs.cli.output
-from biqs.cli import main
-
-
-def run(args, capsys):
-    code = main(args)
-    out, err = capsys.readouterr()
-    return code, out, err
+from .test_cli import run
 
 
 def one_line_error(code, err, *words):

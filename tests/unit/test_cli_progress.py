@@ -11,14 +11,8 @@ import termios
 import pytest
 
 import biqs.cli.impulse
-from biqs.cli import main
+from .test_cli import run
 from biqs.cli.progress import call_with_progress
-
-
-def run(args, capsys):
-    code = main(args)
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_call_with_progress_passes_it_only_where_declared():

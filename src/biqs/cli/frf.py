@@ -14,7 +14,7 @@ from ..errors import ParameterError
 from ..models import SMD
 from .messages import CliError, fmt, handle_errors
 from .options import build_params, make_model, model_options, output_options, params_options
-from .output import prepare_output, write_columns, write_figure
+from .output import prepare_output, prepare_table_and_figure, write_columns, write_figure
 from .progress import call_with_progress, progress_option
 
 __all__ = ["frf", "omega_grid", "frf_summaries"]
@@ -154,11 +154,8 @@ def frf(config: str | None, isolator: str, form: str, omega_text: str, force: fl
         as_json: bool, csv_path: str | None, plot_path: str | None, overwrite: bool,
         progress: bool | None, **flags: Any) -> None:
     """Frequency response to F = A cos(omega t) by harmonic balance (Sections 3.2, 4.1-4.5)."""
-    csv_out = prepare_output(csv_path, "--csv", overwrite, stdout=True)
-    plot_out = prepare_output(plot_path, "--plot", overwrite)
-    to_stdout = csv_out is not None and csv_out.path is None
-    if to_stdout and as_json:
-        raise CliError("--csv - and --json both write to standard output; give --csv a file name")
+    csv_out, plot_out = prepare_table_and_figure(csv_path, plot_path, overwrite, as_json)
+    to_stdout = csv_out is not None and csv_out.is_stdout
     rk4_out = None
     if csv_out and rk4_points:
         if to_stdout:

@@ -8,9 +8,9 @@ from typing import Any
 import click
 
 from ..analysis.impulse import impulse_response
-from .messages import CliError, fmt, handle_errors
+from .messages import fmt, handle_errors
 from .options import build_params, make_model, model_options, output_options, params_options
-from .output import prepare_output, write_columns, write_figure
+from .output import prepare_table_and_figure, write_columns, write_figure
 from .progress import call_with_progress, progress_option
 
 __all__ = ["impulse", "CSV_COLUMNS"]
@@ -37,11 +37,8 @@ def impulse(config: str | None, isolator: str, form: str, impulse: float, impuls
             plot_path: str | None, overwrite: bool, progress: bool | None,
             **flags: Any) -> None:
     """Response to an impulse on the capture mechanism (Section 4.6)."""
-    csv_out = prepare_output(csv_path, "--csv", overwrite, stdout=True)
-    plot_out = prepare_output(plot_path, "--plot", overwrite)
-    to_stdout = csv_out is not None and csv_out.path is None
-    if to_stdout and as_json:
-        raise CliError("--csv - and --json both write to standard output; give --csv a file name")
+    csv_out, plot_out = prepare_table_and_figure(csv_path, plot_path, overwrite, as_json)
+    to_stdout = csv_out is not None and csv_out.is_stdout
     p = build_params(config, **flags)
     model = make_model(p, isolator, form)
     r = call_with_progress(impulse_response, model, impulse=impulse, t_end=t_end, dt=dt,

@@ -33,7 +33,8 @@ import numpy as np
 
 from .messages import CliError
 
-__all__ = ["Output", "prepare_output", "prepare_folder", "write_columns", "write_figure"]
+__all__ = ["Output", "prepare_output", "prepare_table_and_figure", "prepare_folder",
+           "write_columns", "write_figure"]
 
 #: The name that means standard output.
 STDOUT = "-"
@@ -50,20 +51,19 @@ class Output:
     Attributes
     ----------
     path : the file, or None for standard output
-    option : the option that named it (for messages), e.g. ``"--csv"``
     """
 
     path: Path | None
-    option: str
 
     @property
-    def name(self) -> str:
-        """The file's name as the user gave it (``"standard output"`` for ``-``)."""
-        return "standard output" if self.path is None else str(self.path)
+    def is_stdout(self) -> bool:
+        """Whether this output is standard output (then it carries nothing else)."""
+        return self.path is None
 
     def sibling(self, suffix: str) -> Path:
         """``FILE<suffix>`` beside this file, e.g. ``f.csv`` -> ``f_rk4.csv``."""
-        assert self.path is not None
+        if self.path is None:
+            raise CliError("standard output has no file beside it")
         return self.path.with_name(self.path.stem + suffix)
 
 
@@ -128,7 +128,7 @@ def prepare_output(text: str | None, option: str, overwrite: bool, *,
     if text == STDOUT or text in STDOUT_NAMES:
         if not stdout:
             raise CliError(f"{option} needs a file name; it cannot write to standard output")
-        return Output(None, option)
+        return Output(None)
     path = Path(text)
     if path.is_dir():
         raise CliError(f"cannot write {path}: it is a folder")
@@ -136,7 +136,24 @@ def prepare_output(text: str | None, option: str, overwrite: bool, *,
         if path.exists() and not overwrite:
             raise CliError(f"{path} exists; pass --overwrite to replace it")
         _check_folder(_final(path).parent, str(path))
-    return Output(path, option)
+    return Output(path)
+
+
+def prepare_table_and_figure(csv_path: str | None, plot_path: str | None, overwrite: bool,
+                             as_json: bool) -> tuple[Output | None, Output | None]:
+    """Check ``--csv FILE|-`` and ``--plot FILE`` of a command that may also print ``--json``.
+
+    Raises
+    ------
+    CliError
+        As :func:`prepare_output`, or ``--csv -`` together with ``--json``
+        (both would write to standard output).
+    """
+    table = prepare_output(csv_path, "--csv", overwrite, stdout=True)
+    figure = prepare_output(plot_path, "--plot", overwrite)
+    if table is not None and table.is_stdout and as_json:
+        raise CliError("--csv - and --json both write to standard output; give --csv a file name")
+    return table, figure
 
 
 def prepare_folder(folder: str | Path) -> Path:
@@ -209,6 +226,7 @@ def write_figure(fig, output: Output) -> None:
     """A figure through :func:`biqs.plotting.save` (format from the file's suffix, e.g. PNG)."""
     from .. import plotting
 
-    assert output.path is not None
+    if output.path is None:
+        raise CliError("a figure cannot be written to standard output")
     with _replacing(output.path) as target:
         plotting.save(fig, target)
