@@ -5,9 +5,15 @@ flag, an unknown config key, a value out of range, a geometry that breaks, a
 solver that fails — prints one line on stderr and exits with status 2; there is
 never a traceback.
 
+Warnings print as one line ``biqs: warning: ...``.  Output files are checked
+before the work, written whole or not at all, and never replace a file unless
+``--overwrite`` is given (:mod:`~biqs.cli.output`).
+
 Layout: :mod:`~biqs.cli.options` (shared options, config loading),
-:mod:`~biqs.cli.output` (writing files), :mod:`~biqs.cli.messages` (errors and
-number formatting) and one module per command.
+:mod:`~biqs.cli.output` (writing files), :mod:`~biqs.cli.messages` (errors,
+warnings, number formatting), :mod:`~biqs.cli.progress` (progress bars) and one
+module per command (:mod:`~biqs.cli.info`, :mod:`~biqs.cli.impulse`,
+:mod:`~biqs.cli.frf`, :mod:`~biqs.cli.reproduce`).
 """
 
 from __future__ import annotations
@@ -54,10 +60,7 @@ def main(argv: list[str] | None = None) -> int:
     except click.ClickException as exc:
         click.echo(f"biqs: error: {exc.format_message()}", err=True)
         return 2
-    except (BiqsError, ValueError) as exc:
-        click.echo(f"biqs: error: {one_line(exc)}", err=True)
-        return 2
-    except Warning as exc:      # a warning turned into an error (python -W error)
+    except (BiqsError, ValueError, Warning) as exc:     # Warning: under python -W error
         click.echo(f"biqs: error: {one_line(exc)}", err=True)
         return 2
     except OSError as exc:      # a file the commands did not check (they all should)

@@ -33,7 +33,8 @@ def omega_grid(text: str) -> np.ndarray:
             return np.linspace(start, stop, count)
         return np.array([float(v) for v in text.split(",") if v.strip()])
     except ValueError:
-        raise CliError(f"--omega must be START:STOP:COUNT or a comma-separated list, got {text!r}") from None
+        raise CliError(f"--omega must be START:STOP:COUNT or a comma-separated list, "
+                       f"got {text!r}") from None
 
 
 def frf_summaries(curves: dict[str, FrequencyResponse], isolator: str,
@@ -149,10 +150,10 @@ def _print_text(summary: dict, check: dict | None) -> None:
                 "Write a PNG of A_y1, A_y2 and T_d against omega.")
 @progress_option
 @handle_errors
-def frf(config: str | None, isolator: str, form: str, omega_text: str, force: float,
-        harmonics: int, method: str, solver: str, compare_smd: bool, rk4_points: int,
-        as_json: bool, csv_path: str | None, plot_path: str | None, overwrite: bool,
-        progress: bool | None, **flags: Any) -> None:
+def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
+        force: float, harmonics: int, method: str, solver: str, compare_smd: bool,
+        rk4_points: int, as_json: bool, csv_path: str | None, plot_path: str | None,
+        overwrite: bool, progress: bool | None, **flags: Any) -> None:
     """Frequency response to F = A cos(omega t) by harmonic balance (Sections 3.2, 4.1-4.5)."""
     csv_out, plot_out = prepare_table_and_figure(csv_path, plot_path, overwrite, as_json)
     to_stdout = csv_out is not None and csv_out.is_stdout

@@ -32,10 +32,10 @@ CSV_COLUMNS = ("t", "y1", "y2", "v1", "v2", "a1", "a2", "y1_vibration", "y2_vibr
                 "Write a PNG of the six panels of Fig. 20.")
 @progress_option
 @handle_errors
-def impulse(config: str | None, isolator: str, form: str, impulse: float, impulse_m2: float,
-            t_end: float, dt: float, method: str, as_json: bool, csv_path: str | None,
-            plot_path: str | None, overwrite: bool, progress: bool | None,
-            **flags: Any) -> None:
+def impulse(config: str | None, isolator: str, form: str | None, impulse: float,
+            impulse_m2: float, t_end: float, dt: float, method: str, as_json: bool,
+            csv_path: str | None, plot_path: str | None, overwrite: bool,
+            progress: bool | None, **flags: Any) -> None:
     """Response to an impulse on the capture mechanism (Section 4.6)."""
     csv_out, plot_out = prepare_table_and_figure(csv_path, plot_path, overwrite, as_json)
     to_stdout = csv_out is not None and csv_out.is_stdout

@@ -64,7 +64,7 @@ def overwrite_option(func: Callable) -> Callable:
 
 
 def output_options(json_help: str, csv_help: str, plot_help: str) -> Callable:
-    """``--json``, ``--csv FILE|-``, ``--plot FILE`` and ``--overwrite``, with command-specific help."""
+    """``--json``, ``--csv FILE|-``, ``--plot FILE`` and ``--overwrite`` (command-specific help)."""
     def decorate(func: Callable) -> Callable:
         func = overwrite_option(func)
         func = click.option("--plot", "plot_path", type=click.Path(dir_okay=False),
@@ -92,8 +92,9 @@ def build_params(config: str | None, **flags: Any) -> Params:
         except OSError as exc:
             raise CliError(f"cannot read config file {config}: {exc.strerror}") from None
         except UnicodeDecodeError as exc:
-            raise CliError(f"config file {config} is not TOML text: byte 0x{exc.object[exc.start]:02x} "
-                           f"at position {exc.start} is not UTF-8") from None
+            raise CliError(f"config file {config} is not TOML text: byte "
+                           f"0x{exc.object[exc.start]:02x} at position {exc.start} is not UTF-8"
+                           ) from None
         except tomllib.TOMLDecodeError as exc:
             raise CliError(f"config file {config} is not valid TOML: {exc}") from None
         unknown = sorted(set(data) - set(PARAM_KEYS))

@@ -53,17 +53,18 @@ def figure_list(text: str | None) -> list[int] | None:
 
 def _files_to_replace(out: Path, numbers: list[int], claims: bool) -> list[Path]:
     """The existing files of ``out`` that a run making ``numbers`` would write."""
-    found = []
+    found: list[Path] = []
     for number in numbers:
-        found += [p for p in [out / f"fig{number:02d}.png"] if p.exists()]
+        png = out / f"fig{number:02d}.png"
+        found += [png] if png.exists() else []
         found += sorted((out / "data").glob(f"fig{number:02d}*.csv"))
-    names = [MANIFEST] + ([Path("claims.md"), Path("claims.json")] if claims else [])
+    names = ["claims.md", "claims.json"] if claims else []
     return found + [out / name for name in names if (out / name).exists()]
 
 
 @click.command()
-@click.option("--out", "out", type=click.Path(file_okay=False), default="results", show_default=True,
-              help="Folder for figNN.png, data/ and the claims report.")
+@click.option("--out", "out", type=click.Path(file_okay=False), default="results",
+              show_default=True, help="Folder for figNN.png, data/ and the claims report.")
 @click.option("--figures", "figures", help="Figures to make, e.g. 5,8,19-29 (default: all).")
 @click.option("--quick", is_flag=True, help="Low resolution (for a fast look; not the paper's).")
 @progress_option
