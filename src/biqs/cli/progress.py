@@ -22,7 +22,7 @@ T = TypeVar("T")
 def progress_option(func: Callable) -> Callable:
     """``--progress/--no-progress`` (default: None, a bar on a terminal when the run is long)."""
     return click.option("--progress/--no-progress", "progress", default=None,
-                        help="Show a progress bar on stderr, or never  "
+                        help="Always or never show a progress bar on stderr  "
                              "[default: on a terminal, for runs over about 2 s].")(func)
 
 
