@@ -176,3 +176,13 @@ def frequency_response_panels(responses, labels: Sequence[str] | None = None,
     if labels:
         axes[0].legend()
     return np.asarray(axes)
+
+
+def steady_state_markers(axes: Sequence, steady) -> None:
+    """Mark RK4 steady-state amplitudes on the ``A_y1`` and ``A_y2`` panels (Fig. 8 check).
+
+    ``steady`` is a :class:`~biqs.analysis.steady_state.SteadyState` at ``P`` frequencies.
+    """
+    for ax, values in zip(axes, (steady.amplitude_y1, steady.amplitude_y2)):
+        ax.plot(steady.omega, values, "o", color="k", markersize=3, label="RK4 steady state")
+    axes[0].legend()

@@ -19,7 +19,7 @@ def test_design_api_names():
                  "max_abs_a2", "drift_velocity", "decay_time"):
         assert np.isfinite(getattr(m, name))
     f = biqs.frequency_response(smd, omega=np.linspace(0.3, 30, 20), force_amplitude=2.0,
-                                harmonics=1, method="sweep", solver="newton")
+                                harmonics=1, strategy="sweep", solver="newton")
     for name in ("omega", "amplitude_y1", "amplitude_y2", "transmissibility", "stable"):
         assert getattr(f, name).shape == (20,)
     assert f.folds == ()

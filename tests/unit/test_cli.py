@@ -111,7 +111,7 @@ def test_frf_json_csv_plot(tmp_path, capsys):
 
 def test_frf_continuation_text(capsys):
     code, out, _ = run(["frf", "--c", "0.02", "--cd", "0", "--omega", "8:5:2", "--force", "0.5",
-                        "--harmonics", "3", "--method", "continuation"], capsys)
+                        "--harmonics", "3", "--strategy", "continuation"], capsys)
     assert code == 0
     assert out.count("fold (") == 2
 
@@ -157,3 +157,26 @@ def test_warning_as_error_is_one_line(capsys):
     # make test turns StepSizeWarning into an error (pyproject filterwarnings), as -W error does
     code, _, err = run(["impulse", "--dt", "0.2"], capsys)
     assert code == 2 and err.startswith("biqs: error: dt = 0.2") and err.count("\n") == 1
+
+
+@pytest.mark.slow
+def test_frf_reports_refined_maxima(capsys):
+    """Defect 5: the printed max T_d is refined between the grid points (16.85 / 16.89)."""
+    code, out, err = run(["frf", "--omega", "0.3:30:1000", "--force", "2", "--compare-smd",
+                          "--json"], capsys)
+    assert code == 0, err
+    curves = json.loads(out)["curves"]
+    assert curves["biqs"]["max_transmissibility"]["refined"] is True
+    assert curves["biqs"]["max_transmissibility"]["value"] == pytest.approx(16.854, abs=2e-3)
+    assert curves["smd"]["max_transmissibility"]["value"] == pytest.approx(16.891, abs=2e-3)
+    code, text, _ = run(["frf", "--omega", "0.3:30:1000", "--force", "2"], capsys)
+    assert "max T_d: 16.85" in text and "(refined" in text
+
+
+def test_frf_method_is_a_deprecated_name_of_strategy(capsys):
+    code, out, err = run(["frf", "--omega", "8:5:2", "--force", "0.5", "--c", "0.02", "--cd", "0",
+                          "--harmonics", "3", "--method", "continuation"], capsys)
+    assert code == 0 and "biqs: warning: --method is deprecated" in err
+    assert out.count("fold (") == 2
+    code, _, err = run(["frf", "--method", "sweep", "--strategy", "continuation"], capsys)
+    assert code == 2 and "contradicts" in err

@@ -12,7 +12,7 @@ from .test_cli import run
     (["reproduce", "--figures", "5,,8"], "--figures must be numbers or ranges"),
     (["reproduce", "--figures", "5-"], "--figures must be numbers or ranges"),
     (["frf", "--omega", "0,1"], "omega must be finite and > 0, got 0.0 at index 0"),
-    (["frf", "--omega", "1,2,3", "--method", "continuation"], "would ignore the 1 value(s)"),
+    (["frf", "--omega", "1,2,3", "--strategy", "continuation"], "would ignore the 1 value(s)"),
     (["frf", "--isolator", "smd", "--form", "taylor"], "--form taylor applies to the BIQS only"),
     (["impulse", "--isolator", "smd", "--form", "exact"], "--form exact applies to the BIQS only"),
     (["frf", "--isolator", "smd", "--compare-smd"], "nothing to compare"),
@@ -36,7 +36,7 @@ def test_smd_without_form_still_runs(capsys):
 
 def test_continuation_with_two_values_or_a_range(capsys):
     code, out, err = run(["frf", "--c", "0.02", "--cd", "0", "--omega", "8,5", "--force", "0.5",
-                          "--harmonics", "3", "--method", "continuation"], capsys)
+                          "--harmonics", "3", "--strategy", "continuation"], capsys)
     assert code == 0, err
     assert out.count("fold (") == 2
 

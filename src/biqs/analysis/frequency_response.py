@@ -229,8 +229,20 @@ class FrequencyResponse:
               for v in (self.amplitude_y1, self.amplitude_y2)]
         return SteadyStateComparison(steady=steady, hb_amplitude_y1=at[0], hb_amplitude_y2=at[1])
 
-    def as_columns(self) -> dict[str, np.ndarray]:
-        """Per-point columns (for CSV)."""
+    def as_columns(self, prefix: str = "", amplitudes_only: bool = False
+                   ) -> dict[str, np.ndarray]:
+        """Per-point columns (for CSV), each of shape ``(P,)``.
+
+        Parameters
+        ----------
+        prefix : str
+            Put before every column name (e.g. ``"smd_"`` for a second curve
+            written beside the first).
+        amplitudes_only : bool
+            Only ``amplitude_y1``, ``amplitude_y2`` and ``transmissibility``.
+        """
+        if amplitudes_only:
+            return {prefix + q: self._values(q) for q in QUANTITIES}
         cols = {"omega": self.omega, "amplitude_y1": self.amplitude_y1,
                 "amplitude_y2": self.amplitude_y2, "transmissibility": self.transmissibility,
                 "first_harmonic_y1": self.first_harmonic_y1,
@@ -245,7 +257,7 @@ class FrequencyResponse:
             cols[f"a{j}"] = self.coefficients[:, j]
         for j in range(n):
             cols[f"b{j}"] = self.coefficients[:, n + j]
-        return cols
+        return {prefix + k: v for k, v in cols.items()}
 
 
 def _progress_bar(progress: bool | None, points: int | None, work: float):
