@@ -26,15 +26,47 @@ from numpy.typing import ArrayLike
 
 from ..errors import GeometryLimitError
 
-__all__ = ["Isolator"]
+__all__ = ["Isolator", "polynomial_force_degree"]
+
+
+def polynomial_force_degree(damping: tuple[ArrayLike, ...], elastic: tuple[ArrayLike, ...]) -> int:
+    """Total degree of ``Q = D(u) u' + G(u)`` from the coefficients of ``D`` and ``G``.
+
+    ``damping[i]`` and ``elastic[i]`` multiply ``u**i`` (arrays over designs);
+    a coefficient that is zero in every design does not count.  ``D(u) u'`` has
+    degree ``deg D + 1`` (no damping at all counts as degree 0).
+    """
+    def degree(coefficients: tuple[ArrayLike, ...]) -> int:
+        nonzero = [i for i, c in enumerate(coefficients) if np.any(np.asarray(c) != 0)]
+        return max(nonzero, default=-1)
+
+    return max(degree(damping) + 1, degree(elastic), 0)
 
 
 class Isolator(ABC):
     """Base class of the isolator models (see the module docstring).
 
-    Subclasses set the array attributes ``m1, m2, kb, u_min, u_max`` and
+    Subclasses set the array attributes ``m1, m2, kb, u_min, u_max``, the
+    attributes :attr:`bound_names` and :attr:`polynomial_degree`, and
     implement :meth:`damping`, :meth:`damping_slope`, :meth:`elastic_force`,
     :meth:`stiffness` and :meth:`potential`.
+
+    Attributes
+    ----------
+    m1, m2, kb : ndarray, shape ``()`` or ``(B,)``
+        Masses and the ground spring of the two-mass system.
+    u_min, u_max : ndarray, shape ``()`` or ``(B,)``
+        The open interval ``u_min < u < u_max`` on which the model holds
+        (``-inf`` / ``inf`` when it is unbounded).
+    bound_names : tuple of two str
+        What happens physically at ``u_min`` and at ``u_max``, for messages
+        (e.g. ``("rods folded flat, s = l", "rods straight, s = 0")``).  The
+        solvers take every model-specific word from here.
+    polynomial_degree : int or None
+        Total degree of ``Q(u, u')`` as a polynomial in ``u`` and ``u'``, or
+        None when ``Q`` is not a polynomial.  It decides how many samples make
+        the alternating frequency-time evaluation of the harmonic balance
+        exact (:func:`biqs.solvers.harmonic_balance.default_samples`).
     """
 
     m1: np.ndarray
@@ -42,6 +74,8 @@ class Isolator(ABC):
     kb: np.ndarray
     u_min: np.ndarray
     u_max: np.ndarray
+    bound_names: tuple[str, str] = ("lower limit", "upper limit")
+    polynomial_degree: int | None = None
 
     # ----------------------------------------------------------------- sizes
     @property

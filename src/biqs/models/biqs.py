@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike
 from ..errors import ParameterError
 from ..params import Params
 from . import geometry
-from .base import Isolator
+from .base import Isolator, polynomial_force_degree
 
 __all__ = ["BIQS", "FORMS", "taylor_gammas", "taylor_alphas", "true_alpha4"]
 
@@ -114,6 +114,12 @@ class BIQS(Isolator):
         ``a1..a4`` of Eq. (20) (paper values, ``a4`` truncated).
     u_min, u_max : arrays
         Valid range of ``u`` (:func:`biqs.models.geometry.valid_range`).
+    bound_names : (str, str)
+        ``("rods folded flat, s = l", "rods straight, s = 0")``: what the
+        linkage does at ``u_min`` and ``u_max``.
+    polynomial_degree : int or None
+        4 for the Taylor forms (Eqs. 19-20: ``g3 u**3 u'`` and ``a4 u**4``),
+        None for the exact form.
 
     Examples
     --------
@@ -121,6 +127,8 @@ class BIQS(Isolator):
     >>> round(float(iso.alphas[0]), 6)
     100.0
     """
+
+    bound_names = ("rods folded flat, s = l", "rods straight, s = 0")
 
     def __init__(self, params: Params | Sequence[Params] | None = None, form: str = "exact") -> None:
         if form not in FORMS:
@@ -153,6 +161,8 @@ class BIQS(Isolator):
         self._stiffness_poly = tuple(i * x for i, x in enumerate(self._elastic_poly) if i)
         self._potential_poly = (0.0 * self.alphas[0],) + tuple(
             x / (i + 1) for i, x in enumerate(self._elastic_poly))
+        self.polynomial_degree = None if form == "exact" else \
+            polynomial_force_degree(self._damping_poly, self._elastic_poly)
 
     # ---------------------------------------------------------------- helpers
     def __repr__(self) -> str:

@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike
 
 from .._validation import as_real, check_nonnegative, check_positive
 from ..errors import ParameterError
-from .base import Isolator
+from .base import Isolator, polynomial_force_degree
 from .biqs import _horner
 
 __all__ = ["PolynomialIsolator"]
@@ -36,12 +36,21 @@ class PolynomialIsolator(Isolator):
         Spring to ground, ``>= 0``.
     u_range : (float, float)
         Valid range of ``u`` (unbounded by default).
+    bound_names : (str, str)
+        What the ends of ``u_range`` mean, for messages.
+
+    Attributes
+    ----------
+    polynomial_degree : int
+        Total degree of ``Q``: ``max(deg D + 1, deg G)``.
     """
 
     form = "polynomial"
 
     def __init__(self, m1: float, m2: float, damping: Sequence[float], elastic: Sequence[float],
-                 kb: float = 0.0, u_range: tuple[float, float] = (-np.inf, np.inf)) -> None:
+                 kb: float = 0.0, u_range: tuple[float, float] = (-np.inf, np.inf),
+                 bound_names: tuple[str, str] = ("lower end of u_range", "upper end of u_range")
+                 ) -> None:
         self.m1 = np.asarray(check_positive("m1", m1))
         self.m2 = np.asarray(check_positive("m2", m2))
         self.kb = np.asarray(check_nonnegative("kb", kb))
@@ -57,6 +66,8 @@ class PolynomialIsolator(Isolator):
         self._dg = tuple(np.asarray(i * v) for i, v in enumerate(g) if i)
         self._v = (np.asarray(0.0),) + tuple(np.asarray(v / (i + 1)) for i, v in enumerate(g))
         self.u_min, self.u_max = np.asarray(float(u_range[0])), np.asarray(float(u_range[1]))
+        self.bound_names = (str(bound_names[0]), str(bound_names[1]))
+        self.polynomial_degree = polynomial_force_degree(self._d, self._g)
 
     def _design_arrays(self) -> tuple[np.ndarray, ...]:
         return (self.m1, self.m2, self.kb)

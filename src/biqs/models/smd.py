@@ -46,10 +46,13 @@ class SMD(Isolator):
 
     Notes
     -----
-    The linkage has no geometric limit, so ``u_min = -inf`` and ``u_max = inf``.
+    The linkage has no geometric limit, so ``u_min = -inf`` and ``u_max = inf``;
+    ``Q = Cd u' + k u`` is a polynomial of degree 1.
     """
 
     form = "linear"
+    bound_names = ("unbounded below", "unbounded above")
+    polynomial_degree = 1
 
     def __init__(self, m1: ArrayLike, m2: ArrayLike, k: ArrayLike, Cd: ArrayLike,
                  kb: ArrayLike = 0.0) -> None:

@@ -35,9 +35,21 @@ __all__ = ["HarmonicBasis", "HarmonicBalance", "default_samples", "half_peak_to_
 
 
 def default_samples(model: Isolator, harmonics: int) -> int:
-    """AFT samples per period: exact ``8N + 1`` for polynomial models, ``32N + 1`` otherwise."""
-    polynomial = getattr(model, "form", "exact") != "exact"
-    return (8 if polynomial else 32) * harmonics + 1
+    """AFT samples per period ``M`` for an HB of order ``N = harmonics``.
+
+    When ``Q(u, u')`` is a polynomial of total degree ``d``
+    (:attr:`~biqs.models.base.Isolator.polynomial_degree`), ``Q`` and its
+    derivatives along an orbit of order ``N`` are trigonometric polynomials of
+    order at most ``d N``; their projection onto the harmonics ``0..N`` is free
+    of aliasing, hence exact, for ``M >= (d + 1) N + 1``.  The default is
+    ``max(8, d + 1) N + 1`` (``8N + 1`` up to ``d = 7``: every BIQS Taylor form
+    has ``d = 4``).  A model that is not polynomial (the exact BIQS) gets
+    ``32N + 1``, whose accuracy is tested.
+    """
+    degree = model.polynomial_degree
+    if degree is None:
+        return 32 * harmonics + 1
+    return max(8, degree + 1) * harmonics + 1
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,56 @@
+"""The Isolator contract: what the generic solvers take from a model."""
+
+import numpy as np
+import pytest
+
+import biqs
+from biqs.models import PolynomialIsolator
+from biqs.solvers.harmonic_balance import HarmonicBalance, default_samples
+
+
+def test_bound_names_and_degrees_of_every_model(ref):
+    exact = biqs.BIQS(ref)
+    assert exact.bound_names == ("rods folded flat, s = l", "rods straight, s = 0")
+    assert exact.polynomial_degree is None
+    assert biqs.BIQS(ref, form="taylor").polynomial_degree == 4       # g3 u^3 u', a4 u^4
+    assert biqs.BIQS(ref, form="taylor-linear-damping").polynomial_degree == 4
+    smd = biqs.SMD.equivalent(ref)
+    assert smd.polynomial_degree == 1
+    assert (float(smd.u_min), float(smd.u_max)) == (-np.inf, np.inf)
+    assert len(smd.bound_names) == 2
+    duffing = PolynomialIsolator(2.0, 100.0, damping=(0.5,), elastic=(0.0, 100.0, 0.0, 1e4))
+    assert duffing.polynomial_degree == 3
+    assert (float(duffing.u_min), float(duffing.u_max)) == (-np.inf, np.inf)
+    cubic_damping = PolynomialIsolator(2.0, 100.0, damping=(0.5, 0.0, 0.0, 2.0), elastic=(0.0, 100.0),
+                                       u_range=(-0.1, 0.2), bound_names=("stop A", "stop B"))
+    assert cubic_damping.polynomial_degree == 4
+    assert cubic_damping.bound_names == ("stop A", "stop B")
+    assert (float(cubic_damping.u_min), float(cubic_damping.u_max)) == (-0.1, 0.2)
+
+
+@pytest.mark.parametrize("harmonics", [1, 3])
+def test_default_samples_keep_todays_counts(ref, harmonics):
+    N = harmonics
+    assert default_samples(biqs.BIQS(ref), N) == 32 * N + 1
+    assert default_samples(biqs.BIQS(ref, form="taylor"), N) == 8 * N + 1
+    assert default_samples(biqs.SMD.equivalent(ref), N) == 8 * N + 1
+
+
+def test_a_high_degree_polynomial_gets_enough_samples_for_an_exact_aft():
+    """Degree 9 needs (9 + 1) N + 1 samples; 8 N + 1 aliases."""
+    model = PolynomialIsolator(2.0, 100.0, damping=(0.5,),
+                               elastic=(0.0, 100.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 3e8))
+    assert model.polynomial_degree == 9
+    N = 2
+    assert default_samples(model, N) == 10 * N + 1
+    rng = np.random.default_rng(1)
+    x = 0.05 * rng.standard_normal((3, 2 * (2 * N + 1)))
+    omega = np.array([3.0, 6.0, 9.0])
+
+    def residual(samples):
+        return HarmonicBalance(model, N, 2.0, samples=samples).evaluate(x, omega, jacobian=False)
+
+    dense = residual(301)
+    np.testing.assert_allclose(HarmonicBalance(model, N, 2.0).evaluate(x, omega, jacobian=False),
+                               dense, rtol=1e-12, atol=1e-12 * np.max(np.abs(dense)))
+    assert np.max(np.abs(residual(8 * N + 1) - dense)) > 1e-6 * np.max(np.abs(dense))
