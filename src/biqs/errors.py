@@ -25,25 +25,50 @@ class ParameterError(BiqsError, ValueError):
 
 
 class GeometryLimitError(BiqsError):
-    """The linkage left its valid range ``u_min < u < u_max``.
+    """The model left its valid range ``u_min < u < u_max``.
+
+    Build it with :meth:`biqs.models.base.Isolator.limit_error`, which writes
+    the message from the numbers.
 
     Parameters
     ----------
     message : str
         Human-readable description.
-    u : float
-        Relative displacement ``u = y1 - y2`` that left the range.
-    bound : float
-        The bound that was crossed.
-    where : str
-        ``"t = ..."`` or ``"omega = ..."``: where along the computation it happened.
+    u : float, optional
+        The relative displacement ``u = y1 - y2`` that was reached.
+    bound : float, optional
+        The bound that was crossed (NaN when ``u`` is not a number).
+    bound_name : str, optional
+        ``"u_min"`` or ``"u_max"`` followed by what the bound means physically.
+    t : float, optional
+        The time of the crossing (time integration).
+    omega : float, optional
+        The forcing frequency of the orbit that crosses (harmonic balance).
+    design : int, optional
+        The index of the design (or batch column) at fault.
+    where : str, optional
+        ``"t = ..."`` or ``"omega = ..."``; by default written from ``t`` or ``omega``.
+
+    Attributes
+    ----------
+    u, bound, bound_name, t, omega, design, where
+        As the parameters (``where`` is kept for compatibility; prefer the numbers).
     """
 
-    def __init__(self, message: str, *, u: float | None = None,
-                 bound: float | None = None, where: str | None = None) -> None:
+    def __init__(self, message: str, *, u: float | None = None, bound: float | None = None,
+                 bound_name: str | None = None, t: float | None = None,
+                 omega: float | None = None, design: int | None = None,
+                 where: str | None = None) -> None:
         super().__init__(message)
-        self.u = u
-        self.bound = bound
+        self.u = None if u is None else float(u)
+        self.bound = None if bound is None else float(bound)
+        self.bound_name = bound_name
+        self.t = None if t is None else float(t)
+        self.omega = None if omega is None else float(omega)
+        self.design = None if design is None else int(design)
+        if where is None:
+            where = (f"t = {self.t:.6g}" if self.t is not None else
+                     f"omega = {self.omega:.6g}" if self.omega is not None else None)
         self.where = where
 
 

@@ -105,8 +105,28 @@ def test_valid_range_ends_at_flat_and_straight_rods(ref):
     iso = biqs.BIQS(ref)
     assert np.all(iso.inside([-0.39, 0.0, 0.39]))
     assert not np.any(iso.inside([-0.4, 0.4, np.nan]))
-    with pytest.raises(biqs.GeometryLimitError, match=r"u = y1 - y2 = 0.5.*u_max = 0.4"):
+    with pytest.raises(biqs.GeometryLimitError,
+                       match=r"at t = 2 reaches u = 0.5, .* across u_max \(rods straight, s = 0\) = 0.4") as info:
         iso.check_u([0.1, 0.5], where=[1.0, 2.0])
+    e = info.value
+    assert (e.u, e.bound, e.t, e.omega, e.design, e.where) == (0.5, pytest.approx(0.4), 2.0, None,
+                                                              None, "t = 2")
+    assert e.bound_name == "u_max (rods straight, s = 0)"
+
+
+def test_limit_error_is_built_from_the_models_numbers():
+    batch = biqs.BIQS([biqs.Params(), biqs.Params(l=0.1)])
+    e = batch.limit_error(-0.25, design=1, omega=6.5)
+    assert (e.u, e.bound, e.design, e.omega, e.t) == (-0.25, pytest.approx(-0.2), 1, 6.5, None)
+    assert e.bound_name == "u_min (rods folded flat, s = l)" and e.where == "omega = 6.5"
+    assert "design 1" in str(e) and "-0.2 < u < 0.2" in str(e)
+    # a value inside the range names the nearer bound; a NaN needs the side
+    assert batch.limit_error(0.39, design=0).bound == pytest.approx(0.4)
+    assert batch.limit_error(float("nan"), design=0, upper=False).bound == pytest.approx(-0.4)
+    assert "non-finite" in str(batch.limit_error(float("nan"), design=0))
+    poly = biqs.models.PolynomialIsolator(1.0, 1.0, (0.1,), (0.0, 1.0), u_range=(-1.0, 2.0),
+                                          bound_names=("stop A", "stop B"))
+    assert poly.limit_error(2.5, t=0.3).bound_name == "u_max (stop B)"
 
 
 def test_natural_frequencies():

@@ -19,12 +19,13 @@ whose *last* axis is the design axis.
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import GeometryLimitError
+from ..errors import GeometryLimitError, ParameterError
 
 __all__ = ["Isolator", "polynomial_force_degree"]
 
@@ -157,6 +158,55 @@ class Isolator(ABC):
         u = np.asarray(u)
         return (u > self.u_min) & (u < self.u_max)
 
+    def limit_error(self, u: float, *, design: int | None = None, t: float | None = None,
+                    omega: float | None = None, upper: bool | None = None,
+                    context: str = "") -> GeometryLimitError:
+        """The :class:`~biqs.errors.GeometryLimitError` for ``u`` having left the valid range.
+
+        The one place where that error is written: every solver calls it.
+
+        Parameters
+        ----------
+        u : float
+            The relative displacement reached (outside the range, on a bound,
+            or not a number).
+        design : int, optional
+            Index of the design (batch column) at fault; selects its bounds
+            when the model is a batch.
+        t, omega : float, optional
+            When (time) or at which forcing frequency it happened.
+        upper : bool, optional
+            Which bound was crossed; by default the one ``u`` lies beyond (or
+            the nearer one).  Needed when ``u`` is not a number.
+        context : str
+            Appended to the message (e.g. what the solver does now).
+
+        Returns
+        -------
+        GeometryLimitError
+            With ``.u``, ``.bound``, ``.bound_name``, ``.t``, ``.omega``, ``.design``.
+        """
+        pick = () if design is None or not self.batch_shape else (design,)
+        lo = float(np.broadcast_to(self.u_min, self.batch_shape)[pick])
+        hi = float(np.broadcast_to(self.u_max, self.batch_shape)[pick])
+        u = float(u)
+        if upper is None and math.isfinite(u):
+            upper = u >= hi or (u > lo and abs(u - hi) < abs(u - lo))
+        if upper is None:
+            bound, bound_name, what = math.nan, "a finite value", "it became non-finite"
+        else:
+            side = "u_max" if upper else "u_min"
+            bound = hi if upper else lo
+            bound_name = f"{side} ({self.bound_names[1 if upper else 0]})"
+            what = f"it left its valid range across {bound_name} = {bound:.6g}"
+        at = "".join(f" at {label} = {value:.6g}" for label, value in (("t", t), ("omega", omega))
+                     if value is not None)
+        of_design = "" if design is None else f" (design {design})"
+        message = (f"u = y1 - y2{at} reaches u = {u:.6g}, outside the linkage's valid range "
+                   f"{lo:.6g} < u < {hi:.6g}{of_design}: {what}{context}")
+        return GeometryLimitError(message, u=u, bound=bound, bound_name=bound_name, t=t,
+                                  omega=omega, design=design)
+
     def check_u(self, u: ArrayLike, where: ArrayLike | None = None, label: str = "t") -> None:
         """Raise :class:`~biqs.errors.GeometryLimitError` if any ``u`` leaves the range.
 
@@ -166,30 +216,19 @@ class Isolator(ABC):
             Relative displacements, designs on the last axis.
         where : array_like, optional
             The time (or frequency) of each entry of ``u`` (broadcastable).
-        label : str
-            Name of ``where`` in the message (``"t"`` or ``"omega"``).
+        label : {"t", "omega"}
+            What ``where`` is.
         """
+        if label not in ("t", "omega"):
+            raise ParameterError(f"label must be 't' or 'omega', got {label}", field="label",
+                                 value=label)
         u = np.asarray(u, dtype=float)
         ok = self.inside(u)
         if np.all(ok):
             return
         idx = np.unravel_index(int(np.argmin(ok)), ok.shape)
-        value = float(u[idx])
-        u_min = np.broadcast_to(self.u_min, u.shape)[idx]
-        u_max = np.broadcast_to(self.u_max, u.shape)[idx]
-        if not np.isfinite(value):
-            bound, side = np.nan, "a finite value"
-        elif value >= u_max:
-            bound, side = float(u_max), f"u_max = {float(u_max):.6g}"
-        else:
-            bound, side = float(u_min), f"u_min = {float(u_min):.6g}"
-        at = ""
-        where_value = None
+        at = None
         if where is not None:
-            where_value = float(np.broadcast_to(np.asarray(where, dtype=float), u.shape)[idx])
-            at = f" at {label} = {where_value:.6g}"
-        design = f" (design {idx[-1]})" if self.batch_shape and u.ndim else ""
-        raise GeometryLimitError(
-            f"relative displacement u = y1 - y2 = {value:.6g}{at}{design} left the "
-            f"linkage's valid range ({float(u_min):.6g}, {float(u_max):.6g}): it crossed {side}",
-            u=value, bound=bound, where=None if where_value is None else f"{label} = {where_value:.6g}")
+            at = float(np.broadcast_to(np.asarray(where, dtype=float), u.shape)[idx])
+        raise self.limit_error(float(u[idx]), design=int(idx[-1]) if self.batch_shape and u.ndim
+                               else None, **{label: at})

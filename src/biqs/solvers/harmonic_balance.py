@@ -331,10 +331,7 @@ class HarmonicBalance:
         if np.all(ok):
             return
         k = int(np.argmin(ok))
-        lo, hi = float(self.model.u_min), float(self.model.u_max)
+        hi = float(self.model.u_max)
         worst = float(u[k].max()) if u[k].max() >= hi else float(u[k].min())
-        bound = hi if worst >= hi else lo
-        raise GeometryLimitError(
-            f"the periodic orbit at omega = {omega[k]:.6g} reaches u = {worst:.6g}, outside the "
-            f"linkage's valid range {lo:.6g} < u < {hi:.6g} (bound {bound:.6g}): this amplitude "
-            f"cannot be reached", u=worst, bound=bound, where=f"omega = {omega[k]:.6g}")
+        raise self.model.limit_error(worst, omega=float(omega[k]),
+                                     context="; this amplitude cannot be reached")

@@ -175,25 +175,16 @@ def _leave_error(model: Isolator, u_before: np.ndarray, u_after: np.ndarray,
     """The error for the first design whose step left the valid range."""
     bad = ~model.inside(u_after)
     idx = np.unravel_index(int(np.argmax(bad)), bad.shape) if bad.ndim else ()
-    lo = float(np.broadcast_to(model.u_min, bad.shape)[idx])
-    hi = float(np.broadcast_to(model.u_max, bad.shape)[idx])
     before = float(np.asarray(u_before)[idx])
     after = float(np.asarray(u_after)[idx])
-    t0 = float(np.broadcast_to(t_before, bad.shape)[idx])
     t1 = float(np.broadcast_to(t_after, bad.shape)[idx])
+    design = int(idx[-1]) if idx else None
     if math.isfinite(after):
-        bound = hi if after >= hi else lo
-        name = "u_max (rods straight, s = 0)" if after >= hi else "u_min (rods folded flat, s = l)"
-        text = f"reached {after:.6g} at the step ending at t = {t1:.6g}"
-    else:
-        bound = hi if before > 0.5 * (hi + lo) else lo
-        name = "u_max (rods straight, s = 0)" if bound == hi else "u_min (rods folded flat, s = l)"
-        text = f"left the range within the step from t = {t0:.6g} (u = {before:.6g}) to t = {t1:.6g}"
-    design = f" in design {idx[-1]}" if idx else ""
-    return GeometryLimitError(
-        f"the linkage left its valid range {lo:.6g} < u < {hi:.6g}{design}: u = y1 - y2 {text}, "
-        f"beyond the bound {name} = {bound:.6g}; integration stopped",
-        u=after if math.isfinite(after) else before, bound=bound, where=f"t = {t1:.6g}")
+        return model.limit_error(after, design=design, t=t1, context="; integration stopped")
+    # the step ended on a non-finite u: report the last valid u and the bound nearer to it
+    return model.limit_error(before, design=design, t=t1,
+                             context=f"; the step ending at t = {t1:.6g} gave a non-finite u; "
+                                     "integration stopped")
 
 
 def _explicit_rk(deriv: Callable[[np.ndarray | None, np.ndarray, np.ndarray], None],
@@ -361,15 +352,11 @@ def _dop853(model: Isolator, forcing: Callable, y0: np.ndarray, t_out: np.ndarra
         if sol.status == 1:
             te = [e for e in sol.t_events if len(e)][0][0]
             ye = [e for e in sol.y_events if len(e)][0][0]
-            u, verb = float(ye[0] - ye[1]), "reached"
+            u, why = float(ye[0] - ye[1]), ""
         else:  # the step size collapsed at the singular end of the range
-            te, u, verb = float(sol.t[-1]), u_last, "approached"
-        bound = hi if abs(u - hi) < abs(u - lo) else lo
-        name = "u_max (rods straight, s = 0)" if bound == hi else "u_min (rods folded flat, s = l)"
-        raise GeometryLimitError(
-            f"the linkage left its valid range {lo:.6g} < u < {hi:.6g}: u = y1 - y2 {verb} "
-            f"{u:.6g} at t = {te:.6g}, the bound {name} = {bound:.6g}; integration stopped",
-            u=u, bound=bound, where=f"t = {te:.6g}")
+            te, u, why = float(sol.t[-1]), u_last, " (the adaptive step size collapsed there)"
+        raise model.limit_error(u, t=te, upper=abs(u - hi) < abs(u - lo),
+                                context=f"; integration stopped{why}")
     if sol.status != 0:
         raise ConvergenceError(f"adaptive integration (DOP853) failed at t = {sol.t[-1]:.6g}: "
                                f"{sol.message}")
