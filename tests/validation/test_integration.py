@@ -147,6 +147,35 @@ def test_leaving_the_linkage_range_raises(ref, method):
         integrate(biqs.BIQS(ref.replace(c=0.0)), 1.0, 0.0005, impulse=-25.0, method=method)
 
 
+def test_rk4_reports_the_crossing_time_within_the_step(ref):
+    """Defect 4: RK4 said 't = 0.01' whatever the time; now its crossing time is
+    interpolated within the step and agrees with DOP853's event to O(dt**4)."""
+    iso = biqs.BIQS(ref)
+    with pytest.raises(GeometryLimitError) as adaptive:
+        integrate(iso, 10.0, 0.01, impulse=5.0, method="dop853")
+    t_event = adaptive.value.t
+    assert 0.25 < t_event < 0.26
+    assert adaptive.value.u == pytest.approx(0.4) and adaptive.value.bound == pytest.approx(0.4)
+    gaps = []
+    for dt in (0.01, 0.005):
+        with pytest.raises(GeometryLimitError, match=rf"at t = {t_event:.6g} reaches") as fixed:
+            integrate(iso, 10.0, dt, impulse=5.0, method="rk4")
+        e = fixed.value
+        assert (e.u, e.bound, e.design) == (pytest.approx(0.4), pytest.approx(0.4), None)
+        assert e.bound_name == "u_max (rods straight, s = 0)" and e.where == f"t = {e.t:.6g}"
+        gaps.append(abs(e.t - t_event))
+    assert gaps[0] < 1e-5 * 0.01                 # far inside one step
+    assert gaps[1] < gaps[0] / 8                 # and shrinking like dt**4
+    # a batch names the design, and the step that ended on a non-finite u still gives a time
+    designs = biqs.BIQS([ref, ref.replace(c=0.0)])
+    with pytest.raises(GeometryLimitError) as batch:
+        integrate(designs, 1.0, 0.0005, impulse=np.array([0.6, -25.0]))
+    with pytest.raises(GeometryLimitError) as single:
+        integrate(biqs.BIQS(ref.replace(c=0.0)), 1.0, 0.0005, impulse=-25.0, method="dop853")
+    assert batch.value.design == 1 and batch.value.bound == pytest.approx(-0.4)
+    assert batch.value.t == pytest.approx(single.value.t, abs=0.0005)
+
+
 def test_taylor_form_is_also_stopped_at_the_linkage_limit(ref):
     with pytest.raises(GeometryLimitError):
         integrate(biqs.BIQS(ref, form="taylor"), 1.0, 0.001, impulse=12.0)

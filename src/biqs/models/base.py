@@ -158,6 +158,12 @@ class Isolator(ABC):
         u = np.asarray(u)
         return (u > self.u_min) & (u < self.u_max)
 
+    def bounds(self, design: int | None = None) -> tuple[float, float]:
+        """``(u_min, u_max)`` of one design (index into the batch; ignored for one design)."""
+        pick = () if design is None or not self.batch_shape else (design,)
+        return (float(np.broadcast_to(self.u_min, self.batch_shape)[pick]),
+                float(np.broadcast_to(self.u_max, self.batch_shape)[pick]))
+
     def limit_error(self, u: float, *, design: int | None = None, t: float | None = None,
                     omega: float | None = None, upper: bool | None = None,
                     context: str = "") -> GeometryLimitError:
@@ -186,9 +192,7 @@ class Isolator(ABC):
         GeometryLimitError
             With ``.u``, ``.bound``, ``.bound_name``, ``.t``, ``.omega``, ``.design``.
         """
-        pick = () if design is None or not self.batch_shape else (design,)
-        lo = float(np.broadcast_to(self.u_min, self.batch_shape)[pick])
-        hi = float(np.broadcast_to(self.u_max, self.batch_shape)[pick])
+        lo, hi = self.bounds(design)
         u = float(u)
         if upper is None and math.isfinite(u):
             upper = u >= hi or (u > lo and abs(u - hi) < abs(u - lo))

@@ -170,27 +170,63 @@ def _initial_state(model: Isolator, y0: ArrayLike | None, impulse: ArrayLike,
     return np.stack(np.broadcast_arrays(y[0], y[1], v1, v2)).astype(float)
 
 
-def _leave_error(model: Isolator, u_before: np.ndarray, u_after: np.ndarray,
-                 t_before: np.ndarray, t_after: np.ndarray) -> GeometryLimitError:
-    """The error for the first design whose step left the valid range."""
-    bad = ~model.inside(u_after)
+def crossing_time(u0: float, du0: float, u1: float, du1: float, t0: float, dt: float,
+                  bound: float) -> float:
+    """When, within the step ``[t0, t0 + dt]``, ``u`` reaches ``bound``.
+
+    ``u`` is the cubic Hermite interpolant of the values ``u0, u1`` and slopes
+    ``du0, du1`` at the step's ends (error ``O(dt**4)``, the order of RK4); its
+    first root in the step is returned.  When the end values are not finite,
+    the tangent at the start is extrapolated instead.
+    """
+    if math.isfinite(u1) and math.isfinite(du1):
+        # p(s) = u0 H00 + dt du0 H10 + u1 H01 + dt du1 H11, s in [0, 1]
+        cubic = [2 * u0 + dt * du0 - 2 * u1 + dt * du1,
+                 -3 * u0 - 2 * dt * du0 + 3 * u1 - dt * du1,
+                 dt * du0,
+                 u0 - bound]
+        roots = np.roots(cubic) if any(cubic[:3]) else np.array([])
+        real = [r.real for r in roots if abs(r.imag) < 1e-9 and -1e-12 <= r.real <= 1 + 1e-12]
+        if real:
+            return t0 + dt * min(max(min(real), 0.0), 1.0)
+        fraction = (bound - u0) / (u1 - u0) if u1 != u0 else 1.0
+    else:
+        fraction = (bound - u0) / (dt * du0) if du0 != 0 else 1.0
+    return t0 + dt * min(max(fraction, 0.0), 1.0)
+
+
+def _leave_error(model: Isolator, z0: np.ndarray, z1: np.ndarray, step: int, dt: np.ndarray,
+                 u_of: Callable[[np.ndarray], np.ndarray],
+                 du_of: Callable[[np.ndarray], np.ndarray]) -> GeometryLimitError:
+    """The error for the first design whose step ``step`` (from ``z0`` to ``z1``) left the range.
+
+    Its ``.t`` is the crossing time interpolated within the step (:func:`crossing_time`)
+    and its ``.u`` the bound, the value of ``u`` at that time.
+    """
+    bad = ~model.inside(u_of(z1))
     idx = np.unravel_index(int(np.argmax(bad)), bad.shape) if bad.ndim else ()
-    before = float(np.asarray(u_before)[idx])
-    after = float(np.asarray(u_after)[idx])
-    t1 = float(np.broadcast_to(t_after, bad.shape)[idx])
+    u0, du0 = float(u_of(z0)[idx]), float(du_of(z0)[idx])
+    u1, du1 = float(u_of(z1)[idx]), float(du_of(z1)[idx])
+    h = float(np.broadcast_to(dt, bad.shape)[idx])
     design = int(idx[-1]) if idx else None
-    if math.isfinite(after):
-        return model.limit_error(after, design=design, t=t1, context="; integration stopped")
-    # the step ended on a non-finite u: report the last valid u and the bound nearer to it
-    return model.limit_error(before, design=design, t=t1,
-                             context=f"; the step ending at t = {t1:.6g} gave a non-finite u; "
+    lo, hi = model.bounds(design)
+    if math.isfinite(u1):
+        upper = u1 >= hi
+    else:
+        upper = abs(u0 - hi) < abs(u0 - lo)
+    bound = hi if upper else lo
+    t = crossing_time(u0, du0, u1, du1, step * h, h, bound)
+    end = f"u = {u1:.6g}" if math.isfinite(u1) else "a non-finite u"
+    return model.limit_error(bound, design=design, t=t, upper=upper,
+                             context=f" (interpolated within the RK step from t = {step * h:.6g}, "
+                                     f"u = {u0:.6g}, to t = {(step + 1) * h:.6g}, {end}); "
                                      "integration stopped")
 
 
 def _explicit_rk(deriv: Callable[[np.ndarray | None, np.ndarray, np.ndarray], None],
                  z: np.ndarray, dt: np.ndarray, n_steps: int,
-                 u_of: Callable[[np.ndarray], np.ndarray], model: Isolator,
-                 tab: ButcherTableau = RK4, needs_time: bool = True) -> np.ndarray:
+                 u_of: Callable[[np.ndarray], np.ndarray], du_of: Callable[[np.ndarray], np.ndarray],
+                 model: Isolator, tab: ButcherTableau = RK4, needs_time: bool = True) -> np.ndarray:
     """Fixed-step explicit Runge-Kutta on a state ``z`` (first axis: components).
 
     ``deriv(t, z, out)`` writes ``dz/dt`` into ``out`` (``t`` is None when
@@ -232,7 +268,7 @@ def _explicit_rk(deriv: Callable[[np.ndarray | None, np.ndarray, np.ndarray], No
                 z_new += work
             u_new = u_of(z_new)
             if not np.all((u_new > lo) & (u_new < hi)):
-                raise _leave_error(model, u_of(z), u_new, t, t + dt)
+                raise _leave_error(model, z, z_new, step, dt, u_of, du_of)
             z = z_new
             if needs_time:
                 t = (step + 1) * dt
@@ -265,7 +301,8 @@ def _rk4(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarray,
             out[2] = -q * inv_m1 if t is None else (forcing(t) - q) * inv_m1
             out[3] = (q - kb * yj[1]) * inv_m2
 
-        hy, ry = _explicit_rk(full, y, dt, n_steps, lambda z: z[0] - z[1], model, tab,
+        hy, ry = _explicit_rk(full, y, dt, n_steps, lambda z: z[0] - z[1], lambda z: z[2] - z[3],
+                              model, tab,
                               needs_time=not zero_force)
         return [hy[:, 0], hy[:, 1], hy[:, 2], hy[:, 3], ry[:, 2], ry[:, 3]], n_eval
 
@@ -304,7 +341,8 @@ def _rk4(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarray,
             out[3] = f * inv_mass
 
     hz, rz = _explicit_rk(relative if z.ndim > 1 else relative_one, z, dt, n_steps,
-                          lambda zz: zz[0], model, tab, needs_time=not zero_force)
+                          lambda zz: zz[0], lambda zz: zz[1], model, tab,
+                          needs_time=not zero_force)
     if zero_force:
         t = np.arange(n_steps + 1).reshape((-1,) + (1,) * (y.ndim - 1)) * dt
         yc, vc, ac = yc0 + vc0 * t, np.broadcast_to(vc0, hz[:, 0].shape), 0.0
