@@ -28,6 +28,7 @@ from scipy.integrate import solve_ivp
 from .._validation import check_nonnegative, check_positive
 from ..errors import ConvergenceError, GeometryLimitError, ParameterError, StepSizeWarning
 from ..models.base import Isolator
+from ..models.equations import CentreOfMass, accelerations, state_derivative
 from ..models.forcing import Constant, ForcingLike, as_forcing
 from ..models.linear import fastest_linear_rate
 
@@ -107,19 +108,6 @@ class TimeResponse:
     def du(self) -> np.ndarray:
         """Relative velocity ``y1' - y2'``."""
         return self.v1 - self.v2
-
-
-def state_derivative(model: Isolator, forcing: Callable, t: ArrayLike, y: np.ndarray) -> np.ndarray:
-    """Right-hand side of Eq. (18): ``d/dt [y1, y2, v1, v2]``.
-
-    ``y`` has shape ``(4,) + S`` where ``S`` broadcasts with the design axis;
-    ``t`` broadcasts with ``S``.
-    """
-    y1, y2, v1, v2 = y
-    q = model.force(y1 - y2, v1 - v2)
-    a1 = (forcing(t) - q) / model.m1
-    a2 = (q - model.kb * y2) / model.m2
-    return np.stack(np.broadcast_arrays(v1, v2, a1, a2))
 
 
 def check_step_size(model: Isolator, dt: ArrayLike) -> None:
@@ -282,63 +270,52 @@ def _rk4(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarray,
     """Batched RK4 of Eq. (18); returns ``[y1, y2, v1, v2, a1, a2]``, each ``(n_steps+1,) + batch``.
 
     With ``kb = 0`` the pair is integrated in relative and centre-of-mass
-    coordinates, ``m_eq u'' + Q = (m_eq/m1) F`` and ``M y_c'' = F`` (DESIGN.md):
+    coordinates (:class:`~biqs.models.equations.CentreOfMass`),
+    ``u'' = F/m1 - Q/m_eq`` and ``y_c'' = F/M``:
     RK4 commutes with this linear change of variables, so the result is the
     same up to rounding, at half the cost (and the centre of mass is dropped
     from the state when there is no force).
     """
-    m1, m2, kb = model.m1, model.m2, model.kb
     zero_force = isinstance(forcing, Constant) and not np.any(forcing.value)
     n_eval = n_steps * len(tab.b) + 1
-    kernel = model.force_kernel()
-    if np.any(kb):
-        inv_m1, inv_m2 = 1.0 / m1, 1.0 / m2
-
+    if np.any(model.kb):
         def full(t: np.ndarray | None, yj: np.ndarray, out: np.ndarray) -> None:
             q = model.force(yj[0] - yj[1], yj[2] - yj[3])
             out[0] = yj[2]
             out[1] = yj[3]
-            out[2] = -q * inv_m1 if t is None else (forcing(t) - q) * inv_m1
-            out[3] = (q - kb * yj[1]) * inv_m2
+            out[2], out[3] = accelerations(model, q, 0.0 if t is None else forcing(t), yj[1])
 
         hy, ry = _explicit_rk(full, y, dt, n_steps, lambda z: z[0] - z[1], lambda z: z[2] - z[3],
-                              model, tab,
-                              needs_time=not zero_force)
+                              model, tab, needs_time=not zero_force)
         return [hy[:, 0], hy[:, 1], hy[:, 2], hy[:, 3], ry[:, 2], ry[:, 3]], n_eval
 
-    mass = m1 + m2
-    inv_meq, inv_m1, inv_mass = mass / (m1 * m2), 1.0 / m1, 1.0 / mass
-    scaled_kernel = model.force_kernel(scale=-inv_meq)
-    rows = 2 if zero_force else 4
-    z = np.empty((rows,) + y.shape[1:])
-    z[0], z[1] = y[0] - y[1], y[2] - y[3]
-    yc0 = (m1 * y[0] + m2 * y[1]) * inv_mass
-    vc0 = (m1 * y[2] + m2 * y[3]) * inv_mass
-    if not zero_force:
-        z[2], z[3] = yc0, vc0
+    split = CentreOfMass.of(model)
+    kernel = model.force_kernel()
+    scaled_kernel = model.force_kernel(scale=-1.0 / split.reduced_mass)     # -Q / m_eq
+    u0, du0, yc0, vc0 = split.split(y)
+    z = np.stack([u0, du0] if zero_force else [u0, du0, yc0, vc0])
 
     def relative(t: np.ndarray | None, zj: np.ndarray, out: np.ndarray) -> None:
         out[0] = zj[1]
         if t is None:
-            scaled_kernel(zj[0], zj[1], out[1, ...])      # -Q / m_eq
+            scaled_kernel(zj[0], zj[1], out[1, ...])
         else:
-            q = kernel(zj[0], zj[1], out[1, ...])
             f = forcing(t)
-            out[1] = f * inv_m1 - q * inv_meq
+            out[1] = split.relative_acceleration(kernel(zj[0], zj[1], out[1, ...]), f)
             out[2] = zj[3]
-            out[3] = f * inv_mass
+            out[3] = split.centre_acceleration(f)
 
     def relative_one(t: np.ndarray | None, zj: np.ndarray, out: np.ndarray) -> None:
         # one design: scalar arithmetic beats in-place array calls
         q = model.force(zj[0], zj[1])
         out[0] = zj[1]
         if t is None:
-            out[1] = -q * inv_meq
+            out[1] = split.relative_acceleration(q)
         else:
             f = forcing(t)
-            out[1] = f * inv_m1 - q * inv_meq
+            out[1] = split.relative_acceleration(q, f)
             out[2] = zj[3]
-            out[3] = f * inv_mass
+            out[3] = split.centre_acceleration(f)
 
     hz, rz = _explicit_rk(relative if z.ndim > 1 else relative_one, z, dt, n_steps,
                           lambda zz: zz[0], lambda zz: zz[1], model, tab,
@@ -348,15 +325,9 @@ def _rk4(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarray,
         yc, vc, ac = yc0 + vc0 * t, np.broadcast_to(vc0, hz[:, 0].shape), 0.0
     else:
         yc, vc, ac = hz[:, 2], hz[:, 3], rz[:, 3]
-    w1, w2 = m2 * inv_mass, m1 * inv_mass
-    out = []
-    for common, rel in ((yc, hz[:, 0]), (vc, hz[:, 1]), (ac, rz[:, 1])):
-        first = np.multiply(rel, w1)
-        first += common
-        second = np.multiply(rel, -w2)
-        second += common
-        out += [first, second]
-    y1, y2, v1, v2, a1, a2 = out
+    y1, y2 = split.join(hz[:, 0], yc)
+    v1, v2 = split.join(hz[:, 1], vc)
+    a1, a2 = split.join(rz[:, 1], ac)
     return [y1, y2, v1, v2, a1, a2], n_eval
 
 
@@ -512,8 +483,7 @@ def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
         tt = np.arange(n_steps + 1).reshape((-1,) + (1,) * len(batch)) * dt_arr
         with np.errstate(invalid="ignore"):
             q = model.force(series[0] - series[1], series[2] - series[3])
-            series.append((force(tt) - q) / model.m1)
-            series.append((q - model.kb * series[1]) / model.m2)
+            series.extend(accelerations(model, q, force(tt), series[1]))
 
     index = np.arange(n_steps + 1).reshape((-1,) + (1,) * len(batch))
     t = index * dt_arr

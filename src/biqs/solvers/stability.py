@@ -1,7 +1,9 @@
 """Stability of periodic solutions from Floquet multipliers.
 
-The variational equations of the isolator are integrated over one period
-along each harmonic-balance orbit (batched RK4 over all orbits).  With
+The variational equations of the isolator, ``x' = A(t) x`` with ``A`` the
+Jacobian of Eq. (18) along the orbit (:mod:`biqs.models.equations`), are
+integrated over one period along each harmonic-balance orbit (batched RK4 over
+all orbits).  With
 ``kb = 0`` the rigid-body pair (a double multiplier at 1: translation and
 drift of the centre of mass) is excluded by working on the relative motion
 ``m_eq du'' + Q_u du + Q_u' du' = 0``; with ``kb > 0`` the full four-state
@@ -13,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..models.equations import CentreOfMass, tangent_matrix
 from .harmonic_balance import HarmonicBalance, HarmonicBasis
 
 __all__ = ["floquet_multipliers", "is_stable"]
@@ -37,30 +40,20 @@ def floquet_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
     u = cu @ E.T
     du = omega[:, None] * (cu @ ED.T)
     _, q_u, q_v = hb.model.force_derivatives(u, du)
-    K = x.shape[0]
     T = 2 * np.pi / omega
     h = (T / S)[:, None, None]
-    m1, m2, kb = hb.m1, hb.m2, hb.kb
+    model = hb.model
     if hb.free:
-        meq = m1 * m2 / (m1 + m2)
+        split = CentreOfMass.of(model)
 
         def A(j: int) -> np.ndarray:
-            M = np.zeros((K, 2, 2))
-            M[:, 0, 1] = 1.0
-            M[:, 1, 0] = -q_u[:, j] / meq
-            M[:, 1, 1] = -q_v[:, j] / meq
-            return M
+            return split.relative_tangent_matrix(q_u[:, j], q_v[:, j])
         dim = 2
     else:
         def A(j: int) -> np.ndarray:
-            M = np.zeros((K, 4, 4))
-            M[:, 0, 2] = M[:, 1, 3] = 1.0
-            M[:, 2, 0], M[:, 2, 1] = -q_u[:, j] / m1, q_u[:, j] / m1
-            M[:, 2, 2], M[:, 2, 3] = -q_v[:, j] / m1, q_v[:, j] / m1
-            M[:, 3, 0], M[:, 3, 1] = q_u[:, j] / m2, -(q_u[:, j] + kb) / m2
-            M[:, 3, 2], M[:, 3, 3] = q_v[:, j] / m2, -q_v[:, j] / m2
-            return M
+            return tangent_matrix(model, q_u[:, j], q_v[:, j])
         dim = 4
+    K = x.shape[0]
     Phi = np.broadcast_to(np.eye(dim), (K, dim, dim)).copy()
     A_next = A(0)
     for s in range(S):
