@@ -1,8 +1,10 @@
 """Central input validators.
 
-Each validator takes the argument's *name* so that the message of the
-:class:`~biqs.errors.ParameterError` it raises names the quantity, the value
-and the allowed range (the pattern of scipy's ``integrate/_ivp/common.py``).
+Each validator takes the argument's *name* so that the
+:class:`~biqs.errors.ParameterError` it raises names the quantity
+(``.field``), the value (``.value``) and the allowed range (``.limit``), in
+its message too (the pattern of scipy's ``integrate/_ivp/common.py``).
+Messages show plain numbers (:func:`plain`), never ``np.float64(0.0)``.
 """
 
 from __future__ import annotations
@@ -15,7 +17,9 @@ import numpy as np
 from .errors import ParameterError
 
 __all__ = [
+    "plain",
     "as_real",
+    "as_real_array",
     "check_positive",
     "check_nonnegative",
     "check_open_interval",
@@ -24,21 +28,73 @@ __all__ = [
 ]
 
 
+def plain(value: object) -> str:
+    """``value`` as a user reads it: ``0.5`` for ``np.float64(0.5)``, ``[1, 2]`` for an array."""
+    if isinstance(value, np.ndarray):
+        return np.array2string(value, separator=", ", threshold=8)
+    if isinstance(value, (np.floating, np.integer, np.bool_)):
+        return repr(value.item())
+    if isinstance(value, (list, tuple)):
+        inner = ", ".join(plain(v) for v in value)
+        return f"[{inner}]" if isinstance(value, list) else f"({inner})"
+    return repr(value)
+
+
+def _plain_value(value: object) -> object:
+    """A numpy scalar as a Python number (for ``ParameterError.value``)."""
+    return value.item() if isinstance(value, (np.floating, np.integer, np.bool_)) else value
+
+
 def as_real(name: str, value: object) -> float:
     """Return ``value`` as a finite Python float or raise :class:`ParameterError`."""
     if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
-        raise ParameterError(f"{name} must be a real number, got {value!r}")
+        raise ParameterError(f"{name} must be a real number, got {plain(value)}", field=name,
+                             value=_plain_value(value))
     out = float(value)
     if not math.isfinite(out):
-        raise ParameterError(f"{name} must be finite, got {out!r}")
+        raise ParameterError(f"{name} must be finite, got {out!r}", field=name, value=out)
     return out
+
+
+def as_real_array(name: str, value: object, max_ndim: int | None = None) -> np.ndarray:
+    """``value`` as a float array of finite numbers (a number gives shape ``()``).
+
+    Raises :class:`ParameterError` naming ``name`` for text, ``None``, complex
+    or non-finite entries, and for more than ``max_ndim`` dimensions.
+    """
+    arr = _float_array(name, value)
+    if max_ndim is not None and arr.ndim > max_ndim:
+        kind = "a number" if max_ndim == 0 else f"a number or a {max_ndim}-D array"
+        raise ParameterError(f"{name} must be {kind}, got shape {arr.shape}", field=name,
+                             value=value, limit=max_ndim)
+    bad = ~np.isfinite(arr)
+    if bad.any():
+        first = float(arr[bad][0]) if arr.ndim else float(arr)
+        raise ParameterError(f"{name} must be finite, got {first!r}"
+                             + (f" at index {int(np.argmax(bad.reshape(-1)))}" if arr.ndim else ""),
+                             field=name, value=first)
+    return arr
+
+
+def _float_array(name: str, value: object) -> np.ndarray:
+    """``value`` as a float array, or a :class:`ParameterError` naming ``name``."""
+    try:
+        if isinstance(value, (str, bytes)) or value is None:
+            raise TypeError
+        arr = np.asarray(value)
+        if arr.dtype.kind not in "iuf":
+            raise TypeError
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a real number or an array of them, got "
+                             f"{plain(value)}", field=name, value=value) from None
+    return arr.astype(float)
 
 
 def check_positive(name: str, value: object) -> float:
     """Finite and ``> 0``."""
     out = as_real(name, value)
     if out <= 0.0:
-        raise ParameterError(f"{name} must be > 0, got {out!r}")
+        raise ParameterError(f"{name} must be > 0, got {out!r}", field=name, value=out, limit=0.0)
     return out
 
 
@@ -46,7 +102,8 @@ def check_nonnegative(name: str, value: object) -> float:
     """Finite and ``>= 0``."""
     out = as_real(name, value)
     if out < 0.0:
-        raise ParameterError(f"{name} must be >= 0, got {out!r}")
+        raise ParameterError(f"{name} must be >= 0, got {out!r}", field=name, value=out,
+                             limit=0.0)
     return out
 
 
@@ -57,33 +114,39 @@ def check_open_interval(name: str, value: object, low: float, high: float,
     if not low < out < high:
         lo = low_text or repr(low)
         hi = high_text or repr(high)
-        raise ParameterError(f"{name} must satisfy {lo} < {name} < {hi}, got {out!r}")
+        raise ParameterError(f"{name} must satisfy {lo} < {name} < {hi}, got {out!r}",
+                             field=name, value=out, limit=low if out <= low else high)
     return out
 
 
 def check_positive_integer(name: str, value: object) -> int:
     """A whole number ``>= 1`` (an integral float such as ``3.0`` is accepted)."""
     if isinstance(value, bool):
-        raise ParameterError(f"{name} must be a positive integer, got {value!r}")
+        raise ParameterError(f"{name} must be a positive integer, got {value!r}", field=name,
+                             value=value)
     if isinstance(value, (numbers.Integral, np.integer)):
         out = int(value)
     elif isinstance(value, (numbers.Real, np.floating)) and math.isfinite(float(value)) \
             and float(value).is_integer():
         out = int(value)
     else:
-        raise ParameterError(f"{name} must be a positive integer, got {value!r}")
+        raise ParameterError(f"{name} must be a positive integer, got {plain(value)}", field=name,
+                             value=_plain_value(value))
     if out < 1:
-        raise ParameterError(f"{name} must be a positive integer (>= 1), got {out!r}")
+        raise ParameterError(f"{name} must be a positive integer (>= 1), got {out!r}", field=name,
+                             value=out, limit=1)
     return out
 
 
 def as_positive_array(name: str, value: object) -> np.ndarray:
     """A non-empty 1-D float array of finite values ``> 0``."""
-    arr = np.atleast_1d(np.asarray(value, dtype=float))
+    arr = np.atleast_1d(_float_array(name, value))
     if arr.ndim != 1 or arr.size == 0:
-        raise ParameterError(f"{name} must be a non-empty 1-D array, got shape {arr.shape}")
+        raise ParameterError(f"{name} must be a non-empty 1-D array, got shape {arr.shape}",
+                             field=name, value=value)
     bad = ~np.isfinite(arr) | (arr <= 0.0)
     if bad.any():
-        raise ParameterError(
-            f"{name} must be finite and > 0, got {arr[bad][0]!r} at index {int(np.argmax(bad))}")
+        first = float(arr[bad][0])
+        raise ParameterError(f"{name} must be finite and > 0, got {first!r} at index "
+                             f"{int(np.argmax(bad))}", field=name, value=first, limit=0.0)
     return arr

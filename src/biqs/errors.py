@@ -21,7 +21,31 @@ class BiqsError(Exception):
 
 
 class ParameterError(BiqsError, ValueError):
-    """An input value is out of its allowed range (or of the wrong kind)."""
+    """An input value is out of its allowed range (or of the wrong kind).
+
+    Parameters
+    ----------
+    message : str
+        Human-readable description naming the quantity, its value and the limit.
+    field : str, optional
+        Name of the argument or parameter at fault (``"dt"``, ``"impulse"``, ``"k"``).
+    value : object, optional
+        The value given (a plain Python number where it was one).
+    limit : object, optional
+        The limit it broke (a number, or a text such as ``"pi/2"``), when there is one.
+
+    Attributes
+    ----------
+    field, value, limit
+        As the parameters.
+    """
+
+    def __init__(self, message: str, *, field: str | None = None, value: object = None,
+                 limit: object = None) -> None:
+        super().__init__(message)
+        self.field = field
+        self.value = value
+        self.limit = limit
 
 
 class GeometryLimitError(BiqsError):

@@ -195,8 +195,9 @@ def test_step_size_checks(ref):
         integrate(iso, 1.0, 0.01, method="euler")
     with pytest.raises(ParameterError, match="y0 must have shape"):
         integrate(iso, 1.0, 0.01, y0=[0.0, 0.0])
-    with pytest.raises(ParameterError, match="impulses must be finite"):
+    with pytest.raises(ParameterError, match="impulse must be finite, got nan") as info:
         integrate(iso, 1.0, 0.01, impulse=float("nan"))
+    assert info.value.field == "impulse"
 
 
 @given(valid_params())

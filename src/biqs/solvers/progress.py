@@ -1,0 +1,78 @@
+"""A progress bar over simulated time, for long integrations.
+
+``progress=True`` always shows a :mod:`tqdm` bar on stderr, ``False`` never,
+``None`` (the default) only when stderr is a terminal and the run is estimated
+to last longer than :data:`LONG_RUN_SECONDS`.  The solvers report in chunks
+(about 1 % of the run), so the bar costs nothing measurable.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Any
+
+from tqdm import tqdm
+
+__all__ = ["Progress", "LONG_RUN_SECONDS", "estimated_seconds"]
+
+#: A run estimated to be longer than this shows a bar by default (on a terminal).
+LONG_RUN_SECONDS = 2.0
+#: Rough costs of one fixed step (s): per step, and per design within a step.
+#: Measured for RK4 on the exact BIQS (40-60 us a step, 0.15-0.3 us a design).
+STEP_SECONDS, STEP_DESIGN_SECONDS = 5e-5, 3e-7
+#: Rough cost of DOP853 per output sample of one design (s).
+ADAPTIVE_SAMPLE_SECONDS = 5e-5
+
+
+def estimated_seconds(n_steps: int, n_designs: int, adaptive: bool) -> float:
+    """A rough run time of an integration of ``n_steps`` steps of ``n_designs`` designs."""
+    if adaptive:
+        return n_steps * n_designs * ADAPTIVE_SAMPLE_SECONDS
+    return n_steps * (STEP_SECONDS + n_designs * STEP_DESIGN_SECONDS)
+
+
+class Progress:
+    """A bar over ``total`` seconds of simulated time, or nothing.
+
+    Parameters
+    ----------
+    progress : bool or None
+        True: show; False: do not; None: show when stderr is a terminal and
+        ``seconds > LONG_RUN_SECONDS``.
+    total : float
+        Simulated time of the whole run, s.
+    seconds : float
+        Estimated wall-clock time (for ``progress=None``).
+    desc : str
+        Label of the bar.
+
+    Use as a context manager; :meth:`advance` adds simulated time.
+    """
+
+    def __init__(self, progress: bool | None, total: float, seconds: float,
+                 desc: str = "integrate") -> None:
+        if progress is None:
+            isatty = getattr(sys.stderr, "isatty", None)
+            progress = bool(isatty and isatty()) and seconds > LONG_RUN_SECONDS
+        self.enabled = bool(progress)
+        self.total = float(total)
+        self._bar: Any = None
+        self._desc = desc
+
+    def __enter__(self) -> "Progress":
+        if self.enabled:
+            self._bar = tqdm(total=self.total, desc=self._desc, unit="s", file=sys.stderr,
+                             unit_scale=False, mininterval=0.5, leave=False,
+                             bar_format="{desc}: {percentage:3.0f}%|{bar}| t = {n:.4g} of "
+                                        "{total:.4g} s [{elapsed}<{remaining}]")
+        return self
+
+    def advance(self, simulated: float) -> None:
+        """Add ``simulated`` seconds of simulated time."""
+        if self._bar is not None:
+            self._bar.update(simulated)
+
+    def __exit__(self, *exc: object) -> None:
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
