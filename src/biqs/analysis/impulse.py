@@ -17,6 +17,7 @@ from .._validation import as_real
 from ..errors import ParameterError
 from ..models.base import Isolator
 from ..solvers.integrate import TimeResponse, integrate
+from ..solvers.rk import ButcherTableau
 
 __all__ = ["ImpulseMetrics", "ImpulseResponse", "impulse_response", "impulse_metrics",
            "STANDARD_GRAVITY", "DECAY_FRACTION", "IMPULSE_PANELS"]
@@ -165,8 +166,9 @@ class ImpulseResponse:
 
 
 def impulse_response(model: Isolator, impulse: ArrayLike = 0.6, t_end: ArrayLike = 10.0,
-                     dt: ArrayLike = 0.01, method: str = "rk4", *,
-                     impulse_m2: ArrayLike = 0.0, **options) -> ImpulseResponse:
+                     dt: ArrayLike = 0.01, method: str | ButcherTableau = "rk4", *,
+                     impulse_m2: ArrayLike = 0.0, progress: bool | None = None,
+                     **options) -> ImpulseResponse:
     """Free response of an isolator to impulses at ``t = 0`` (Section 4.6).
 
     Parameters
@@ -177,10 +179,14 @@ def impulse_response(model: Isolator, impulse: ArrayLike = 0.6, t_end: ArrayLike
         Impulse ``I`` on the capture mechanism ``m1`` (``y1'(0+) = I / m1``).
     t_end, dt : float or array of shape (B,)
         Duration and time step (the paper: 10 s and 0.01 s).
-    method : {"rk4", "dop853"}
-        Fixed-step RK4 (batched) or the adaptive reference.
+    method : {"rk4", "dop853"} or ButcherTableau
+        Fixed-step RK4 (batched), the adaptive reference, or any explicit
+        Runge-Kutta tableau.
     impulse_m2 : float or array
         Impulse on the platform ``m2``.
+    progress : bool or None
+        A progress bar on stderr: always, never, or (None) on a terminal for
+        a run estimated longer than about 2 s.
     **options
         Passed to :func:`biqs.solvers.integrate` (``rtol``, ``atol``, ``check_step``).
 
@@ -194,6 +200,6 @@ def impulse_response(model: Isolator, impulse: ArrayLike = 0.6, t_end: ArrayLike
     elif not np.all(np.isfinite(i1)):
         raise ParameterError(f"impulse must be finite, got {impulse!r}")
     response = integrate(model, t_end, dt, impulse=i1, impulse_m2=impulse_m2, method=method,
-                         **options)
+                         progress=progress, **options)
     return ImpulseResponse(impulse=float(i1) if i1.ndim == 0 else i1, response=response,
                            metrics=impulse_metrics(response))

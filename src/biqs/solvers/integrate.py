@@ -243,8 +243,11 @@ def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
     horizon = float(np.max(t_end_arr))
     if tableau is not None and check_step:
         check_step_size(model, dt_arr, tableau)
-    bar = Progress(progress, horizon if tableau is not None else horizon * n_designs,
-                   estimated_seconds(n_steps, n_designs, adaptive=tableau is None))
+    # DOP853 runs the designs one after another: its bar covers their summed simulated time
+    sequential = tableau is None and n_designs > 1
+    bar = Progress(progress, horizon * n_designs if sequential else horizon,
+                   estimated_seconds(n_steps, n_designs, adaptive=tableau is None),
+                   desc=f"integrate ({n_designs} designs, one by one)" if sequential else "integrate")
     with bar:
         if tableau is not None:
             dt_rk = np.broadcast_to(dt_arr, batch).copy() if dt_arr.ndim else dt_arr

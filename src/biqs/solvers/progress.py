@@ -62,7 +62,7 @@ class Progress:
     def __enter__(self) -> "Progress":
         if self.enabled:
             self._bar = tqdm(total=self.total, desc=self._desc, unit="s", file=sys.stderr,
-                             unit_scale=False, mininterval=0.5, leave=False,
+                             unit_scale=False, mininterval=0.5, leave=True,
                              bar_format="{desc}: {percentage:3.0f}%|{bar}| t = {n:.4g} of "
                                         "{total:.4g} s [{elapsed}<{remaining}]")
         return self
@@ -70,7 +70,7 @@ class Progress:
     def advance(self, simulated: float) -> None:
         """Add ``simulated`` seconds of simulated time."""
         if self._bar is not None:
-            self._bar.update(simulated)
+            self._bar.update(min(simulated, self.total - self._bar.n))   # no rounding overshoot
 
     def __exit__(self, *exc: object) -> None:
         if self._bar is not None:
