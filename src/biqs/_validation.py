@@ -31,6 +31,8 @@ __all__ = [
 def plain(value: object) -> str:
     """``value`` as a user reads it: ``0.5`` for ``np.float64(0.5)``, ``[1, 2]`` for an array."""
     if isinstance(value, np.ndarray):
+        if value.ndim == 0 or value.size <= 8:
+            return repr(value.tolist())
         return np.array2string(value, separator=", ", threshold=8)
     if isinstance(value, (np.floating, np.integer, np.bool_)):
         return repr(value.item())

@@ -83,7 +83,9 @@ class Params:
         if unknown:
             names = ", ".join(f.name for f in dataclasses.fields(self))
             raise ParameterError(
-                f"unknown parameter(s) {', '.join(sorted(unknown))}; known: {names}")
+                f"unknown parameter(s) {', '.join(sorted(unknown))}; known: {names}",
+                field=sorted(unknown)[0], value=changes[sorted(unknown)[0]],
+                limit=tuple(f.name for f in dataclasses.fields(self)))
         return dataclasses.replace(self, **changes)
 
     @property

@@ -74,3 +74,28 @@ def test_metrics_as_dict_for_a_batch():
 def test_bad_impulse():
     with pytest.raises(biqs.ParameterError, match="impulse must be finite"):
         biqs.impulse_response(biqs.BIQS(), impulse=float("inf"))
+
+
+@pytest.mark.parametrize("impulse", ["a", None, [0.6, "b"], 1j, [[0.6]]])
+def test_an_impulse_that_is_not_a_number_names_the_field(impulse):
+    """Defect 9: impulse="a" raised a bare ValueError from numpy."""
+    with pytest.raises(biqs.ParameterError, match="impulse must be") as info:
+        biqs.impulse_response(biqs.BIQS(), impulse=impulse)
+    assert info.value.field == "impulse"
+
+
+def test_integration_messages_show_plain_numbers():
+    iso = biqs.BIQS()
+    with pytest.raises(biqs.ParameterError) as info:
+        biqs.impulse_response(iso, 0.6, t_end=np.float64(1.0), dt=np.float64(2.0))
+    assert str(info.value) == "dt = 2.0 must not exceed t_end = 1.0"
+    assert (info.value.field, info.value.value, info.value.limit) == ("dt", 2.0, 1.0)
+    with pytest.raises(biqs.ParameterError, match=r"^dt must be > 0, got 0.0$") as info:
+        biqs.impulse_response(iso, 0.6, dt=np.float64(0.0))
+    assert (info.value.field, info.value.value, info.value.limit) == ("dt", 0.0, 0.0)
+    with pytest.raises(biqs.ParameterError, match="use dt <=") as info:
+        biqs.impulse_response(iso, 0.6, dt=0.5)
+    assert info.value.field == "dt" and info.value.limit < 0.5
+    with pytest.raises(biqs.ParameterError, match="forcing must be finite, got nan"):
+        biqs.solvers.integrate(iso, 1.0, forcing=np.float64("nan"))
+    assert "np." not in repr(biqs.SMD.equivalent(biqs.Params()))

@@ -60,3 +60,29 @@ def test_integral_float_n_is_accepted():
 def test_random_valid_params_round_trip(p):
     assert p.replace() == p
     assert biqs.Params(**p.as_dict()) == p
+
+
+@pytest.mark.parametrize("field,value,limit", [
+    ("m1", 0.0, 0.0), ("c", -0.1, 0.0), ("n", 0, 1), ("theta0", 2.0, math.pi / 2), ("k", "x", None),
+])
+def test_parameter_errors_carry_field_value_and_limit(field, value, limit):
+    with pytest.raises(ParameterError) as info:
+        biqs.Params(**{field: value})
+    e = info.value
+    assert (e.field, e.value) == (field, value)
+    assert e.limit == (pytest.approx(limit) if limit is not None else None)
+    with pytest.raises(ParameterError) as unknown:
+        biqs.Params().replace(bogus=3)
+    assert (unknown.value.field, unknown.value.value) == ("bogus", 3)
+
+
+def test_messages_show_plain_numbers_for_numpy_scalars():
+    import numpy as np
+
+    for kwargs, text in ((dict(m1=np.float64(0.0)), "m1 must be > 0, got 0.0"),
+                         (dict(n=np.float64(2.5)), "n must be a positive integer, got 2.5"),
+                         (dict(theta0=np.float32(0.0)), "got 0.0")):
+        with pytest.raises(ParameterError) as info:
+            biqs.Params(**kwargs)
+        assert text in str(info.value) and "np." not in str(info.value)
+        assert type(info.value.value) in (float, int)

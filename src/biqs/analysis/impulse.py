@@ -13,8 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_real
-from ..errors import ParameterError
+from .._validation import as_real_array
 from ..models.base import Isolator
 from ..solvers.integrate import TimeResponse, integrate
 from ..solvers.rk import ButcherTableau
@@ -194,11 +193,7 @@ def impulse_response(model: Isolator, impulse: ArrayLike = 0.6, t_end: ArrayLike
     -------
     ImpulseResponse
     """
-    i1 = np.asarray(impulse, dtype=float)
-    if i1.ndim == 0:
-        as_real("impulse", float(i1))
-    elif not np.all(np.isfinite(i1)):
-        raise ParameterError(f"impulse must be finite, got {impulse!r}")
+    i1 = as_real_array("impulse", impulse, max_ndim=1)
     response = integrate(model, t_end, dt, impulse=i1, impulse_m2=impulse_m2, method=method,
                          progress=progress, **options)
     return ImpulseResponse(impulse=float(i1) if i1.ndim == 0 else i1, response=response,

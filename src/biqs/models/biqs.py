@@ -132,7 +132,8 @@ class BIQS(Isolator):
 
     def __init__(self, params: Params | Sequence[Params] | None = None, form: str = "exact") -> None:
         if form not in FORMS:
-            raise ParameterError(f"form must be one of {', '.join(FORMS)}, got {form!r}")
+            raise ParameterError(f"form must be one of {', '.join(FORMS)}, got {form!r}",
+                                 field="form", value=form, limit=FORMS)
         if params is None:
             params = Params()
         if isinstance(params, Params):
@@ -142,7 +143,8 @@ class BIQS(Isolator):
         else:
             plist = tuple(params)
             if not plist or not all(isinstance(p, Params) for p in plist):
-                raise ParameterError("params must be a Params or a non-empty sequence of Params")
+                raise ParameterError("params must be a Params or a non-empty sequence of Params",
+                                     field="params")
             self.params = tuple(plist)
             squeeze = False
         get = (lambda name: _field(plist, name)[0]) if squeeze else (lambda name: _field(plist, name))

@@ -14,7 +14,7 @@ from typing import Callable, Union
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..errors import ParameterError
+from .._validation import as_real_array
 
 __all__ = ["Harmonic", "Constant", "as_forcing", "ForcingLike"]
 
@@ -54,7 +54,4 @@ def as_forcing(forcing: ForcingLike) -> Callable[[ArrayLike], np.ndarray]:
         return Constant(0.0)
     if callable(forcing):
         return forcing
-    value = np.asarray(forcing, dtype=float)
-    if not np.all(np.isfinite(value)):
-        raise ParameterError(f"forcing must be finite, got {forcing!r}")
-    return Constant(value)
+    return Constant(as_real_array("forcing", forcing))

@@ -12,7 +12,7 @@ from typing import Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_real, check_nonnegative, check_positive
+from .._validation import as_real, check_nonnegative, check_positive, plain
 from ..errors import ParameterError
 from .base import Isolator, polynomial_force_degree
 from .biqs import _horner
@@ -57,8 +57,8 @@ class PolynomialIsolator(Isolator):
         d = [as_real(f"damping[{i}]", v) for i, v in enumerate(damping)] or [0.0]
         g = [as_real(f"elastic[{i}]", v) for i, v in enumerate(elastic)]
         if len(g) < 2 or g[0] != 0.0:
-            raise ParameterError("elastic must start with g_0 = 0 and give g_1, got "
-                                 f"{list(elastic)!r}")
+            raise ParameterError(f"elastic must start with g_0 = 0 and give g_1, got {plain(g)}",
+                                 field="elastic", value=g)
         check_positive("elastic[1]", g[1])
         self._d = tuple(np.asarray(v) for v in d)
         self._g = tuple(np.asarray(v) for v in g)

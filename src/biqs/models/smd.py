@@ -13,7 +13,7 @@ from typing import Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import check_nonnegative, check_positive
+from .._validation import as_real_array, check_nonnegative, check_positive, plain
 from ..errors import ParameterError
 from ..params import Params
 from .base import Isolator
@@ -22,9 +22,7 @@ __all__ = ["SMD"]
 
 
 def _validated(name: str, value: ArrayLike, check) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
-    if arr.ndim > 1:
-        raise ParameterError(f"{name} must be a number or a 1-D array, got shape {arr.shape}")
+    arr = as_real_array(name, value, max_ndim=1)
     for v in arr.reshape(-1):
         check(name, float(v))
     return arr
@@ -64,7 +62,8 @@ class SMD(Isolator):
         try:
             shape = self.batch_shape
         except ValueError as exc:
-            raise ParameterError(f"SMD parameters have incompatible shapes: {exc}") from None
+            raise ParameterError(f"SMD parameters have incompatible shapes: {exc}",
+                                 field="shape") from None
         self.u_min = np.full(shape, -np.inf)
         self.u_max = np.full(shape, np.inf)
 
@@ -84,7 +83,7 @@ class SMD(Isolator):
 
     def __repr__(self) -> str:
         size = "" if not self.batch_shape else f", {self.batch_size} designs"
-        return f"SMD(k={self.k!r}, Cd={self.Cd!r}{size})"
+        return f"SMD(k={plain(self.k)}, Cd={plain(self.Cd)}{size})"
 
     def _design_arrays(self) -> tuple[np.ndarray, ...]:
         return (self.m1, self.m2, self.k, self.Cd, self.kb)
