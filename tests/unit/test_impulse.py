@@ -99,3 +99,16 @@ def test_integration_messages_show_plain_numbers():
     with pytest.raises(biqs.ParameterError, match="forcing must be finite, got nan"):
         biqs.solvers.integrate(iso, 1.0, forcing=np.float64("nan"))
     assert "np." not in repr(biqs.SMD.equivalent(biqs.Params()))
+
+
+@pytest.mark.parametrize("impulse", [0.0, -0.0])
+def test_a_system_at_rest_reports_zero_maxima_and_no_decay(impulse):
+    """Defect 9: impulse 0 gave -0.0 maxima and decay_time = t_end."""
+    for method in ("rk4", "dop853"):
+        m = biqs.impulse_response(biqs.BIQS(), impulse=impulse, t_end=2.0, method=method).metrics
+        for name, value in m.as_dict().items():
+            assert value == 0.0 and np.copysign(1.0, value) == 1.0, name
+    batch = biqs.impulse_response(biqs.BIQS([biqs.Params()] * 2), impulse=np.array([0.0, 0.6]),
+                                  t_end=5.0).metrics
+    assert batch.decay_time[0] == 0.0 and batch.decay_time[1] > 1.0
+    assert np.copysign(1.0, batch.max_abs_y1[0]) == 1.0 and batch.max_abs_y1[1] > 0

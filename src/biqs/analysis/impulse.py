@@ -50,7 +50,7 @@ class ImpulseMetrics:
     drift_velocity : centre-of-mass velocity ``(m1 y1' + m2 y2') / (m1 + m2)`` at
         the end (the drift ``v_d``; 0 when ``kb > 0``), m/s
     decay_time : last time ``|u|`` exceeds 2 % of its maximum, found by linear
-        interpolation between samples, s
+        interpolation between samples (0 for a system at rest), s
     """
 
     max_abs_y1: float | np.ndarray
@@ -74,8 +74,12 @@ class ImpulseMetrics:
 
 
 def _decay_time(t: np.ndarray, a: np.ndarray, fraction: float) -> np.ndarray:
-    """Last time ``a = |u| > fraction * max|u|``, interpolated (time on axis 0)."""
-    threshold = fraction * np.fmax.reduce(a, axis=0)
+    """Last time ``a = |u| > fraction * max|u|``, interpolated (time on axis 0).
+
+    A design at rest (``max |u| = 0``) has nothing to decay: its time is 0.
+    """
+    peak = np.fmax.reduce(a, axis=0)
+    threshold = fraction * peak
     above = a > threshold
     nt = a.shape[0]
     # index of the last sample above the threshold (per design)
@@ -87,7 +91,7 @@ def _decay_time(t: np.ndarray, a: np.ndarray, fraction: float) -> np.ndarray:
     t0, t1 = take(tt, last), take(tt, nxt)
     with np.errstate(invalid="ignore", divide="ignore"):
         w = np.where((nxt > last) & np.isfinite(a1) & (a0 != a1), (a0 - threshold) / (a0 - a1), 0.0)
-    return t0 + np.clip(w, 0.0, 1.0) * (t1 - t0)
+    return np.where(peak > 0, t0 + np.clip(w, 0.0, 1.0) * (t1 - t0), 0.0)
 
 
 def impulse_metrics(response: TimeResponse) -> ImpulseMetrics:
@@ -104,7 +108,8 @@ def impulse_metrics(response: TimeResponse) -> ImpulseMetrics:
         response.t.reshape((-1,) + (1,) * (response.y1.ndim - 1))
 
     def max_abs(x: np.ndarray) -> np.ndarray:       # NaN-skipping, without a temporary
-        return np.maximum(np.fmax.reduce(x, axis=0), -np.fmin.reduce(x, axis=0))
+        # "+ 0.0" turns the -0.0 of a system at rest (-min of zeros) into 0.0
+        return np.maximum(np.fmax.reduce(x, axis=0), -np.fmin.reduce(x, axis=0)) + 0.0
 
     work = np.multiply(t, drift)                      # drift removed: y_i - v_d t
     np.subtract(response.y1, work, out=work)
