@@ -87,10 +87,10 @@ def _decay_time(t: np.ndarray, a: np.ndarray, fraction: float) -> np.ndarray:
     nxt = np.minimum(last + 1, nt - 1)
     take = lambda arr, i: np.take_along_axis(arr, np.asarray(i)[None, ...], axis=0)[0]  # noqa: E731
     tt = np.broadcast_to(t, a.shape)
-    a0, a1 = take(a, last), take(a, nxt)
+    s0, s1 = take(a, last), take(a, nxt)
     t0, t1 = take(tt, last), take(tt, nxt)
     with np.errstate(invalid="ignore", divide="ignore"):
-        w = np.where((nxt > last) & np.isfinite(a1) & (a0 != a1), (a0 - threshold) / (a0 - a1), 0.0)
+        w = np.where((nxt > last) & np.isfinite(s1) & (s0 != s1), (s0 - threshold) / (s0 - s1), 0.0)
     return np.where(peak > 0, t0 + np.clip(w, 0.0, 1.0) * (t1 - t0), 0.0)
 
 

@@ -6,14 +6,14 @@
       D(u) = nx c / (2 n**2 r**2) + Cd                                   (Eq. 23)
       G(u) = -k u / n**2 - (2 k l cos(theta0) / n) s / r + 2 k l sin(theta0) / n
 
-* ``form="taylor"`` — Eqs. (19)-(20): ``D ~ g0 + g1 u + g2 u**2 + g3 u**3``
-  and ``G ~ a1 u + a2 u**2 + a3 u**3 + a4 u**4`` with the coefficients printed
-  in Section 3.1.  ``g0..g3`` and ``a1..a3`` are the true Taylor coefficients
-  of ``D`` and ``G``.  The paper's ``a4`` is **not** the full fourth-order
+* ``form="taylor"`` — Eqs. (19)-(20): ``D ~ gamma0 + gamma1 u + gamma2 u**2 + gamma3 u**3``
+  and ``G ~ alpha1 u + alpha2 u**2 + alpha3 u**3 + alpha4 u**4`` with the coefficients printed
+  in Section 3.1.  ``gamma0..gamma3`` and ``alpha1..alpha3`` are the true Taylor coefficients
+  of ``D`` and ``G``.  The paper's ``alpha4`` is **not** the full fourth-order
   coefficient of ``G``: it keeps only the part that comes from the third-order
   expansion ``g~_3`` of ``1/r``.  The paper's value is used here, so that the
   form reproduces the paper; :func:`true_alpha4` gives the exact coefficient.
-* ``form="taylor-linear-damping"`` — the Taylor form with ``g1 = g2 = g3 = 0``
+* ``form="taylor-linear-damping"`` — the Taylor form with ``gamma1 = gamma2 = gamma3 = 0``
   (the linear-damping counterpart of Fig. 18).
 """
 
@@ -40,32 +40,32 @@ def _field(params: Sequence[Params], name: str) -> np.ndarray:
 
 def taylor_gammas(n: ArrayLike, theta0: ArrayLike, l: ArrayLike, c: ArrayLike,
                   Cd: ArrayLike) -> tuple[np.ndarray, ...]:
-    """Damping coefficients ``(g0, g1, g2, g3)`` of Eq. (24), Section 3.1."""
+    """Damping coefficients ``(gamma0, gamma1, gamma2, gamma3)`` of Eq. (24), Section 3.1."""
     n = np.asarray(n, dtype=float)
     nx = 3.0 * n + 1.0
     sec = 1.0 / np.cos(theta0)
     tan = np.tan(theta0)
-    g0 = nx * c / (2 * n**2 * l**2) * sec**2 + Cd
-    g1 = -nx * c / (2 * n**3 * l**3) * tan * sec**3
-    g2 = nx * c / (8 * n**4 * l**4) * (sec**6 + 3 * tan**2 * sec**4)
-    g3 = -nx * c / (4 * n**5 * l**5) * (tan * sec**7 + tan**3 * sec**5)
-    return g0, g1, g2, g3
+    gamma0 = nx * c / (2 * n**2 * l**2) * sec**2 + Cd
+    gamma1 = -nx * c / (2 * n**3 * l**3) * tan * sec**3
+    gamma2 = nx * c / (8 * n**4 * l**4) * (sec**6 + 3 * tan**2 * sec**4)
+    gamma3 = -nx * c / (4 * n**5 * l**5) * (tan * sec**7 + tan**3 * sec**5)
+    return gamma0, gamma1, gamma2, gamma3
 
 
 def taylor_alphas(n: ArrayLike, theta0: ArrayLike, l: ArrayLike, k: ArrayLike
                   ) -> tuple[np.ndarray, ...]:
-    """Stiffness coefficients ``(a1, a2, a3, a4)`` as printed in Section 3.1.
+    """Stiffness coefficients ``(alpha1, alpha2, alpha3, alpha4)`` as printed in Section 3.1.
 
-    ``a4`` is the paper's truncated value (see the module docstring).
+    ``alpha4`` is the paper's truncated value (see the module docstring).
     """
     n = np.asarray(n, dtype=float)
     sec = 1.0 / np.cos(theta0)
     tan = np.tan(theta0)
-    a1 = k / n**2 * (sec**2 - 1.0)
-    a2 = -3 * k / (4 * n**3 * l) * sec**3 * tan
-    a3 = -k / (8 * n**4 * l**2) * sec**6 * (2 * np.cos(2 * theta0) - 3)
-    a4 = -k / (32 * n**5 * l**3) * sec**6 * (9 * np.sin(theta0) - np.sin(3 * theta0))
-    return a1, a2, a3, a4
+    alpha1 = k / n**2 * (sec**2 - 1.0)
+    alpha2 = -3 * k / (4 * n**3 * l) * sec**3 * tan
+    alpha3 = -k / (8 * n**4 * l**2) * sec**6 * (2 * np.cos(2 * theta0) - 3)
+    alpha4 = -k / (32 * n**5 * l**3) * sec**6 * (9 * np.sin(theta0) - np.sin(3 * theta0))
+    return alpha1, alpha2, alpha3, alpha4
 
 
 def true_alpha4(n: ArrayLike, theta0: ArrayLike, l: ArrayLike, k: ArrayLike) -> np.ndarray:
@@ -76,7 +76,7 @@ def true_alpha4(n: ArrayLike, theta0: ArrayLike, l: ArrayLike, k: ArrayLike) -> 
     ``G'''' = -3 k l**3 cos(theta0) s (15 l**2 + 20 s**2) / (8 n**5 r**9)``; at
     ``u = 0`` (``s = l sin(theta0)``, ``r = l cos(theta0)``)::
 
-        a4 = -5 k sin(theta0) (3 + 4 sin(theta0)**2) / (64 n**5 l**3 cos(theta0)**8)
+        alpha4 = -5 k sin(theta0) (3 + 4 sin(theta0)**2) / (64 n**5 l**3 cos(theta0)**8)
 
     The paper's value, ``-k sin(theta0) (3 + 2 sin(theta0)**2) / (16 n**5 l**3 cos(theta0)**6)``,
     is about half of it at ``theta0 = pi/6``.
@@ -109,16 +109,16 @@ class BIQS(Isolator):
     Attributes
     ----------
     gammas : tuple of 4 arrays
-        ``g0..g3`` of Eq. (24).
+        ``gamma0..gamma3`` of Eq. (24).
     alphas : tuple of 4 arrays
-        ``a1..a4`` of Eq. (20) (paper values, ``a4`` truncated).
+        ``alpha1..alpha4`` of Eq. (20) (paper values, ``alpha4`` truncated).
     u_min, u_max : arrays
         Valid range of ``u`` (:func:`biqs.models.geometry.valid_range`).
     bound_names : (str, str)
         ``("rods folded flat, s = l", "rods straight, s = 0")``: what the
         linkage does at ``u_min`` and ``u_max``.
     polynomial_degree : int or None
-        4 for the Taylor forms (Eqs. 19-20: ``g3 u**3 u'`` and ``a4 u**4``),
+        4 for the Taylor forms (Eqs. 19-20: ``gamma3 u**3 u'`` and ``alpha4 u**4``),
         None for the exact form.
 
     Examples

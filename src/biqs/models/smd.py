@@ -1,8 +1,8 @@
 """The linear spring-mass-damper (SMD) isolator, paper Section 4.5, Eqs. (25)-(26).
 
 ``m1 y1'' + Cd u' + k u = F``, ``m2 y2'' - Cd u' - k u + kb y2 = 0``.
-The paper's fair comparison with a BIQS design takes ``Cd = g0`` and
-``k = a1``, the linearised damping and stiffness of the BIQS
+The paper's fair comparison with a BIQS design takes ``Cd = gamma0`` and
+``k = alpha1``, the linearised damping and stiffness of the BIQS
 (:meth:`SMD.equivalent`).
 """
 
@@ -69,7 +69,7 @@ class SMD(Isolator):
 
     @classmethod
     def equivalent(cls, design: "Params | Sequence[Params] | Isolator") -> "SMD":
-        """The SMD of the paper's comparison: ``Cd = g0``, ``k = a1`` (Section 4.5).
+        """The SMD of the paper's comparison: ``Cd = gamma0``, ``k = alpha1`` (Section 4.5).
 
         Parameters
         ----------
