@@ -3,7 +3,7 @@
 The variational equations of the isolator, ``x' = A(t) x`` with ``A`` the
 Jacobian of Eq. (18) along the orbit (:mod:`biqs.models.equations`), are
 integrated over one period along each harmonic-balance orbit (batched RK4 over
-all orbits).  With
+all orbits, with the :data:`~biqs.solvers.rk.RK4` tableau).  With
 ``kb = 0`` the rigid-body pair (a double multiplier at 1: translation and
 drift of the centre of mass) is excluded by working on the relative motion
 ``m_eq du'' + Q_u du + Q_u' du' = 0``; with ``kb > 0`` the full four-state
@@ -17,6 +17,7 @@ import numpy as np
 
 from ..models.equations import CentreOfMass, tangent_matrix
 from .harmonic_balance import HarmonicBalance, HarmonicBasis
+from .rk import RK4
 
 __all__ = ["floquet_multipliers", "is_stable"]
 
@@ -55,15 +56,16 @@ def floquet_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
         dim = 4
     K = x.shape[0]
     Phi = np.broadcast_to(np.eye(dim), (K, dim, dim)).copy()
-    A_next = A(0)
+    # the RK4 tableau (nodes 0, 1/2, 1: the orbit is sampled at every half step)
+    end = A(0)
     for s in range(S):
-        A0, Am, A1 = A_next, A(2 * s + 1), A(2 * s + 2)
-        k1 = A0 @ Phi
-        k2 = Am @ (Phi + 0.5 * h * k1)
-        k3 = Am @ (Phi + 0.5 * h * k2)
-        k4 = A1 @ (Phi + h * k3)
-        Phi = Phi + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        A_next = A1
+        matrices = {0: end, 1: A(2 * s + 1), 2: A(2 * s + 2)}
+        end = matrices[2]
+        stages: list[np.ndarray] = []
+        for row, c in zip(RK4.a, RK4.c):
+            arg = Phi + h * sum(a * k for a, k in zip(row, stages) if a) if any(row) else Phi
+            stages.append(matrices[round(2 * c)] @ arg)
+        Phi = Phi + h * sum(b * k for b, k in zip(RK4.b, stages))
     return np.linalg.eigvals(Phi)
 
 
