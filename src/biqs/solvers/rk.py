@@ -142,6 +142,10 @@ def _leave_error(model: Isolator, z0: np.ndarray, z1: np.ndarray, step: int, dt:
     lo, hi = model.bounds(design)
     upper = u1 >= hi if math.isfinite(u1) else abs(u0 - hi) < abs(u0 - lo)
     bound = hi if upper else lo
+    if not math.isfinite(bound):       # no bound there: the solution itself blew up
+        return model.limit_error(u1, design=design, t=(step + 1) * h,
+                                 context=f" (from u = {u0:.6g} at t = {step * h:.6g}); "
+                                         "integration stopped")
     t = crossing_time(u0, du0, u1, du1, step * h, h, bound)
     end = f"u = {u1:.6g}" if math.isfinite(u1) else "a non-finite u"
     return model.limit_error(bound, design=design, t=t, upper=upper,
