@@ -74,3 +74,41 @@ def test_metrics_as_dict_for_a_batch():
 def test_bad_impulse():
     with pytest.raises(biqs.ParameterError, match="impulse must be finite"):
         biqs.impulse_response(biqs.BIQS(), impulse=float("inf"))
+
+
+@pytest.mark.parametrize("impulse", ["a", None, [0.6, "b"], 1j, [[0.6]]])
+def test_an_impulse_that_is_not_a_number_names_the_field(impulse):
+    """Defect 9: impulse="a" raised a bare ValueError from numpy."""
+    with pytest.raises(biqs.ParameterError, match="impulse must be") as info:
+        biqs.impulse_response(biqs.BIQS(), impulse=impulse)
+    assert info.value.field == "impulse"
+
+
+def test_integration_messages_show_plain_numbers():
+    iso = biqs.BIQS()
+    with pytest.raises(biqs.ParameterError) as info:
+        biqs.impulse_response(iso, 0.6, t_end=np.float64(1.0), dt=np.float64(2.0))
+    assert str(info.value) == "dt = 2.0 must not exceed t_end = 1.0"
+    assert (info.value.field, info.value.value, info.value.limit) == ("dt", 2.0, 1.0)
+    with pytest.raises(biqs.ParameterError, match=r"^dt must be > 0, got 0.0$") as info:
+        biqs.impulse_response(iso, 0.6, dt=np.float64(0.0))
+    assert (info.value.field, info.value.value, info.value.limit) == ("dt", 0.0, 0.0)
+    with pytest.raises(biqs.ParameterError, match="use dt <=") as info:
+        biqs.impulse_response(iso, 0.6, dt=0.5)
+    assert info.value.field == "dt" and info.value.limit < 0.5
+    with pytest.raises(biqs.ParameterError, match="forcing must be finite, got nan"):
+        biqs.solvers.integrate(iso, 1.0, forcing=np.float64("nan"))
+    assert "np." not in repr(biqs.SMD.equivalent(biqs.Params()))
+
+
+@pytest.mark.parametrize("impulse", [0.0, -0.0])
+def test_a_system_at_rest_reports_zero_maxima_and_no_decay(impulse):
+    """Defect 9: impulse 0 gave -0.0 maxima and decay_time = t_end."""
+    for method in ("rk4", "dop853"):
+        m = biqs.impulse_response(biqs.BIQS(), impulse=impulse, t_end=2.0, method=method).metrics
+        for name, value in m.as_dict().items():
+            assert value == 0.0 and np.copysign(1.0, value) == 1.0, name
+    batch = biqs.impulse_response(biqs.BIQS([biqs.Params()] * 2), impulse=np.array([0.0, 0.6]),
+                                  t_end=5.0).metrics
+    assert batch.decay_time[0] == 0.0 and batch.decay_time[1] > 1.0
+    assert np.copysign(1.0, batch.max_abs_y1[0]) == 1.0 and batch.max_abs_y1[1] > 0

@@ -13,10 +13,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_real
-from ..errors import ParameterError
+from .._validation import as_real_array
 from ..models.base import Isolator
 from ..solvers.integrate import TimeResponse, integrate
+from ..solvers.rk import ButcherTableau
 
 __all__ = ["ImpulseMetrics", "ImpulseResponse", "impulse_response", "impulse_metrics",
            "STANDARD_GRAVITY", "DECAY_FRACTION", "IMPULSE_PANELS"]
@@ -50,7 +50,7 @@ class ImpulseMetrics:
     drift_velocity : centre-of-mass velocity ``(m1 y1' + m2 y2') / (m1 + m2)`` at
         the end (the drift ``v_d``; 0 when ``kb > 0``), m/s
     decay_time : last time ``|u|`` exceeds 2 % of its maximum, found by linear
-        interpolation between samples, s
+        interpolation between samples (0 for a system at rest), s
     """
 
     max_abs_y1: float | np.ndarray
@@ -74,8 +74,12 @@ class ImpulseMetrics:
 
 
 def _decay_time(t: np.ndarray, a: np.ndarray, fraction: float) -> np.ndarray:
-    """Last time ``a = |u| > fraction * max|u|``, interpolated (time on axis 0)."""
-    threshold = fraction * np.fmax.reduce(a, axis=0)
+    """Last time ``a = |u| > fraction * max|u|``, interpolated (time on axis 0).
+
+    A design at rest (``max |u| = 0``) has nothing to decay: its time is 0.
+    """
+    peak = np.fmax.reduce(a, axis=0)
+    threshold = fraction * peak
     above = a > threshold
     nt = a.shape[0]
     # index of the last sample above the threshold (per design)
@@ -83,11 +87,11 @@ def _decay_time(t: np.ndarray, a: np.ndarray, fraction: float) -> np.ndarray:
     nxt = np.minimum(last + 1, nt - 1)
     take = lambda arr, i: np.take_along_axis(arr, np.asarray(i)[None, ...], axis=0)[0]  # noqa: E731
     tt = np.broadcast_to(t, a.shape)
-    a0, a1 = take(a, last), take(a, nxt)
+    s0, s1 = take(a, last), take(a, nxt)
     t0, t1 = take(tt, last), take(tt, nxt)
     with np.errstate(invalid="ignore", divide="ignore"):
-        w = np.where((nxt > last) & np.isfinite(a1) & (a0 != a1), (a0 - threshold) / (a0 - a1), 0.0)
-    return t0 + np.clip(w, 0.0, 1.0) * (t1 - t0)
+        w = np.where((nxt > last) & np.isfinite(s1) & (s0 != s1), (s0 - threshold) / (s0 - s1), 0.0)
+    return np.where(peak > 0, t0 + np.clip(w, 0.0, 1.0) * (t1 - t0), 0.0)
 
 
 def impulse_metrics(response: TimeResponse) -> ImpulseMetrics:
@@ -104,7 +108,8 @@ def impulse_metrics(response: TimeResponse) -> ImpulseMetrics:
         response.t.reshape((-1,) + (1,) * (response.y1.ndim - 1))
 
     def max_abs(x: np.ndarray) -> np.ndarray:       # NaN-skipping, without a temporary
-        return np.maximum(np.fmax.reduce(x, axis=0), -np.fmin.reduce(x, axis=0))
+        # "+ 0.0" turns the -0.0 of a system at rest (-min of zeros) into 0.0
+        return np.maximum(np.fmax.reduce(x, axis=0), -np.fmin.reduce(x, axis=0)) + 0.0
 
     work = np.multiply(t, drift)                      # drift removed: y_i - v_d t
     np.subtract(response.y1, work, out=work)
@@ -165,8 +170,9 @@ class ImpulseResponse:
 
 
 def impulse_response(model: Isolator, impulse: ArrayLike = 0.6, t_end: ArrayLike = 10.0,
-                     dt: ArrayLike = 0.01, method: str = "rk4", *,
-                     impulse_m2: ArrayLike = 0.0, **options) -> ImpulseResponse:
+                     dt: ArrayLike = 0.01, method: str | ButcherTableau = "rk4", *,
+                     impulse_m2: ArrayLike = 0.0, progress: bool | None = None,
+                     **options) -> ImpulseResponse:
     """Free response of an isolator to impulses at ``t = 0`` (Section 4.6).
 
     Parameters
@@ -177,10 +183,14 @@ def impulse_response(model: Isolator, impulse: ArrayLike = 0.6, t_end: ArrayLike
         Impulse ``I`` on the capture mechanism ``m1`` (``y1'(0+) = I / m1``).
     t_end, dt : float or array of shape (B,)
         Duration and time step (the paper: 10 s and 0.01 s).
-    method : {"rk4", "dop853"}
-        Fixed-step RK4 (batched) or the adaptive reference.
+    method : {"rk4", "dop853"} or ButcherTableau
+        Fixed-step RK4 (batched), the adaptive reference, or any explicit
+        Runge-Kutta tableau.
     impulse_m2 : float or array
         Impulse on the platform ``m2``.
+    progress : bool or None
+        A progress bar on stderr: always, never, or (None) on a terminal for
+        a run estimated longer than about 2 s.
     **options
         Passed to :func:`biqs.solvers.integrate` (``rtol``, ``atol``, ``check_step``).
 
@@ -188,12 +198,8 @@ def impulse_response(model: Isolator, impulse: ArrayLike = 0.6, t_end: ArrayLike
     -------
     ImpulseResponse
     """
-    i1 = np.asarray(impulse, dtype=float)
-    if i1.ndim == 0:
-        as_real("impulse", float(i1))
-    elif not np.all(np.isfinite(i1)):
-        raise ParameterError(f"impulse must be finite, got {impulse!r}")
+    i1 = as_real_array("impulse", impulse, max_ndim=1)
     response = integrate(model, t_end, dt, impulse=i1, impulse_m2=impulse_m2, method=method,
-                         **options)
+                         progress=progress, **options)
     return ImpulseResponse(impulse=float(i1) if i1.ndim == 0 else i1, response=response,
                            metrics=impulse_metrics(response))

@@ -1,8 +1,8 @@
 """The linear spring-mass-damper (SMD) isolator, paper Section 4.5, Eqs. (25)-(26).
 
 ``m1 y1'' + Cd u' + k u = F``, ``m2 y2'' - Cd u' - k u + kb y2 = 0``.
-The paper's fair comparison with a BIQS design takes ``Cd = g0`` and
-``k = a1``, the linearised damping and stiffness of the BIQS
+The paper's fair comparison with a BIQS design takes ``Cd = gamma0`` and
+``k = alpha1``, the linearised damping and stiffness of the BIQS
 (:meth:`SMD.equivalent`).
 """
 
@@ -13,7 +13,7 @@ from typing import Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import check_nonnegative, check_positive
+from .._validation import as_real_array, check_nonnegative, check_positive, plain
 from ..errors import ParameterError
 from ..params import Params
 from .base import Isolator
@@ -22,9 +22,7 @@ __all__ = ["SMD"]
 
 
 def _validated(name: str, value: ArrayLike, check) -> np.ndarray:
-    arr = np.asarray(value, dtype=float)
-    if arr.ndim > 1:
-        raise ParameterError(f"{name} must be a number or a 1-D array, got shape {arr.shape}")
+    arr = as_real_array(name, value, max_ndim=1)
     for v in arr.reshape(-1):
         check(name, float(v))
     return arr
@@ -46,10 +44,13 @@ class SMD(Isolator):
 
     Notes
     -----
-    The linkage has no geometric limit, so ``u_min = -inf`` and ``u_max = inf``.
+    The linkage has no geometric limit, so ``u_min = -inf`` and ``u_max = inf``;
+    ``Q = Cd u' + k u`` is a polynomial of degree 1.
     """
 
     form = "linear"
+    bound_names = ("unbounded below", "unbounded above")
+    polynomial_degree = 1
 
     def __init__(self, m1: ArrayLike, m2: ArrayLike, k: ArrayLike, Cd: ArrayLike,
                  kb: ArrayLike = 0.0) -> None:
@@ -61,13 +62,14 @@ class SMD(Isolator):
         try:
             shape = self.batch_shape
         except ValueError as exc:
-            raise ParameterError(f"SMD parameters have incompatible shapes: {exc}") from None
+            raise ParameterError(f"SMD parameters have incompatible shapes: {exc}",
+                                 field="shape") from None
         self.u_min = np.full(shape, -np.inf)
         self.u_max = np.full(shape, np.inf)
 
     @classmethod
     def equivalent(cls, design: "Params | Sequence[Params] | Isolator") -> "SMD":
-        """The SMD of the paper's comparison: ``Cd = g0``, ``k = a1`` (Section 4.5).
+        """The SMD of the paper's comparison: ``Cd = gamma0``, ``k = alpha1`` (Section 4.5).
 
         Parameters
         ----------
@@ -81,7 +83,7 @@ class SMD(Isolator):
 
     def __repr__(self) -> str:
         size = "" if not self.batch_shape else f", {self.batch_size} designs"
-        return f"SMD(k={self.k!r}, Cd={self.Cd!r}{size})"
+        return f"SMD(k={plain(self.k)}, Cd={plain(self.Cd)}{size})"
 
     def _design_arrays(self) -> tuple[np.ndarray, ...]:
         return (self.m1, self.m2, self.k, self.Cd, self.kb)

@@ -35,9 +35,21 @@ __all__ = ["HarmonicBasis", "HarmonicBalance", "Evaluation", "default_samples", 
 
 
 def default_samples(model: Isolator, harmonics: int) -> int:
-    """AFT samples per period: exact ``8N + 1`` for polynomial models, ``32N + 1`` otherwise."""
-    polynomial = getattr(model, "form", "exact") != "exact"
-    return (8 if polynomial else 32) * harmonics + 1
+    """AFT samples per period ``M`` for an HB of order ``N = harmonics``.
+
+    When ``Q(u, u')`` is a polynomial of total degree ``d``
+    (:attr:`~biqs.models.base.Isolator.polynomial_degree`), ``Q`` and its
+    derivatives along an orbit of order ``N`` are trigonometric polynomials of
+    order at most ``d N``; their projection onto the harmonics ``0..N`` is free
+    of aliasing, hence exact, for ``M >= (d + 1) N + 1``.  The default is
+    ``max(8, d + 1) N + 1`` (``8N + 1`` up to ``d = 7``: every BIQS Taylor form
+    has ``d = 4``).  A model that is not polynomial (the exact BIQS) gets
+    ``32N + 1``, whose accuracy is tested.
+    """
+    degree = model.polynomial_degree
+    if degree is None:
+        return 32 * harmonics + 1
+    return max(8, degree + 1) * harmonics + 1
 
 
 @dataclass(frozen=True)
@@ -366,10 +378,7 @@ class HarmonicBalance:
         if np.all(ok):
             return
         k = int(np.argmin(ok))
-        lo, hi = float(self.model.u_min), float(self.model.u_max)
+        hi = float(self.model.u_max)
         worst = float(u[k].max()) if u[k].max() >= hi else float(u[k].min())
-        bound = hi if worst >= hi else lo
-        raise GeometryLimitError(
-            f"the periodic orbit at omega = {omega[k]:.6g} reaches u = {worst:.6g}, outside the "
-            f"linkage's valid range {lo:.6g} < u < {hi:.6g} (bound {bound:.6g}): this amplitude "
-            f"cannot be reached", u=worst, bound=bound, where=f"omega = {omega[k]:.6g}")
+        raise self.model.limit_error(worst, omega=float(omega[k]),
+                                     context="; this amplitude cannot be reached")
