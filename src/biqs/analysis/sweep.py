@@ -63,10 +63,9 @@ def solve_failure(hb: HarmonicBalance, omega: float, x: np.ndarray, result: Solv
     try:
         hb.check_orbit(x[None], np.array([omega]))
     except GeometryLimitError as exc:
-        return GeometryLimitError(
-            f"no periodic response found at omega = {omega:.6g}: the {solver} iteration was "
-            f"driven to orbits outside the linkage's valid range ({exc}); the forcing is too "
-            f"large for this design", u=exc.u, bound=exc.bound, where=exc.where)
+        return hb.model.limit_error(
+            exc.u, design=exc.design, omega=omega, context=f"; no periodic response found: the {solver} iteration was driven to "
+                    f"orbits outside the range (the forcing is too large for this design)")
     return ConvergenceError(f"the HB solver ({solver}) did not converge at omega = "
                             f"{omega:.6g}: {result.message}", result)
 

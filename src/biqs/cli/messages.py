@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import contextlib
 import functools
-import re
 import warnings
 from typing import Any, Callable, Iterator, TextIO
 
@@ -19,13 +18,9 @@ from ..errors import BiqsError
 
 __all__ = ["CliError", "handle_errors", "fmt", "one_line", "warnings_as_lines"]
 
-#: A NumPy scalar's repr, e.g. ``np.float64(0.0)``: printed as its number.
-_NUMPY_SCALAR = re.compile(r"np\.(?:float|int|uint|complex)\d*\((.*?)\)")
-
-
 def one_line(text: object) -> str:
-    """A message as one line with plain numbers (``np.float64(0.0)`` -> ``0.0``)."""
-    return " ".join(_NUMPY_SCALAR.sub(r"\1", str(text)).split())
+    """A message as one line (the library writes its numbers plainly)."""
+    return " ".join(str(text).split())
 
 
 class CliError(click.ClickException):

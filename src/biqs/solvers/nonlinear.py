@@ -34,7 +34,7 @@ from typing import Callable
 
 import numpy as np
 
-from .._validation import check_positive
+from .._validation import check_positive, plain
 from ..errors import ConvergenceError, ParameterError
 
 __all__ = ["SolveResult", "newton", "oia", "SOLVERS"]
@@ -83,7 +83,7 @@ def _prepare(x0: np.ndarray, x_scale, f_scale, tol: float, max_iter: int, rows: 
         raise ParameterError(f"x0 must have shape (K, n), got {np.shape(x0)}")
     check_positive("tol", tol)
     if int(max_iter) < 1:
-        raise ParameterError(f"max_iter must be >= 1, got {max_iter!r}")
+        raise ParameterError(f"max_iter must be >= 1, got {plain(max_iter)}", field="max_iter", value=max_iter, limit=1)
     xs = np.broadcast_to(np.asarray(1.0 if x_scale is None else x_scale, dtype=float), x.shape)
     shape = (x.shape[0], x.shape[1] - rows)
     fs = np.broadcast_to(np.asarray(1.0 if f_scale is None else f_scale, dtype=float), shape)
@@ -230,7 +230,7 @@ def oia(fun: Fun, x0: np.ndarray, *,
     near the anti-resonance of the reference design (3000+ iterations -> ~20).
     """
     if not 0.0 <= gamma < 1.0:
-        raise ParameterError(f"gamma must satisfy 0 <= gamma < 1, got {gamma!r}")
+        raise ParameterError(f"gamma must satisfy 0 <= gamma < 1, got {plain(gamma)}", field="gamma", value=gamma)
     x, xs, fs = _prepare(x0, x_scale, f_scale, tol, max_iter)
     K = x.shape[0]
     everything = np.arange(K)
