@@ -662,5 +662,10 @@ def _row(c: Claim, why: bool) -> str:
     paper = "trend" if c.paper_value is None else f"{c.paper_value:.4g}"
     comp = c.computed_value if isinstance(c.computed_value, str) else f"{c.computed_value:.4g}"
     rel = "" if c.relative_difference is None else f"{100 * c.relative_difference:.2g} %"
-    text = c.explanation.replace("|", "/")
-    return f"| {c.id} | {c.where} | {c.quantity} | {paper} | {comp} | {rel} | {text} |"
+    return table_row([c.id, c.where, c.quantity, paper, comp, rel, c.explanation])
+
+
+def table_row(cells: list[str]) -> str:
+    """One GFM table row; a ``|`` inside a cell is escaped (it would split the cell,
+    even inside backticks)."""
+    return "| " + " | ".join(str(cell).replace("|", r"\|") for cell in cells) + " |"
