@@ -13,7 +13,7 @@ from typing import Callable, Iterable
 
 from ..errors import ParameterError
 from . import frf_figures, impulse_figures
-from .spec import Curve, FigureSpec, Panel
+from ..plotting.spec import Curve, FigureSpec, Panel
 
 __all__ = ["FIGURES", "reproduce", "FigureSpec", "Panel", "Curve"]
 

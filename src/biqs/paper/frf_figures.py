@@ -14,7 +14,7 @@ from ..analysis.frequency_response import steady_state_amplitudes
 from ..analysis.studies import damping_study, make_isolator, natural_frequency_study
 from ..models.geometry import half_span
 from .compute import CONVERGED_ORDER, PAPER_ORDER, PAPER_VALUES, REF, FORCE, frf, grid
-from .spec import Curve, FigureSpec, Panel
+from ..plotting.spec import Curve, FigureSpec, Panel
 
 __all__ = [f"fig{n:02d}" for n in range(5, 19)] + ["taylor_relative_error"]
 
@@ -22,10 +22,10 @@ COLORS = ("#1f77b4", "#d62728", "#2ca02c")
 LABELS = {
     "n": lambda v: f"n = {v:g}",
     "theta0": lambda v: r"$\theta_0 = \pi/%d$" % round(math.pi / v),
-    "l": lambda v: f"l = {v:g}",
+    "l": lambda v: f"l = {v:g} m",
     "c": lambda v: f"c = {v:g}",
-    "m1": lambda v: f"$m_1$ = {v:g}",
-    "m2": lambda v: f"$m_2$ = {v:g}",
+    "m1": lambda v: f"$m_1$ = {v:g} kg",
+    "m2": lambda v: f"$m_2$ = {v:g} kg",
 }
 W = r"$\omega$ (rad/s)"
 
@@ -119,7 +119,7 @@ def _hb_curves(params, which: str, label: str, color: str, quick: bool,
 
 
 def fig08(quick: bool = False) -> FigureSpec:
-    """Fig. 8: amplitudes by long RK4 runs (markers) and by HB (lines) under F = 2 cos(w t)."""
+    """Fig. 8: amplitudes by long RK4 runs (markers) and by HB (lines) under F = 2 cos(ω t)."""
     omega_td = np.linspace(0.5, 30.0, 12 if quick else 40)
     ss = steady_state_amplitudes(make_isolator(REF), omega_td, FORCE,
                                  settle_time=8.0 if quick else 25.0, steps_per_period=200)
@@ -138,7 +138,8 @@ def fig08(quick: bool = False) -> FigureSpec:
                        frf(REF, form="taylor", order=1, quick=quick).amplitude_y1)
     notes = {"max_relative_difference_hb1_vs_rk4": float(np.max(np.abs(hb1_at / ss.amplitude_y1 - 1))),
              "omega_of_max_difference": float(omega_td[np.argmax(np.abs(hb1_at / ss.amplitude_y1 - 1))])}
-    return FigureSpec(8, "Amplitudes under F = 2 cos(wt): RK4 against harmonic balance",
+    return FigureSpec(8, rf"Amplitudes under $F = {FORCE:g}\cos(\omega t)$: RK4 against harmonic "
+                      "balance",
                       tuple(panels), (1, 2), (8.0, 3.4), notes=notes)
 
 
@@ -253,10 +254,21 @@ def fig16(quick: bool = False) -> FigureSpec:
                       notes={"k": float(smd.k), "Cd": float(smd.Cd)})
 
 
+def _smd_label(params) -> str:
+    """What the SMD of the comparison is: its own Cd and k, taken from the BIQS design (Section 4.5)."""
+    smd = make_isolator(params, "smd")
+    return (f"SMD of the c = {params.c:g} BIQS: $C_d = g_0$ = {float(smd.Cd):.3g} N s/m, "
+            f"$k = a_1$ = {float(smd.k):.4g} N/m")
+
+
 def fig17(quick: bool = False) -> FigureSpec:
-    """Fig. 17: T_d of the BIQS (c = 0.2) and of the SMD with c = 0.2 and 0.29, with a zoom."""
-    designs = ((REF, "biqs", "BIQS, c = 0.2"), (REF, "smd", "SMD, c = 0.2"),
-               (REF.replace(c=0.29), "smd", "SMD, c = 0.29"))
+    """Fig. 17: T_d of the BIQS (c = 0.2) and of the SMDs equivalent to c = 0.2 and 0.29, with a zoom.
+
+    The SMD has no joint friction: its damper is ``Cd = g0`` and its spring
+    ``k = a1`` of the BIQS with the given ``c`` (the paper's fair comparison).
+    """
+    designs = ((REF, "biqs", f"BIQS, c = {REF.c:g}"), (REF, "smd", _smd_label(REF)),
+               (REF.replace(c=0.29), "smd", _smd_label(REF.replace(c=0.29))))
     zoom = np.linspace(0.6, 1.6, 81 if quick else 801)
     panels = []
     for tag, omega, title in (("(a)", None, ""), ("(b)", zoom, "zoom near the peak")):
@@ -264,18 +276,30 @@ def fig17(quick: bool = False) -> FigureSpec:
         for i, (p, iso, label) in enumerate(designs):
             curves += _hb_curves(p, "transmissibility", label, COLORS[i], quick, isolator=iso,
                                  omega=omega)
-        panels.append(Panel(tag, W, r"$T_d$", tuple(curves), yscale="log", title=title))
+        panels.append(Panel(tag, W, r"$T_d$", tuple(curves), yscale="log", title=title,
+                            legend=tag == "(a)"))
     return FigureSpec(17, f"Transmissibility of the BIQS and the SMD isolators "
                       f"(solid HB{CONVERGED_ORDER}, dotted HB1)", tuple(panels), (1, 2),
-                      (8.0, 3.4))
+                      (9.0, 3.6))
 
 
 def fig18(quick: bool = False) -> FigureSpec:
-    """Fig. 18: T_d of the BIQS with nonlinear and with linear damping (Taylor forms)."""
+    """Fig. 18: T_d of the BIQS with nonlinear and with linear damping (Taylor forms).
+
+    The two curves differ by far less than a line width above the resonance,
+    so panel (b) shows their ratio ``T_d(linear) / T_d(nonlinear)``.
+    """
+    forms = (("taylor", "nonlinear damping"), ("taylor-linear-damping", "linear damping only"))
     curves = []
-    for i, (form, label) in enumerate((("taylor", "nonlinear damping"),
-                                       ("taylor-linear-damping", "linear damping only"))):
+    for i, (form, label) in enumerate(forms):
         curves += _hb_curves(REF, "transmissibility", label, COLORS[i], quick, form=form)
-    panel = Panel("", W, r"$T_d$", tuple(curves), yscale="log")
+    ratios = []
+    for order, style in ((CONVERGED_ORDER, "-"), (PAPER_ORDER, ":")):
+        nonlinear, linear = (frf(REF, form=form, order=order, quick=quick) for form, _ in forms)
+        ratios.append(Curve(nonlinear.omega, linear.transmissibility / nonlinear.transmissibility,
+                            f"HB{order}", style, color="k"))
+    panels = (Panel("(a)", W, r"$T_d$", tuple(curves), yscale="log"),
+              Panel("(b)", W, r"$T_d$(linear) / $T_d$(nonlinear)", tuple(ratios),
+                    title="ratio of the two curves"))
     return FigureSpec(18, f"Transmissibility with nonlinear and linear damping "
-                      f"(solid HB{CONVERGED_ORDER}, dotted HB1)", (panel,), (1, 1), (5.0, 3.6))
+                      f"(solid HB{CONVERGED_ORDER}, dotted HB1)", panels, (1, 2), (8.0, 3.4))

@@ -1,6 +1,6 @@
 """Figures 19-29: the impulse responses of Section 4.6.
 
-Each function returns a :class:`~biqs.paper.spec.FigureSpec` computed by
+Each function returns a :class:`~biqs.plotting.spec.FigureSpec` computed by
 batched RK4 with the paper's step (``dt = 0.01``) over ``t_end`` seconds
 (10 s in the paper), and records the metrics in ``notes``.
 """
@@ -14,7 +14,7 @@ import numpy as np
 from ..analysis.impulse import IMPULSE_PANELS, impulse_response
 from ..analysis.studies import ImpulseStudy, impulse_study, make_isolator
 from ..params import Params
-from .spec import Curve, FigureSpec, Panel
+from ..plotting.spec import Curve, FigureSpec, Panel
 
 __all__ = ["fig19", "fig20", "fig21", "fig22", "fig23", "fig24", "fig25", "fig26", "fig27",
            "fig28", "fig29", "IMPULSE_STUDIES"]
@@ -27,14 +27,14 @@ LABELS = {attr: (ylabel, tag) for attr, ylabel, tag in IMPULSE_PANELS}
 #: The paper does not state the values of l (Fig. 26) and m2 (Fig. 29); those used
 #: here bracket the reference value.
 IMPULSE_STUDIES = {
-    22: ("impulse", [0.6, 0.8, 1.0], "I = {:g}", "different impulse magnitudes"),
+    22: ("impulse", [0.6, 0.8, 1.0], "I = {:g} N s", "different impulse magnitudes"),
     23: ("n", [2, 3, 4], "n = {:g}", "different numbers of layers n"),
-    24: ("k", [1200.0, 1500.0, 2000.0], "k = {:g}", "different stiffnesses k"),
+    24: ("k", [1200.0, 1500.0, 2000.0], "k = {:g} N/m", "different stiffnesses k"),
     25: ("theta0", [math.pi / 6, math.pi / 4, math.pi / 3], None, "different assembly angles"),
-    26: ("l", [0.2, 0.3, 0.4], "l = {:g}", "different rod lengths l"),
+    26: ("l", [0.2, 0.3, 0.4], "l = {:g} m", "different rod lengths l"),
     27: ("c", [0.2, 0.3, 0.4], "c = {:g}", "different friction coefficients c"),
-    28: ("m1", [2.0, 3.0, 4.0], "m1 = {:g}", "different masses m1"),
-    29: ("m2", [50.0, 100.0, 200.0], "m2 = {:g}", "different masses m2"),
+    28: ("m1", [2.0, 3.0, 4.0], "$m_1$ = {:g} kg", "different masses m1"),
+    29: ("m2", [50.0, 100.0, 200.0], "$m_2$ = {:g} kg", "different masses m2"),
 }
 
 
@@ -63,7 +63,7 @@ def fig19(quick: bool = False) -> FigureSpec:
         Panel("(b)", "t (s)", "velocity (m/s)",
               (Curve(r.t, r.v1, r"$\dot y_1$"), Curve(r.t, r.v2, r"$\dot y_2$"))),
     )
-    return FigureSpec(19, "Time histories and velocities after an impulse I = 0.6",
+    return FigureSpec(19, "Time histories and velocities after an impulse I = 0.6 N s",
                       panels, (1, 2), (7.0, 3.0), notes=_metrics_notes(r.metrics, ["biqs"]))
 
 
@@ -72,7 +72,7 @@ def fig20(quick: bool = False) -> FigureSpec:
     r = impulse_response(make_isolator(REF), 0.6, t_end=_t_end(quick), dt=DT)
     panels = tuple(Panel(tag, "t (s)", ylabel, (Curve(r.t, np.asarray(getattr(r, attr))),))
                    for attr, (ylabel, tag) in LABELS.items())
-    return FigureSpec(20, "Response of the BIQS to an impulse I = 0.6 (drift removed)",
+    return FigureSpec(20, "Response of the BIQS to an impulse I = 0.6 N s (drift removed)",
                       panels, (3, 2), (7.0, 7.0), notes=_metrics_notes(r.metrics, ["biqs"]))
 
 
@@ -85,7 +85,7 @@ def fig21(quick: bool = False) -> FigureSpec:
               tuple(Curve(r.t, getattr(r, attr), name.upper(), "-" if name == "biqs" else "--")
                     for name, r in results.items()))
         for attr, tag in (("a1", "(a)"), ("a2", "(b)")))
-    return FigureSpec(21, "Accelerations of the BIQS and the SMD isolators (I = 0.6)",
+    return FigureSpec(21, "Accelerations of the BIQS and the SMD isolators (I = 0.6 N s)",
                       panels, (1, 2), (7.0, 3.0),
                       notes={name: r.metrics.as_dict() for name, r in results.items()})
 

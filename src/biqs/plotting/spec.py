@@ -1,9 +1,11 @@
 """Figure specifications: what a figure shows, as data, apart from how it is drawn.
 
-A figure function of :mod:`biqs.paper` computes a :class:`FigureSpec`
-(panels of curves or a contour, axis labels and scales, legends);
-:func:`biqs.plotting.render` draws it and :meth:`FigureSpec.write_csv` writes
-the plotted data.  Computing and plotting stay apart.
+A figure function (e.g. those of :mod:`biqs.paper`) computes a
+:class:`FigureSpec` (panels of curves or a contour, axis labels and scales,
+legends); :func:`biqs.plotting.render` draws it and :meth:`FigureSpec.write_csv`
+writes the plotted data.  This module imports no matplotlib: computing a figure
+and drawing it stay apart, and the data flow one way (``paper`` imports this
+module, never the reverse).
 """
 
 from __future__ import annotations

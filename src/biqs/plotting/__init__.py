@@ -1,0 +1,38 @@
+"""Figures: their specification as data (:mod:`.spec`) and the code that draws them.
+
+* :mod:`biqs.plotting.spec` — :class:`Curve`, :class:`Panel`, :class:`FigureSpec`
+  (what a figure shows; no matplotlib).
+* :mod:`biqs.plotting.draw` — :func:`style`, :func:`render`, :func:`draw_panel`,
+  :func:`save` (the only modules that import matplotlib, with ``results``).
+* :mod:`biqs.plotting.results` — :func:`impulse_panels`,
+  :func:`frequency_response_panels` for result objects.
+
+The drawing names are imported on first use, so ``from biqs.plotting import
+FigureSpec`` (as :mod:`biqs.paper` does to compute figures) does not import
+matplotlib.  No backend is selected: saving works with any.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from .spec import Curve, FigureSpec, Panel
+
+__all__ = ["Curve", "Panel", "FigureSpec", "style", "new_figure", "save", "render",
+           "draw_panel", "response_curve", "impulse_panels", "frequency_response_panels"]
+
+_DRAWING = {"style": "draw", "new_figure": "draw", "save": "draw", "render": "draw",
+            "draw_panel": "draw", "response_curve": "draw",
+            "impulse_panels": "results", "frequency_response_panels": "results"}
+
+
+def __getattr__(name: str):
+    """Import a drawing function (and matplotlib) on first use (PEP 562)."""
+    if name in _DRAWING:
+        module = importlib.import_module(f".{_DRAWING[name]}", __name__)
+        return getattr(module, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)
