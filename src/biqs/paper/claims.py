@@ -21,8 +21,8 @@ import numpy as np
 from ..analysis.impulse import impulse_response
 from ..analysis.studies import impulse_study, make_isolator
 from ..models import BIQS, natural_frequencies
-from .compute import (CONVERGED_ORDER, PAPER_VALUES, REF, frf, grid, refined_max,
-                      refined_peak)
+from .compute import CONVERGED_ORDER, frf, grid, refined_max, refined_peak
+from .values import REF, STUDY_VALUES
 from .frf_figures import taylor_relative_error
 
 __all__ = ["Claim", "check_claims", "write_report", "TOLERANCE"]
@@ -73,7 +73,7 @@ def _impulse(parameter: str, values: tuple) -> object:
 
 
 def _impulse_metric(parameter: str, name: str) -> np.ndarray:
-    values = tuple([0.6, 0.8, 1.0] if parameter == "impulse" else PAPER_VALUES[parameter])
+    values = tuple(STUDY_VALUES[parameter])
     return np.asarray(getattr(_impulse(parameter, values), name))
 
 
@@ -156,10 +156,10 @@ def _section_4_2() -> list[Claim]:
     for name, increasing, text in (("n", False, "smaller n increases the damping"),
                                    ("theta0", True, "larger theta0 increases the damping"),
                                    ("l", False, "smaller l increases the damping")):
-        d = np.array([BIQS(REF.replace(**{name: v})).damping(u) for v in PAPER_VALUES[name]])
+        d = np.array([BIQS(REF.replace(**{name: v})).damping(u) for v in STUDY_VALUES[name]])
         holds = bool(np.all(np.diff(d, axis=0) > 0) if increasing else np.all(np.diff(d, axis=0) < 0))
         out.append(_trend(f"damping-vs-{name}", "Section 4.2, Fig. 7", text, holds,
-                          f"D(0) = {_fmt(d[:, 100])} for {name} = {_fmt(PAPER_VALUES[name])}",
+                          f"D(0) = {_fmt(d[:, 100])} for {name} = {_fmt(STUDY_VALUES[name])}",
                           "Eq. (23) on y1 in [-0.1, 0.1], y2 = 0"))
     return out
 
@@ -186,7 +186,7 @@ def _ordering_boundaries(name: str, which: str, order: int = CONVERGED_ORDER,
     The scan starts above the anti-resonances of ``y1`` (``omega = sqrt(a1/m2)``
     of each design, times 1.3), where the curves dip one after the other.
     """
-    designs = [REF.replace(**{name: v}) for v in PAPER_VALUES[name]]
+    designs = [REF.replace(**{name: v}) for v in STUDY_VALUES[name]]
     curves = [frf(p, order=order, form=form) for p in designs]
     w = curves[0].omega
     A = np.array([getattr(c, which) for c in curves])
@@ -259,7 +259,7 @@ def _section_4_3_4_4() -> list[Claim]:
                       "Section 4.4.1 says for Fig. 10, not one order"))
     ratios = np.concatenate([
         (lambda g: g.amplitude_y1[g.omega > 8] / g.amplitude_y2[g.omega > 8])(
-            frf(REF.replace(n=n))) for n in PAPER_VALUES["n"]])
+            frf(REF.replace(n=n))) for n in STUDY_VALUES["n"]])
     lo, hi = float(np.min(ratios)), float(np.max(ratios))
     out.append(_trend("fig10-y2-orders", "Section 4.4.1, Fig. 10",
                       "A_y2 is two to three orders of magnitude smaller than A_y1",
@@ -294,7 +294,7 @@ def _section_4_3_4_4() -> list[Claim]:
     out += _region_claims("theta", "Section 4.4.1, Fig. 11", "theta0", "amplitude_y1", "A_y1",
                           11.93, 20.67)
     # l
-    peaks_l = [refined_peak(REF.replace(l=v)) for v in PAPER_VALUES["l"]]
+    peaks_l = [refined_peak(REF.replace(l=v)) for v in STUDY_VALUES["l"]]
     out.append(_trend("l-smaller-weaker", "Section 4.4.1, Fig. 12",
                       "a smaller l gives a weaker vibration near the resonance",
                       _monotone([p[1] for p in peaks_l], True), _fmt([p[1] for p in peaks_l]),
@@ -308,14 +308,14 @@ def _section_4_3_4_4() -> list[Claim]:
     # c
     for c, w_, a_ in ((0.2, 6.66, 0.048), (0.3, 6.37, 0.032), (0.4, 5.81, 0.025)):
         out += _hb_peak_claims(f"c{int(10 * c)}-peak", "Section 4.4.2, Fig. 13", REF.replace(c=c), w_, a_)
-    amps_c = np.array([refined_peak(REF.replace(c=c))[1] for c in PAPER_VALUES["c"]])
-    prod = amps_c * np.array(PAPER_VALUES["c"])
+    amps_c = np.array([refined_peak(REF.replace(c=c))[1] for c in STUDY_VALUES["c"]])
+    prod = amps_c * np.array(STUDY_VALUES["c"])
     out.append(_trend("c-inverse", "Section 4.4.2", "the maximum amplitude is approximately "
                       "inversely proportional to c", bool(np.ptp(prod) / prod.mean() < 0.1),
                       f"c * max A_y1 = {_fmt(prod)}", f"HB{CONVERGED_ORDER}",
                       "c * A_max varies by more than 10 %: the linear damper Cd and the "
                       "nonlinear terms break the proportionality"))
-    fc = [frf(REF.replace(c=c)) for c in PAPER_VALUES["c"]]
+    fc = [frf(REF.replace(c=c)) for c in STUDY_VALUES["c"]]
     spread = np.ptp([f_.amplitude_y2 for f_ in fc], axis=0) / fc[0].amplitude_y2
     region = fc[0].omega[spread > 0.05]
     out.append(_number("c-y2-region-low", "Section 4.4.2, Fig. 13(b)",
@@ -330,14 +330,14 @@ def _section_4_3_4_4() -> list[Claim]:
     # masses
     for m1, w_, a_ in ((2.0, 6.68, 0.048), (3.0, 5.53, 0.057), (4.0, 4.82, 0.065)):
         out += _hb_peak_claims(f"m1-{int(m1)}-peak", "Section 4.4.3, Fig. 14", REF.replace(m1=m1), w_, a_)
-    fm1 = [frf(REF.replace(m1=v)) for v in PAPER_VALUES["m1"]]
+    fm1 = [frf(REF.replace(m1=v)) for v in STUDY_VALUES["m1"]]
     hf = fm1[0].omega > 10
     out.append(_trend("m1-high-frequency", "Section 4.4.3, Fig. 14(a, b)",
                       "a larger m1 gives smaller amplitudes in the high-frequency region",
                       bool(np.all(np.diff([f_.amplitude_y1[hf] for f_ in fm1], axis=0) < 0)
                            and np.all(np.diff([f_.amplitude_y2[hf] for f_ in fm1], axis=0) < 0)),
                       "A_y1 and A_y2 for omega > 10 ordered by m1", f"HB{CONVERGED_ORDER}"))
-    fm2 = [frf(REF.replace(m2=v)) for v in PAPER_VALUES["m2"]]
+    fm2 = [frf(REF.replace(m2=v)) for v in STUDY_VALUES["m2"]]
     away = fm2[0].omega > 3
     rel_y1 = float(np.max(np.abs(fm2[2].amplitude_y1 / fm2[0].amplitude_y1 - 1)[away]))
     out.append(_trend("m2-little-effect-y1", "Section 4.4.3, Fig. 14(c)",
@@ -361,7 +361,7 @@ def _section_4_4_4_and_4_5() -> list[Claim]:
     for name, direction, text in (("n", False, "a larger n lowers T_d"),
                                   ("theta0", True, "a smaller theta0 lowers T_d"),
                                   ("m2", False, "a larger m2 lowers T_d")):
-        td = np.array([frf(REF.replace(**{name: v})).transmissibility for v in PAPER_VALUES[name]])
+        td = np.array([frf(REF.replace(**{name: v})).transmissibility for v in STUDY_VALUES[name]])
         mask = w_all > 3.0
         ordered = np.all(np.diff(td[:, mask], axis=0) > 0) if direction else \
             np.all(np.diff(td[:, mask], axis=0) < 0)
@@ -369,7 +369,7 @@ def _section_4_4_4_and_4_5() -> list[Claim]:
                           f"T_d ordered by {name} for omega > 3", f"HB{CONVERGED_ORDER}"))
     for name, limit, text in (("l", 5.0, "l does not affect T_d for omega < 5"),
                               ("c", 3.5, "c does not affect T_d for omega < 3.5")):
-        td = np.array([frf(REF.replace(**{name: v})).transmissibility for v in PAPER_VALUES[name]])
+        td = np.array([frf(REF.replace(**{name: v})).transmissibility for v in STUDY_VALUES[name]])
         low = (w_all < limit) & (w_all > 2.0)
         spread = float(np.max(np.ptp(td[:, low], axis=0) / td[0, low]))
         out.append(_trend(f"td-{name}-low", "Section 4.4.4, Fig. 15", text, spread < 0.05,
@@ -378,12 +378,12 @@ def _section_4_4_4_and_4_5() -> list[Claim]:
                           "the curves separate before the stated frequency"))
     for name, increasing, text in (("l", False, "increasing l lowers T_d at high frequency"),
                                    ("c", True, "decreasing c lowers T_d at high frequency")):
-        td = np.array([frf(REF.replace(**{name: v})).transmissibility for v in PAPER_VALUES[name]])
+        td = np.array([frf(REF.replace(**{name: v})).transmissibility for v in STUDY_VALUES[name]])
         hi = w_all > 15
         ok = np.all(np.diff(td[:, hi], axis=0) > 0) if increasing else np.all(np.diff(td[:, hi], axis=0) < 0)
         out.append(_trend(f"td-{name}-high", "Section 4.4.4, Fig. 15", text, bool(ok),
                           f"T_d ordered by {name} for omega > 15", f"HB{CONVERGED_ORDER}"))
-    td = np.array([frf(REF.replace(m1=v)).transmissibility for v in PAPER_VALUES["m1"]])
+    td = np.array([frf(REF.replace(m1=v)).transmissibility for v in STUDY_VALUES["m1"]])
     mask = w_all > 2
     spread = float(np.max(np.ptp(td[:, mask], axis=0) / td[0, mask]))
     out.append(_trend("td-m1", "Section 4.4.4, Fig. 15(e)", "m1 does not influence T_d significantly",
@@ -530,7 +530,7 @@ def _section_4_6() -> list[Claim]:
             ("fig24-a2", "k", "max_abs_a2", (0.0313, 0.035, 0.0416))):
         values = _impulse_metric(param, qty)
         label = {"max_abs_a1": "|y1''|max (m/s^2)", "max_abs_a2": "|y2''|max (m/s^2)"}[qty]
-        for i, v in enumerate(PAPER_VALUES[param]):
+        for i, v in enumerate(STUDY_VALUES[param]):
             out.append(_number(f"{cid}-{v:g}", f"Section 4.6.3, Fig. {cid[3:5]}",
                                f"{label} for {param} = {v:g}", paper[i], values[i], method))
     trends = [
@@ -561,7 +561,7 @@ def _section_4_6() -> list[Claim]:
     figs = {"n": 23, "k": 24, "theta0": 25, "l": 26, "c": 27, "m1": 28, "m2": 29}
     why = {("c", "max_abs_a1"): "the damping force is largest at the start: D(0) I / m1^2 = "
                                 + _fmt([float(BIQS(REF.replace(c=c)).gammas[0]) * 0.6 / 4
-                                        for c in PAPER_VALUES["c"]]) + " m/s^2 at t = 0+ for c = "
+                                        for c in STUDY_VALUES["c"]]) + " m/s^2 at t = 0+ for c = "
                                 "0.2, 0.3, 0.4; it grows with c and, for c >= 0.3, sets the maximum",
            ("m2", "decay_time"): "the decay time grows slightly with m2 (the relative motion's "
                                  "mass m_eq = m1 m2 / (m1 + m2) grows)"}
@@ -569,7 +569,7 @@ def _section_4_6() -> list[Claim]:
         values = _impulse_metric(param, qty)
         out.append(_trend(f"fig{figs[param]}-{param}-{qty}", f"Section 4.6.3-4.6.5, Fig. {figs[param]}",
                           text, _monotone(values, increasing),
-                          f"{qty} = {_fmt(values)} for {param} = {_fmt(PAPER_VALUES[param])}", method,
+                          f"{qty} = {_fmt(values)} for {param} = {_fmt(STUDY_VALUES[param])}", method,
                           why.get((param, qty), f"computed {qty} goes the other way (or is not "
                                                 "monotone) over the studied values")))
     dec_k = _impulse_metric("k", "decay_time")

@@ -9,7 +9,6 @@ the paper's own method.
 
 from __future__ import annotations
 
-import math
 from functools import lru_cache
 
 import numpy as np
@@ -17,26 +16,12 @@ import numpy as np
 from ..analysis.frequency_response import FrequencyResponse, frequency_response, peaks
 from ..analysis.studies import make_isolator
 from ..params import Params
+from .values import FORCE, REF
 
-__all__ = ["REF", "FORCE", "CONVERGED_ORDER", "PAPER_ORDER", "grid", "frf", "refined_peak",
-           "refined_max", "PAPER_VALUES"]
+__all__ = ["CONVERGED_ORDER", "PAPER_ORDER", "grid", "frf", "refined_peak", "refined_max"]
 
-REF = Params()
-FORCE = 2.0
 CONVERGED_ORDER = 5
 PAPER_ORDER = 1
-
-#: The parameter values of the paper's studies; the paper does not state the
-#: values of l (Figs. 12, 26) and m2 (Figs. 14, 29): these bracket the reference.
-PAPER_VALUES = {
-    "n": [2, 3, 4],
-    "theta0": [math.pi / 6, math.pi / 4, math.pi / 3],
-    "l": [0.2, 0.3, 0.4],
-    "c": [0.2, 0.3, 0.4],
-    "m1": [2.0, 3.0, 4.0],
-    "m2": [50.0, 100.0, 200.0],
-    "k": [1200.0, 1500.0, 2000.0],
-}
 
 
 def grid(name: str, quick: bool = False) -> np.ndarray:

@@ -13,7 +13,8 @@ import numpy as np
 from ..analysis.frequency_response import steady_state_amplitudes
 from ..analysis.studies import damping_study, make_isolator, natural_frequency_study
 from ..models.geometry import half_span
-from .compute import CONVERGED_ORDER, PAPER_ORDER, PAPER_VALUES, REF, FORCE, frf, grid
+from .compute import CONVERGED_ORDER, PAPER_ORDER, frf, grid
+from .values import FORCE, REF, STUDY_VALUES
 from ..plotting.spec import Curve, FigureSpec, Panel
 
 __all__ = [f"fig{n:02d}" for n in range(5, 19)] + ["taylor_relative_error"]
@@ -97,9 +98,9 @@ def fig07(quick: bool = False) -> FigureSpec:
     y1 = np.linspace(-0.1, 0.1, 81 if quick else 401)
     panels = []
     for tag, name in (("(a)", "n"), ("(b)", "theta0"), ("(c)", "l")):
-        D = damping_study(REF, name, PAPER_VALUES[name], y1)
+        D = damping_study(REF, name, STUDY_VALUES[name], y1)
         curves = [Curve(y1, D[:, i], LABELS[name](v), color=COLORS[i])
-                  for i, v in enumerate(PAPER_VALUES[name])]
+                  for i, v in enumerate(STUDY_VALUES[name])]
         panels.append(Panel(tag, r"$y_1$ (m)", r"$D(y_1)$ (N s/m)", tuple(curves)))
     return FigureSpec(7, r"Nonlinear damping $D(y_1)$ ($y_2 = 0$)", tuple(panels), (1, 3),
                       (9.0, 3.0))
@@ -163,7 +164,7 @@ def _study(number: int, name: str, caption: str, quick: bool,
     tags = iter("(a) (b) (c) (d) (e) (f)".split())
     for which, ylabel in quantities:
         curves = []
-        for i, v in enumerate(PAPER_VALUES[name]):
+        for i, v in enumerate(STUDY_VALUES[name]):
             curves += _hb_curves(REF.replace(**{name: v}), which, LABELS[name](v), COLORS[i], quick)
         panels.append(Panel(next(tags), W, ylabel, tuple(curves), yscale=yscale))
     return panels
@@ -209,7 +210,7 @@ def fig15(quick: bool = False) -> FigureSpec:
     panels = []
     for tag, name in zip("(a) (b) (c) (d) (e) (f)".split(), ("n", "theta0", "l", "c", "m1", "m2")):
         curves = []
-        for i, v in enumerate(PAPER_VALUES[name]):
+        for i, v in enumerate(STUDY_VALUES[name]):
             curves += _hb_curves(REF.replace(**{name: v}), "transmissibility", LABELS[name](v),
                                  COLORS[i], quick)
         panels.append(Panel(tag, W, r"$T_d$", tuple(curves), yscale="log"))
@@ -277,7 +278,7 @@ def fig17(quick: bool = False) -> FigureSpec:
             curves += _hb_curves(p, "transmissibility", label, COLORS[i], quick, isolator=iso,
                                  omega=omega)
         panels.append(Panel(tag, W, r"$T_d$", tuple(curves), yscale="log", title=title,
-                            legend=tag == "(a)"))
+                            legend=tag == "(a)", legend_loc="upper right"))
     return FigureSpec(17, f"Transmissibility of the BIQS and the SMD isolators "
                       f"(solid HB{CONVERGED_ORDER}, dotted HB1)", tuple(panels), (1, 2),
                       (9.0, 3.6))

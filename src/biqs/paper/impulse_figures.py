@@ -13,28 +13,26 @@ import numpy as np
 
 from ..analysis.impulse import IMPULSE_PANELS, impulse_response
 from ..analysis.studies import ImpulseStudy, impulse_study, make_isolator
-from ..params import Params
 from ..plotting.spec import Curve, FigureSpec, Panel
+from .values import IMPULSE, REF, STUDY_VALUES
 
 __all__ = ["fig19", "fig20", "fig21", "fig22", "fig23", "fig24", "fig25", "fig26", "fig27",
            "fig28", "fig29", "IMPULSE_STUDIES"]
 
-REF = Params()
 DT = 0.01
 LABELS = {attr: (ylabel, tag) for attr, ylabel, tag in IMPULSE_PANELS}
 
-#: The parameter studies of Figs. 22-29: (figure, parameter, values, legend format, caption).
-#: The paper does not state the values of l (Fig. 26) and m2 (Fig. 29); those used
-#: here bracket the reference value.
+#: The parameter studies of Figs. 22-29: figure -> (parameter, legend format, caption);
+#: the values are :data:`~biqs.paper.values.STUDY_VALUES` of the parameter.
 IMPULSE_STUDIES = {
-    22: ("impulse", [0.6, 0.8, 1.0], "I = {:g} N s", "different impulse magnitudes"),
-    23: ("n", [2, 3, 4], "n = {:g}", "different numbers of layers n"),
-    24: ("k", [1200.0, 1500.0, 2000.0], "k = {:g} N/m", "different stiffnesses k"),
-    25: ("theta0", [math.pi / 6, math.pi / 4, math.pi / 3], None, "different assembly angles"),
-    26: ("l", [0.2, 0.3, 0.4], "l = {:g} m", "different rod lengths l"),
-    27: ("c", [0.2, 0.3, 0.4], "c = {:g}", "different friction coefficients c"),
-    28: ("m1", [2.0, 3.0, 4.0], "$m_1$ = {:g} kg", "different masses m1"),
-    29: ("m2", [50.0, 100.0, 200.0], "$m_2$ = {:g} kg", "different masses m2"),
+    22: ("impulse", "I = {:g} N s", "different impulse magnitudes"),
+    23: ("n", "n = {:g}", "different numbers of layers n"),
+    24: ("k", "k = {:g} N/m", "different stiffnesses k"),
+    25: ("theta0", None, "different assembly angles"),
+    26: ("l", "l = {:g} m", "different rod lengths l"),
+    27: ("c", "c = {:g}", "different friction coefficients c"),
+    28: ("m1", "$m_1$ = {:g} kg", "different masses m1"),
+    29: ("m2", "$m_2$ = {:g} kg", "different masses m2"),
 }
 
 
@@ -56,43 +54,44 @@ def _metrics_notes(metrics, labels: list[str]) -> dict:
 
 def fig19(quick: bool = False) -> FigureSpec:
     """Fig. 19: raw displacements and velocities of both masses after I = 0.6."""
-    r = impulse_response(make_isolator(REF), 0.6, t_end=_t_end(quick), dt=DT)
+    r = impulse_response(make_isolator(REF), IMPULSE, t_end=_t_end(quick), dt=DT)
     panels = (
         Panel("(a)", "t (s)", "displacement (m)",
               (Curve(r.t, r.y1, r"$y_1$"), Curve(r.t, r.y2, r"$y_2$"))),
         Panel("(b)", "t (s)", "velocity (m/s)",
               (Curve(r.t, r.v1, r"$\dot y_1$"), Curve(r.t, r.v2, r"$\dot y_2$"))),
     )
-    return FigureSpec(19, "Time histories and velocities after an impulse I = 0.6 N s",
+    return FigureSpec(19, f"Time histories and velocities after an impulse I = {IMPULSE:g} N s",
                       panels, (1, 2), (7.0, 3.0), notes=_metrics_notes(r.metrics, ["biqs"]))
 
 
 def fig20(quick: bool = False) -> FigureSpec:
     """Fig. 20: the six panels (drift removed) of the reference BIQS after I = 0.6."""
-    r = impulse_response(make_isolator(REF), 0.6, t_end=_t_end(quick), dt=DT)
+    r = impulse_response(make_isolator(REF), IMPULSE, t_end=_t_end(quick), dt=DT)
     panels = tuple(Panel(tag, "t (s)", ylabel, (Curve(r.t, np.asarray(getattr(r, attr))),))
                    for attr, (ylabel, tag) in LABELS.items())
-    return FigureSpec(20, "Response of the BIQS to an impulse I = 0.6 N s (drift removed)",
+    return FigureSpec(20, f"Response of the BIQS to an impulse I = {IMPULSE:g} N s (drift removed)",
                       panels, (3, 2), (7.0, 7.0), notes=_metrics_notes(r.metrics, ["biqs"]))
 
 
 def fig21(quick: bool = False) -> FigureSpec:
     """Fig. 21: accelerations of the BIQS and of its equivalent SMD."""
-    results = {name: impulse_response(make_isolator(REF, name), 0.6, t_end=_t_end(quick), dt=DT)
+    results = {name: impulse_response(make_isolator(REF, name), IMPULSE, t_end=_t_end(quick), dt=DT)
                for name in ("biqs", "smd")}
     panels = tuple(
         Panel(tag, "t (s)", LABELS[attr][0],
               tuple(Curve(r.t, getattr(r, attr), name.upper(), "-" if name == "biqs" else "--")
                     for name, r in results.items()))
         for attr, tag in (("a1", "(a)"), ("a2", "(b)")))
-    return FigureSpec(21, "Accelerations of the BIQS and the SMD isolators (I = 0.6 N s)",
+    return FigureSpec(21, f"Accelerations of the BIQS and the SMD isolators (I = {IMPULSE:g} N s)",
                       panels, (1, 2), (7.0, 3.0),
                       notes={name: r.metrics.as_dict() for name, r in results.items()})
 
 
 def _study_figure(number: int, t_end: float) -> FigureSpec:
-    parameter, values, fmt, caption = IMPULSE_STUDIES[number]
-    study: ImpulseStudy = impulse_study(REF, parameter, values, t_end=t_end, dt=DT)
+    parameter, fmt, caption = IMPULSE_STUDIES[number]
+    values = STUDY_VALUES[parameter]
+    study: ImpulseStudy = impulse_study(REF, parameter, values, impulse=IMPULSE, t_end=t_end, dt=DT)
     labels = [_theta_label(v) if fmt is None else fmt.format(v) for v in values]
     t = study.result.t
     panels = tuple(

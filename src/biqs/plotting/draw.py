@@ -107,7 +107,7 @@ def draw_panel(panel: Panel, ax: Axes | None = None) -> Axes:
     if panel.axis_off:
         ax.set_axis_off()
     if panel.legend and any(c.label for c in panel.curves):
-        ax.legend()
+        ax.legend(loc=panel.legend_loc)
     return ax
 
 

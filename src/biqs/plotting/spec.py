@@ -37,7 +37,10 @@ class Curve:
 
 @dataclass(frozen=True)
 class Panel:
-    """One set of axes.  ``contour`` = ``(X, Y, Z)`` draws a filled contour instead."""
+    """One set of axes.  ``contour`` = ``(X, Y, Z)`` draws a filled contour instead.
+
+    ``legend_loc`` is a matplotlib legend location (``"best"``, ``"upper right"``, ...).
+    """
 
     tag: str
     xlabel: str
@@ -51,6 +54,7 @@ class Panel:
     xlim: tuple[float, float] | None = None
     ylim: tuple[float, float] | None = None
     legend: bool = True
+    legend_loc: str = "best"
     texts: tuple[tuple[float, float, str], ...] = ()
     axis_off: bool = False
     aspect_equal: bool = False
