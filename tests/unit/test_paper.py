@@ -7,8 +7,8 @@ import pytest
 
 import biqs
 from biqs.paper import FIGURES, reproduce
-from biqs.paper.claims import Claim, _number, _trend, check_claims, write_report
-from biqs.paper.compute import refined_peak
+from biqs.paper.claims import Claim, check_claims, number_claim, trend_claim, write_report
+from biqs.paper.compute import ResponseCache
 
 
 def test_all_25_figures_are_registered():
@@ -62,12 +62,12 @@ def test_fig05_error_is_zero_at_the_origin_and_grows_outwards():
 
 
 def test_verdict_logic():
-    ok = _number("x", "s", "q", 10.0, 10.1, "m")
-    bad = _number("y", "s", "q", 10.0, 11.0, "m", "because")
+    ok = number_claim("x", "s", "q", 10.0, 10.1, "m")
+    bad = number_claim("y", "s", "q", 10.0, 11.0, "m", "because")
     assert ok.verdict == "reproduced" and ok.relative_difference == pytest.approx(0.01)
     assert bad.verdict == "differs" and bad.explanation == "because"
-    assert _trend("t", "s", "q", True, "v", "m").verdict == "reproduced"
-    assert _trend("t", "s", "q", False, "v", "m", "why").explanation == "why"
+    assert trend_claim("t", "s", "q", True, "v", "m").verdict == "reproduced"
+    assert trend_claim("t", "s", "q", False, "v", "m", "why").explanation == "why"
 
 
 @pytest.fixture(scope="module")
@@ -109,8 +109,9 @@ def test_claims_records_are_complete(claims, tmp_path):
 
 
 def test_converged_peak_against_the_paper_hb1():
-    w1, a1 = refined_peak(biqs.Params(), form="taylor", order=1, quick=True)
-    w5, a5 = refined_peak(biqs.Params(), quick=True)
+    cache = ResponseCache()
+    w1, a1 = cache.refined_peak(biqs.Params(), form="taylor", order=1, quick=True)
+    w5, a5 = cache.refined_peak(biqs.Params(), quick=True)
     assert w1 == pytest.approx(6.687, abs=0.01) and a1 == pytest.approx(0.0476, rel=5e-3)
     assert w5 > w1 and a5 < a1
 

@@ -1,7 +1,9 @@
 """The paper reproduced: one function per figure and the claims report.
 
-``FIGURES`` maps a figure number to its function ``figNN(quick=False) ->
-FigureSpec``; :func:`reproduce` computes, draws and writes them.
+``FIGURES`` maps a figure number to its function ``figNN(quick=False,
+cache=None) -> FigureSpec`` (``cache``: a :class:`~biqs.paper.compute.ResponseCache`
+shared by the figures and the claims of one run; figures that compute nothing
+costly ignore it); :func:`reproduce` computes, draws and writes them.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from typing import Callable, Iterable
 
 from ..errors import ParameterError
 from . import frf_figures, impulse_figures
+from .compute import ResponseCache
 from ..plotting.spec import Curve, FigureSpec, Panel
 
 __all__ = ["FIGURES", "reproduce", "FigureSpec", "Panel", "Curve"]
@@ -41,10 +44,11 @@ def reproduce(out: str | Path = "results", figures: Iterable[int] | None = None,
                              f"{min(FIGURES)}-{max(FIGURES)}")
     out = Path(out)
     summary: dict[int, dict] = {}
+    cache = ResponseCache()
     bar = _progress(wanted, progress)
     for number in bar:
         start = time.perf_counter()
-        spec = FIGURES[number](quick=quick)
+        spec = FIGURES[number](quick=quick, cache=cache)
         png = plotting.save(plotting.render(spec), out / f"fig{number:02d}.png")
         csvs = spec.write_csv(out / "data")
         summary[number] = {"png": str(png), "csv": [str(p) for p in csvs],
@@ -52,10 +56,10 @@ def reproduce(out: str | Path = "results", figures: Iterable[int] | None = None,
     (out / "data").mkdir(parents=True, exist_ok=True)
     (out / "data" / "figures.json").write_text(json.dumps(summary, indent=2, default=float))
     if claims if claims is not None else figures is None:
-        from .claims import write_report
+        from .claims import check_claims, write_report
 
         start = time.perf_counter()
-        write_report(out)
+        write_report(out, check_claims(cache), cache)
         summary[0] = {"png": str(out / "claims.md"), "csv": [str(out / "claims.json")],
                       "seconds": time.perf_counter() - start, "notes": {}}
     return summary

@@ -1,24 +1,30 @@
-"""Cached computations shared by the figures and the claims report.
+"""The computations shared by the figures and the claims report, and their cache.
 
-Every curve of Section 4 is computed once per run: :func:`frf` caches
-frequency responses by design, form, HB order and grid.  ``CONVERGED_ORDER``
-is the HB order used for the converged values (the report shows that
-``N = 5`` and ``N = 7`` agree); ``PAPER_ORDER = 1`` with the Taylor form is
-the paper's own method.
+Every curve of Section 4 is computed once per run: a :class:`ResponseCache`
+keeps frequency responses by design, isolator, form, HB order and grid, and
+impulse studies by parameter, values and duration.  :func:`biqs.paper.reproduce`
+makes one cache and passes it to every figure and to the claims; nothing is
+cached at module level.  ``CONVERGED_ORDER`` is the HB order used for the
+converged values (the report shows that ``N = 5`` and ``N = 7`` agree);
+``PAPER_ORDER = 1`` with the Taylor form is the paper's own method.
+
+:func:`find_peak` is the one place where a peak or maximum of a computed curve
+is looked up (figures and claims).
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..analysis.frequency_response import FrequencyResponse, frequency_response, peaks
-from ..analysis.studies import make_isolator
+from ..analysis.impulse import ImpulseMetrics
+from ..analysis.studies import impulse_study, make_isolator
 from ..params import Params
-from .values import FORCE, REF
+from .values import FORCE, IMPULSE, REF, STUDY_VALUES
 
-__all__ = ["CONVERGED_ORDER", "PAPER_ORDER", "grid", "frf", "refined_peak", "refined_max"]
+__all__ = ["CONVERGED_ORDER", "PAPER_ORDER", "grid", "Peak", "find_peak", "ResponseCache"]
 
 CONVERGED_ORDER = 5
 PAPER_ORDER = 1
@@ -33,49 +39,106 @@ def grid(name: str, quick: bool = False) -> np.ndarray:
     raise KeyError(name)
 
 
-@lru_cache(maxsize=256)
-def _frf(params: Params, isolator: str, form: str, order: int, omega: tuple[float, ...],
-         stability: bool) -> FrequencyResponse:
-    model = make_isolator(params, isolator, form)
-    return frequency_response(model, np.array(omega), FORCE, harmonics=order, stability=stability)
+@dataclass(frozen=True)
+class Peak:
+    """A maximum of a curve: ``omega`` (rad/s), ``value``, and ``index``, the grid point
+    of the largest sampled value next to it."""
+
+    omega: float
+    value: float
+    index: int
 
 
-def frf(params: Params = REF, *, isolator: str = "biqs", form: str = "exact",
-        order: int = CONVERGED_ORDER, omega: np.ndarray | None = None, quick: bool = False,
-        stability: bool = False) -> FrequencyResponse:
-    """A cached frequency response under ``F = 2 cos(w t)``."""
-    w = grid("main", quick) if omega is None else omega
-    return _frf(params, isolator, form, order, tuple(np.round(w, 12)), stability)
+def find_peak(response: FrequencyResponse, quantity: str, omega_min: float | None = None,
+              interior: bool = True) -> Peak:
+    """The highest maximum of ``getattr(response, quantity)`` above ``omega_min``.
 
+    The one lookup of peaks and maxima of the paper package.  ``interior``: the
+    highest interior local maximum (refined by a parabola through the grid
+    points, :func:`~biqs.analysis.frequency_response.peaks`); if the curve has
+    none, or with ``interior=False``, the largest sampled value.
 
-def refined_peak(params: Params = REF, which: str = "amplitude_y1", *, isolator: str = "biqs",
-                 form: str = "exact", order: int = CONVERGED_ORDER, quick: bool = False,
-                 omega_min: float = 2.0) -> tuple[float, float]:
-    """The resonance peak ``(omega, value)``: the highest interior maximum above
-    ``omega_min``, refined on a fine local grid and by a parabola."""
-    coarse = frf(params, isolator=isolator, form=form, order=order, quick=quick)
-    found = peaks(coarse.omega, getattr(coarse, which), omega_min)
-    if not found:
-        raise ValueError(f"no peak of {which} above omega = {omega_min}")
-    w0 = max(found, key=lambda p: p[1])[0]
-    step = coarse.omega[1] - coarse.omega[0]
-    local = np.linspace(w0 - 2 * step, w0 + 2 * step, 41 if quick else 201)
-    fine = frf(params, isolator=isolator, form=form, order=order, omega=local)
-    return max(peaks(fine.omega, getattr(fine, which)), key=lambda p: p[1])
-
-
-def refined_max(params: Params = REF, which: str = "transmissibility", *, isolator: str = "biqs",
-                form: str = "exact", order: int = CONVERGED_ORDER, quick: bool = False
-                ) -> tuple[float, float]:
-    """The global maximum ``(omega, value)`` of a curve over the main grid, refined locally."""
-    coarse = frf(params, isolator=isolator, form=form, order=order, quick=quick)
-    values = getattr(coarse, which)
+    Raises
+    ------
+    ValueError
+        ``interior`` and no interior maximum above ``omega_min``.
+    """
+    omega, values = response.omega, np.asarray(getattr(response, quantity))
     k = int(np.nanargmax(values))
-    step = coarse.omega[1] - coarse.omega[0]
-    local = np.linspace(max(coarse.omega[k] - 2 * step, 1e-3), coarse.omega[k] + 2 * step,
-                        81 if quick else 801)
-    fine = frf(params, isolator=isolator, form=form, order=order, omega=local)
-    v = getattr(fine, which)
-    j = int(np.nanargmax(v))
-    found = peaks(fine.omega, v)
-    return max(found, key=lambda p: p[1]) if found else (float(fine.omega[j]), float(v[j]))
+    if not interior:
+        return Peak(float(omega[k]), float(values[k]), k)
+    found = peaks(omega, values, omega_min)
+    if not found:
+        raise ValueError(f"no peak of {quantity} above omega = {omega_min}")
+    w, v = max(found, key=lambda p: p[1])
+    return Peak(w, v, int(np.argmin(np.abs(omega - w))))
+
+
+class ResponseCache:
+    """Frequency responses and impulse studies of one run, each computed once.
+
+    Examples
+    --------
+    >>> cache = ResponseCache()
+    >>> a = cache.frf(quick=True)
+    >>> cache.frf(quick=True) is a
+    True
+    """
+
+    def __init__(self) -> None:
+        self._frf: dict[tuple, FrequencyResponse] = {}
+        self._impulse: dict[tuple, object] = {}
+
+    def frf(self, params: Params = REF, *, isolator: str = "biqs", form: str = "exact",
+            order: int = CONVERGED_ORDER, omega: np.ndarray | None = None, quick: bool = False,
+            stability: bool = False) -> FrequencyResponse:
+        """The frequency response under ``F = 2 cos(ω t)`` on ``omega`` (default: main grid)."""
+        w = grid("main", quick) if omega is None else omega
+        key = (params, isolator, form, order, tuple(np.round(w, 12)), stability)
+        if key not in self._frf:
+            model = make_isolator(params, isolator, form)
+            self._frf[key] = frequency_response(model, np.array(key[4]), FORCE, harmonics=order,
+                                                stability=stability)
+        return self._frf[key]
+
+    def impulse_study(self, parameter: str, t_end: float = 10.0, dt: float = 0.01):
+        """The impulse study of ``parameter`` over its :data:`~biqs.paper.values.STUDY_VALUES`
+        (the reference design, impulse :data:`~biqs.paper.values.IMPULSE`, batched RK4)."""
+        key = (parameter, tuple(STUDY_VALUES[parameter]), t_end, dt)
+        if key not in self._impulse:
+            self._impulse[key] = impulse_study(REF, parameter, list(key[1]), impulse=IMPULSE,
+                                               t_end=t_end, dt=dt)
+        return self._impulse[key]
+
+    def impulse_metrics(self, parameter: str) -> ImpulseMetrics:
+        """Metrics of the 10-s impulse study of ``parameter`` (one entry per study value)."""
+        return self.impulse_study(parameter).result.metrics
+
+    def refined_peak(self, params: Params = REF, which: str = "amplitude_y1", *,
+                     isolator: str = "biqs", form: str = "exact", order: int = CONVERGED_ORDER,
+                     quick: bool = False, omega_min: float = 2.0) -> tuple[float, float]:
+        """The resonance peak ``(omega, value)``: the highest interior maximum above
+        ``omega_min``, refined on a fine local grid (4 grid steps wide) and by a parabola."""
+        coarse = self.frf(params, isolator=isolator, form=form, order=order, quick=quick)
+        w0 = find_peak(coarse, which, omega_min).omega
+        step = coarse.omega[1] - coarse.omega[0]
+        local = np.linspace(w0 - 2 * step, w0 + 2 * step, 41 if quick else 201)
+        fine = self.frf(params, isolator=isolator, form=form, order=order, omega=local)
+        peak = find_peak(fine, which)
+        return peak.omega, peak.value
+
+    def refined_max(self, params: Params = REF, which: str = "transmissibility", *,
+                    isolator: str = "biqs", form: str = "exact", order: int = CONVERGED_ORDER,
+                    quick: bool = False) -> tuple[float, float]:
+        """The global maximum ``(omega, value)`` of a curve over the main grid, refined on a
+        fine local grid around the largest sampled value."""
+        coarse = self.frf(params, isolator=isolator, form=form, order=order, quick=quick)
+        w0 = float(coarse.omega[find_peak(coarse, which, interior=False).index])
+        step = coarse.omega[1] - coarse.omega[0]
+        local = np.linspace(max(w0 - 2 * step, 1e-3), w0 + 2 * step, 81 if quick else 801)
+        fine = self.frf(params, isolator=isolator, form=form, order=order, omega=local)
+        try:
+            peak = find_peak(fine, which)
+        except ValueError:
+            peak = find_peak(fine, which, interior=False)
+        return peak.omega, peak.value

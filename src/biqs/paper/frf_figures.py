@@ -13,7 +13,7 @@ import numpy as np
 from ..analysis.frequency_response import steady_state_amplitudes
 from ..analysis.studies import damping_study, make_isolator, natural_frequency_study
 from ..models.geometry import half_span
-from .compute import CONVERGED_ORDER, PAPER_ORDER, frf, grid
+from .compute import CONVERGED_ORDER, PAPER_ORDER, ResponseCache, grid
 from .values import FORCE, REF, STUDY_VALUES
 from ..plotting.spec import Curve, FigureSpec, Panel
 
@@ -58,7 +58,7 @@ def taylor_relative_error(order: int, function: str = "f", y1: np.ndarray | None
     return Y1, Y2, (approx - exact) / exact
 
 
-def fig05(quick: bool = False) -> FigureSpec:
+def fig05(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 5: relative error of the third-order Taylor form of 1/r**2 over the paper's domain."""
     Y1, Y2, err = taylor_relative_error(3)
     panel = Panel("", r"$y_1$ (m)", r"$y_2$ (m)", contour=(Y1, Y2, 100 * err),
@@ -71,7 +71,7 @@ def fig05(quick: bool = False) -> FigureSpec:
                       "Taylor approximation", (panel,), (1, 1), (5.0, 3.8), notes=notes)
 
 
-def fig06(quick: bool = False) -> FigureSpec:
+def fig06(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 6: natural frequency Omega against k, n, theta0 and l (Eq. 22)."""
     count = 40 if quick else 200
     studies = (
@@ -93,7 +93,7 @@ def fig06(quick: bool = False) -> FigureSpec:
                       tuple(panels), (2, 2), (7.0, 5.0), notes=notes)
 
 
-def fig07(quick: bool = False) -> FigureSpec:
+def fig07(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 7: nonlinear damping D(y1) (Eq. 23, y2 = 0) for n, theta0 and l."""
     y1 = np.linspace(-0.1, 0.1, 81 if quick else 401)
     panels = []
@@ -106,37 +106,38 @@ def fig07(quick: bool = False) -> FigureSpec:
                       (9.0, 3.0))
 
 
-def _hb_curves(params, which: str, label: str, color: str, quick: bool,
+def _hb_curves(cache: ResponseCache, params, which: str, label: str, color: str, quick: bool,
                form: str = "exact", isolator: str = "biqs", omega=None, paper_too: bool = True
                ) -> list[Curve]:
-    conv = frf(params, form=form, isolator=isolator, order=CONVERGED_ORDER, omega=omega,
+    conv = cache.frf(params, form=form, isolator=isolator, order=CONVERGED_ORDER, omega=omega,
                quick=quick)
     out = [Curve(conv.omega, getattr(conv, which), label, color=color)]
     if paper_too and isolator == "biqs":
         paper_form = "taylor" if form == "exact" else form
-        hb1 = frf(params, form=paper_form, order=PAPER_ORDER, omega=omega, quick=quick)
+        hb1 = cache.frf(params, form=paper_form, order=PAPER_ORDER, omega=omega, quick=quick)
         out.append(Curve(hb1.omega, getattr(hb1, which), "", ":", color=color))
     return out
 
 
-def fig08(quick: bool = False) -> FigureSpec:
+def fig08(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 8: amplitudes by long RK4 runs (markers) and by HB (lines) under F = 2 cos(ω t)."""
+    cache = cache or ResponseCache()
     omega_td = np.linspace(0.5, 30.0, 12 if quick else 40)
     ss = steady_state_amplitudes(make_isolator(REF), omega_td, FORCE,
                                  settle_time=8.0 if quick else 25.0, steps_per_period=200)
     panels = []
     for tag, which, ylabel in (("(a)", "amplitude_y1", r"$A_{y_1}$ (m)"),
                                ("(b)", "amplitude_y2", r"$A_{y_2}$ (m)")):
-        conv = frf(REF, quick=quick)
-        hb1 = frf(REF, form="taylor", order=1, quick=quick)
+        conv = cache.frf(REF, quick=quick)
+        hb1 = cache.frf(REF, form="taylor", order=1, quick=quick)
         td = ss.amplitude_y1 if which == "amplitude_y1" else ss.amplitude_y2
         panels.append(Panel(tag, W, ylabel, (
             Curve(hb1.omega, getattr(hb1, which), "HB1 (Taylor form, the paper's)", "-", color=COLORS[0]),
             Curve(conv.omega, getattr(conv, which), f"HB{CONVERGED_ORDER} (exact form)", "--",
                   color=COLORS[1]),
             Curve(omega_td, td, "RK4, steady state from rest", "", "o", color="k")), yscale="log"))
-    hb1_at = np.interp(omega_td, frf(REF, form="taylor", order=1, quick=quick).omega,
-                       frf(REF, form="taylor", order=1, quick=quick).amplitude_y1)
+    hb1_at = np.interp(omega_td, cache.frf(REF, form="taylor", order=1, quick=quick).omega,
+                       cache.frf(REF, form="taylor", order=1, quick=quick).amplitude_y1)
     notes = {"max_relative_difference_hb1_vs_rk4": float(np.max(np.abs(hb1_at / ss.amplitude_y1 - 1))),
              "omega_of_max_difference": float(omega_td[np.argmax(np.abs(hb1_at / ss.amplitude_y1 - 1))])}
     return FigureSpec(8, rf"Amplitudes under $F = {FORCE:g}\cos(\omega t)$: RK4 against harmonic "
@@ -144,20 +145,21 @@ def fig08(quick: bool = False) -> FigureSpec:
                       tuple(panels), (1, 2), (8.0, 3.4), notes=notes)
 
 
-def fig09(quick: bool = False) -> FigureSpec:
+def fig09(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 9: amplitude-frequency response over a wide band (log-log)."""
+    cache = cache or ResponseCache()
     w = grid("wide", quick)
     panels = []
     for tag, which, ylabel in (("(a)", "amplitude_y1", r"$A_{y_1}$ (m)"),
                                ("(b)", "amplitude_y2", r"$A_{y_2}$ (m)")):
-        panels.append(Panel(tag, W, ylabel, tuple(_hb_curves(REF, which, f"HB{CONVERGED_ORDER}",
-                                                            COLORS[0], quick, omega=w)),
+        curves = _hb_curves(cache, REF, which, f"HB{CONVERGED_ORDER}", COLORS[0], quick, omega=w)
+        panels.append(Panel(tag, W, ylabel, tuple(curves),
                             xscale="log", yscale="log", legend=False))
     return FigureSpec(9, "Amplitude-frequency response over a wide band", tuple(panels), (1, 2),
                       (8.0, 3.4))
 
 
-def _study(number: int, name: str, caption: str, quick: bool,
+def _study(cache: ResponseCache, name: str, quick: bool,
            quantities=(("amplitude_y1", r"$A_{y_1}$ (m)"), ("amplitude_y2", r"$A_{y_2}$ (m)")),
            yscale: str = "log") -> list[Panel]:
     panels = []
@@ -165,39 +167,42 @@ def _study(number: int, name: str, caption: str, quick: bool,
     for which, ylabel in quantities:
         curves = []
         for i, v in enumerate(STUDY_VALUES[name]):
-            curves += _hb_curves(REF.replace(**{name: v}), which, LABELS[name](v), COLORS[i], quick)
+            curves += _hb_curves(cache, REF.replace(**{name: v}), which, LABELS[name](v), COLORS[i],
+                                 quick)
         panels.append(Panel(next(tags), W, ylabel, tuple(curves), yscale=yscale))
     return panels
 
 
-def _study_figure(number: int, name: str, caption: str, quick: bool) -> FigureSpec:
+def _study_figure(number: int, name: str, caption: str, quick: bool,
+                  cache: ResponseCache | None) -> FigureSpec:
     return FigureSpec(number, caption + f" (solid HB{CONVERGED_ORDER} exact, dotted HB1 Taylor)",
-                      tuple(_study(number, name, caption, quick)), (1, 2), (8.0, 3.4))
+                      tuple(_study(cache or ResponseCache(), name, quick)), (1, 2), (8.0, 3.4))
 
 
-def fig10(quick: bool = False) -> FigureSpec:
+def fig10(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 10: amplitudes for n = 2, 3, 4."""
-    return _study_figure(10, "n", "Amplitudes for different numbers of layers n", quick)
+    return _study_figure(10, "n", "Amplitudes for different numbers of layers n", quick, cache)
 
 
-def fig11(quick: bool = False) -> FigureSpec:
+def fig11(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 11: amplitudes for theta0 = pi/6, pi/4, pi/3."""
-    return _study_figure(11, "theta0", "Amplitudes for different assembly angles", quick)
+    return _study_figure(11, "theta0", "Amplitudes for different assembly angles", quick, cache)
 
 
-def fig12(quick: bool = False) -> FigureSpec:
+def fig12(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 12: amplitudes for l = 0.2, 0.3, 0.4 (values not given in the paper)."""
-    return _study_figure(12, "l", "Amplitudes for different rod lengths l", quick)
+    return _study_figure(12, "l", "Amplitudes for different rod lengths l", quick, cache)
 
 
-def fig13(quick: bool = False) -> FigureSpec:
+def fig13(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 13: amplitudes for c = 0.2, 0.3, 0.4."""
-    return _study_figure(13, "c", "Amplitudes for different friction coefficients c", quick)
+    return _study_figure(13, "c", "Amplitudes for different friction coefficients c", quick, cache)
 
 
-def fig14(quick: bool = False) -> FigureSpec:
+def fig14(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 14: amplitudes for m1 = 2, 3, 4 and m2 = 50, 100, 200 (m2 values not given)."""
-    panels = _study(14, "m1", "", quick) + _study(14, "m2", "", quick)
+    cache = cache or ResponseCache()
+    panels = _study(cache, "m1", quick) + _study(cache, "m2", quick)
     panels = [Panel(tag, p.xlabel, p.ylabel, p.curves, yscale=p.yscale)
               for tag, p in zip("(a) (b) (c) (d)".split(), panels)]
     return FigureSpec(14, f"Amplitudes for different masses m1 (a, b) and m2 (c, d) "
@@ -205,14 +210,15 @@ def fig14(quick: bool = False) -> FigureSpec:
                       (2, 2), (8.0, 6.4))
 
 
-def fig15(quick: bool = False) -> FigureSpec:
+def fig15(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 15: displacement transmissibility T_d for n, theta0, l, c, m1, m2 (log y)."""
+    cache = cache or ResponseCache()
     panels = []
     for tag, name in zip("(a) (b) (c) (d) (e) (f)".split(), ("n", "theta0", "l", "c", "m1", "m2")):
         curves = []
         for i, v in enumerate(STUDY_VALUES[name]):
-            curves += _hb_curves(REF.replace(**{name: v}), "transmissibility", LABELS[name](v),
-                                 COLORS[i], quick)
+            curves += _hb_curves(cache, REF.replace(**{name: v}), "transmissibility",
+                                 LABELS[name](v), COLORS[i], quick)
         panels.append(Panel(tag, W, r"$T_d$", tuple(curves), yscale="log"))
     return FigureSpec(15, f"Displacement transmissibility (solid HB{CONVERGED_ORDER} exact, "
                       "dotted HB1 Taylor)", tuple(panels), (3, 2), (8.0, 8.0))
@@ -232,7 +238,7 @@ def _spring(x0: float, x1: float, y: float, coils: int = 6, height: float = 0.12
     return Curve(xs, ys, color="k")
 
 
-def fig16(quick: bool = False) -> FigureSpec:
+def fig16(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 16: schematic of the SMD isolator (drawn from Eqs. 25-26: masses, spring, damper)."""
     smd = make_isolator(REF, "smd")
     curves = [_box(0.0, 0.0, 1.0, 1.0), _box(3.0, -0.25, 1.6, 1.5),
@@ -262,12 +268,13 @@ def _smd_label(params) -> str:
             f"$k = a_1$ = {float(smd.k):.4g} N/m")
 
 
-def fig17(quick: bool = False) -> FigureSpec:
+def fig17(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 17: T_d of the BIQS (c = 0.2) and of the SMDs equivalent to c = 0.2 and 0.29, with a zoom.
 
     The SMD has no joint friction: its damper is ``Cd = g0`` and its spring
     ``k = a1`` of the BIQS with the given ``c`` (the paper's fair comparison).
     """
+    cache = cache or ResponseCache()
     designs = ((REF, "biqs", f"BIQS, c = {REF.c:g}"), (REF, "smd", _smd_label(REF)),
                (REF.replace(c=0.29), "smd", _smd_label(REF.replace(c=0.29))))
     zoom = np.linspace(0.6, 1.6, 81 if quick else 801)
@@ -275,7 +282,7 @@ def fig17(quick: bool = False) -> FigureSpec:
     for tag, omega, title in (("(a)", None, ""), ("(b)", zoom, "zoom near the peak")):
         curves = []
         for i, (p, iso, label) in enumerate(designs):
-            curves += _hb_curves(p, "transmissibility", label, COLORS[i], quick, isolator=iso,
+            curves += _hb_curves(cache, p, "transmissibility", label, COLORS[i], quick, isolator=iso,
                                  omega=omega)
         panels.append(Panel(tag, W, r"$T_d$", tuple(curves), yscale="log", title=title,
                             legend=tag == "(a)", legend_loc="upper right"))
@@ -284,19 +291,20 @@ def fig17(quick: bool = False) -> FigureSpec:
                       (9.0, 3.6))
 
 
-def fig18(quick: bool = False) -> FigureSpec:
+def fig18(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 18: T_d of the BIQS with nonlinear and with linear damping (Taylor forms).
 
     The two curves differ by far less than a line width above the resonance,
     so panel (b) shows their ratio ``T_d(linear) / T_d(nonlinear)``.
     """
+    cache = cache or ResponseCache()
     forms = (("taylor", "nonlinear damping"), ("taylor-linear-damping", "linear damping only"))
     curves = []
     for i, (form, label) in enumerate(forms):
-        curves += _hb_curves(REF, "transmissibility", label, COLORS[i], quick, form=form)
+        curves += _hb_curves(cache, REF, "transmissibility", label, COLORS[i], quick, form=form)
     ratios = []
     for order, style in ((CONVERGED_ORDER, "-"), (PAPER_ORDER, ":")):
-        nonlinear, linear = (frf(REF, form=form, order=order, quick=quick) for form, _ in forms)
+        nonlinear, linear = (cache.frf(REF, form=form, order=order, quick=quick) for form, _ in forms)
         ratios.append(Curve(nonlinear.omega, linear.transmissibility / nonlinear.transmissibility,
                             f"HB{order}", style, color="k"))
     panels = (Panel("(a)", W, r"$T_d$", tuple(curves), yscale="log"),

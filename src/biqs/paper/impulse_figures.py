@@ -12,8 +12,9 @@ import math
 import numpy as np
 
 from ..analysis.impulse import IMPULSE_PANELS, impulse_response
-from ..analysis.studies import ImpulseStudy, impulse_study, make_isolator
+from ..analysis.studies import ImpulseStudy, make_isolator
 from ..plotting.spec import Curve, FigureSpec, Panel
+from .compute import ResponseCache
 from .values import IMPULSE, REF, STUDY_VALUES
 
 __all__ = ["fig19", "fig20", "fig21", "fig22", "fig23", "fig24", "fig25", "fig26", "fig27",
@@ -52,7 +53,7 @@ def _metrics_notes(metrics, labels: list[str]) -> dict:
     return d
 
 
-def fig19(quick: bool = False) -> FigureSpec:
+def fig19(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 19: raw displacements and velocities of both masses after I = 0.6."""
     r = impulse_response(make_isolator(REF), IMPULSE, t_end=_t_end(quick), dt=DT)
     panels = (
@@ -65,7 +66,7 @@ def fig19(quick: bool = False) -> FigureSpec:
                       panels, (1, 2), (7.0, 3.0), notes=_metrics_notes(r.metrics, ["biqs"]))
 
 
-def fig20(quick: bool = False) -> FigureSpec:
+def fig20(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 20: the six panels (drift removed) of the reference BIQS after I = 0.6."""
     r = impulse_response(make_isolator(REF), IMPULSE, t_end=_t_end(quick), dt=DT)
     panels = tuple(Panel(tag, "t (s)", ylabel, (Curve(r.t, np.asarray(getattr(r, attr))),))
@@ -74,7 +75,7 @@ def fig20(quick: bool = False) -> FigureSpec:
                       panels, (3, 2), (7.0, 7.0), notes=_metrics_notes(r.metrics, ["biqs"]))
 
 
-def fig21(quick: bool = False) -> FigureSpec:
+def fig21(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 21: accelerations of the BIQS and of its equivalent SMD."""
     results = {name: impulse_response(make_isolator(REF, name), IMPULSE, t_end=_t_end(quick), dt=DT)
                for name in ("biqs", "smd")}
@@ -88,10 +89,10 @@ def fig21(quick: bool = False) -> FigureSpec:
                       notes={name: r.metrics.as_dict() for name, r in results.items()})
 
 
-def _study_figure(number: int, t_end: float) -> FigureSpec:
+def _study_figure(number: int, t_end: float, cache: ResponseCache | None) -> FigureSpec:
     parameter, fmt, caption = IMPULSE_STUDIES[number]
     values = STUDY_VALUES[parameter]
-    study: ImpulseStudy = impulse_study(REF, parameter, values, impulse=IMPULSE, t_end=t_end, dt=DT)
+    study: ImpulseStudy = (cache or ResponseCache()).impulse_study(parameter, t_end, DT)
     labels = [_theta_label(v) if fmt is None else fmt.format(v) for v in values]
     t = study.result.t
     panels = tuple(
@@ -103,41 +104,41 @@ def _study_figure(number: int, t_end: float) -> FigureSpec:
                       (7.0, 7.0), notes=_metrics_notes(study.result.metrics, labels))
 
 
-def fig22(quick: bool = False) -> FigureSpec:
+def fig22(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 22: impulses I = 0.6, 0.8, 1.0."""
-    return _study_figure(22, _t_end(quick))
+    return _study_figure(22, _t_end(quick), cache)
 
 
-def fig23(quick: bool = False) -> FigureSpec:
+def fig23(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 23: layers n = 2, 3, 4."""
-    return _study_figure(23, _t_end(quick))
+    return _study_figure(23, _t_end(quick), cache)
 
 
-def fig24(quick: bool = False) -> FigureSpec:
+def fig24(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 24: stiffness k = 1200, 1500, 2000."""
-    return _study_figure(24, _t_end(quick))
+    return _study_figure(24, _t_end(quick), cache)
 
 
-def fig25(quick: bool = False) -> FigureSpec:
+def fig25(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 25: assembly angle theta0 = pi/6, pi/4, pi/3."""
-    return _study_figure(25, _t_end(quick))
+    return _study_figure(25, _t_end(quick), cache)
 
 
-def fig26(quick: bool = False) -> FigureSpec:
+def fig26(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 26: rod length l = 0.2, 0.3, 0.4 (values not given in the paper)."""
-    return _study_figure(26, _t_end(quick))
+    return _study_figure(26, _t_end(quick), cache)
 
 
-def fig27(quick: bool = False) -> FigureSpec:
+def fig27(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 27: friction c = 0.2, 0.3, 0.4."""
-    return _study_figure(27, _t_end(quick))
+    return _study_figure(27, _t_end(quick), cache)
 
 
-def fig28(quick: bool = False) -> FigureSpec:
+def fig28(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 28: capture-mechanism mass m1 = 2, 3, 4."""
-    return _study_figure(28, _t_end(quick))
+    return _study_figure(28, _t_end(quick), cache)
 
 
-def fig29(quick: bool = False) -> FigureSpec:
+def fig29(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
     """Fig. 29: platform mass m2 = 50, 100, 200 (values not given in the paper)."""
-    return _study_figure(29, _t_end(quick))
+    return _study_figure(29, _t_end(quick), cache)
