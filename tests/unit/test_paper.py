@@ -1,13 +1,16 @@
 """Every figure at low resolution, and the claims pipeline on claims known independently."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import biqs
 from biqs.paper import FIGURES, reproduce
-from biqs.paper.claims import Claim, check_claims, number_claim, trend_claim, write_report
+from biqs.paper.claims import (Checker, Claim, check_claims, load_table, number_claim,
+                               trend_claim, write_report)
+from biqs.paper.readme import SECTION_NAMES, render_sections, update
 from biqs.paper.compute import ResponseCache
 
 
@@ -71,8 +74,15 @@ def test_verdict_logic():
 
 
 @pytest.fixture(scope="module")
-def claims():
-    return {c.id: c for c in check_claims()}
+def run():
+    """The claims at full resolution and the cache they were computed with (~12 s, once)."""
+    cache = ResponseCache()
+    return check_claims(cache), cache
+
+
+@pytest.fixture(scope="module")
+def claims(run):
+    return {c.id: c for c in run[0]}
 
 
 def test_claims_known_independently(claims):
@@ -92,7 +102,7 @@ def test_claims_known_independently(claims):
     assert claims["fig17-td-max-smd"].computed_value == pytest.approx(16.88, rel=0.005)
 
 
-def test_claims_records_are_complete(claims, tmp_path):
+def test_claims_records_are_complete(claims, run, tmp_path):
     for c in claims.values():
         assert isinstance(c, Claim)
         assert c.verdict in ("reproduced", "differs")
@@ -100,7 +110,7 @@ def test_claims_records_are_complete(claims, tmp_path):
             assert c.explanation
         if c.paper_value is not None:
             assert c.relative_difference is not None and c.tolerance
-    js, md = write_report(tmp_path, list(claims.values()))
+    js, md = write_report(tmp_path, run[0], run[1])
     import json
     data = json.loads(js.read_text())
     assert {"id", "where", "quantity", "paper_value", "computed_value", "relative_difference",
@@ -140,3 +150,31 @@ def test_studies_api():
     assert i.result.metrics.max_abs_v1.tolist() == pytest.approx([0.15, 0.3])
     with pytest.raises(biqs.ParameterError, match="parameter must be one of"):
         natural_frequency_study(p, "mass", [1.0])
+
+
+def test_readme_numbers_are_those_the_code_computes_now(run):
+    # the generated parts of README.md (impulse table, claims summary, captions, HB5/HB7)
+    # rendered from this run: a stale README fails here; `python -m biqs.paper.readme` fixes it
+    readme = Path(__file__).resolve().parents[2] / "README.md"
+    text = readme.read_text()
+    sections = render_sections(*run)
+    assert set(sections) == set(SECTION_NAMES)
+    assert update(text, sections) == text
+
+
+def test_readme_markers_are_required():
+    with pytest.raises(biqs.ParameterError, match="impulse-table"):
+        update("no markers here", {"impulse-table": "x"})
+    text = "a\n<!-- begin: s -->\nold\n<!-- end: s -->\nb"
+    assert update(text, {"s": "new"}) == "a\n<!-- begin: s -->\nnew\n<!-- end: s -->\nb"
+
+
+def test_claims_table_and_computation_agree(run):
+    table = load_table()
+    assert [c.id for c in run[0]] == list(table)          # every row computed, in table order
+    for c in run[0]:
+        row = table[c.id]
+        assert c.where == row.where and c.quantity == row.label
+        assert (c.paper_value is None) == (c.tolerance is None)
+    with pytest.raises(biqs.ParameterError, match="not in claims.csv"):
+        Checker(run[1], table).number("no-such-claim", 1.0, "m")
