@@ -49,9 +49,11 @@ def test_fig18_has_a_ratio_panel():
 
 
 def test_fig17_legend_says_what_the_smd_is():
-    labels = [c.label for c in FIGURES[17](quick=True).panels[0].curves if c.label]
+    spec = FIGURES[17](quick=True)
+    labels = [c.label for c in spec.panels[0].curves if c.label]
     smd = [label for label in labels if label.startswith("SMD")]
-    assert len(smd) == 2 and all("C_d = g_0" in s and "N/m" in s for s in smd)
+    assert len(smd) == 2 and all("C_d = g_0" in s and "N s/m" in s for s in smd)
+    assert "k = a1 = 100 N/m" in spec.caption
 
 
 def test_importing_plotting_selects_no_backend():

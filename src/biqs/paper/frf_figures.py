@@ -262,10 +262,9 @@ def fig16(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec
 
 
 def _smd_label(params) -> str:
-    """What the SMD of the comparison is: its own Cd and k, taken from the BIQS design (Section 4.5)."""
+    """What an SMD of the comparison is: its damper ``Cd = g0`` of the BIQS with ``c``."""
     smd = make_isolator(params, "smd")
-    return (f"SMD of the c = {params.c:g} BIQS: $C_d = g_0$ = {float(smd.Cd):.3g} N s/m, "
-            f"$k = a_1$ = {float(smd.k):.4g} N/m")
+    return f"SMD: $C_d = g_0$ = {float(smd.Cd):.3g} N s/m (c = {params.c:g})"
 
 
 def fig17(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:
@@ -286,9 +285,10 @@ def fig17(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec
                                  omega=omega)
         panels.append(Panel(tag, W, r"$T_d$", tuple(curves), yscale="log", title=title,
                             legend=tag == "(a)", legend_loc="upper right"))
-    return FigureSpec(17, f"Transmissibility of the BIQS and the SMD isolators "
-                      f"(solid HB{CONVERGED_ORDER}, dotted HB1)", tuple(panels), (1, 2),
-                      (9.0, 3.6))
+    k = float(make_isolator(REF, "smd").k)
+    return FigureSpec(17, f"Transmissibility of the BIQS and the SMD isolators (SMD: k = a1 = "
+                      f"{k:.4g} N/m, Cd = g0 of the BIQS with c; solid HB{CONVERGED_ORDER}, "
+                      "dotted HB1)", tuple(panels), (1, 2), (9.0, 3.6))
 
 
 def fig18(quick: bool = False, cache: ResponseCache | None = None) -> FigureSpec:

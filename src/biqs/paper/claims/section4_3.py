@@ -40,6 +40,17 @@ def _peak_claims(ck: Checker, cid: str, params) -> list[Claim]:
                               "the peak" if abs(a1 / paper_a - 1) <= tol_a else ""), note)]
 
 
+def _study_peaks(ck: Checker, name: str, cid) -> tuple[list[Claim], np.ndarray]:
+    """The peak claims of each design of the study of ``name`` (claim id prefix ``cid(value)``)
+    and their converged peak amplitudes, shape (3,)."""
+    out, amplitudes = [], []
+    for v in STUDY_VALUES[name]:
+        p = REF.replace(**{name: v})
+        out += _peak_claims(ck, cid(v), p)
+        amplitudes.append(ck.cache.refined_peak(p)[1])
+    return out, np.array(amplitudes)
+
+
 def _ordering_boundaries(ck: Checker, name: str, which: str, order: int = CONVERGED_ORDER,
                          form: str = "exact") -> tuple[float, float]:
     """Where the ordering of the curves by parameter changes: (low, high) boundaries.
@@ -124,14 +135,13 @@ def _section_4_3(ck: Checker) -> list[Claim]:
 
 def _section_4_4_1(ck: Checker) -> list[Claim]:
     """Figs. 10-12: the number of layers n, the angle theta0 and the rod length l."""
-    cache, out = ck.cache, []
-    for n in STUDY_VALUES["n"]:
-        out += _peak_claims(ck, f"n{n}-peak", REF.replace(n=n))
-    peaks_n = [cache.refined_peak(REF.replace(n=n))[1] for n in STUDY_VALUES["n"]]
+    cache = ck.cache
+    out, peaks_n = _study_peaks(ck, "n", lambda n: f"n{n}-peak")
     out.append(ck.trend("n-raises-peak", monotone(peaks_n, True), fmt(peaks_n), HB))
     out += _region_claims(ck, "n-A_y1", "n", "amplitude_y1")
     out += _region_claims(ck, "n-A_y2", "n", "amplitude_y2")
-    names = {"pi6": ("omega-ref", "theta-pi6-peak-omega"), "pi4": ("omega-theta-pi4", "theta-pi4-peak-omega"),
+    names = {"pi6": ("omega-ref", "theta-pi6-peak-omega"),
+             "pi4": ("omega-theta-pi4", "theta-pi4-peak-omega"),
              "pi3": ("omega-theta-pi3", "theta-pi3-peak-omega")}
     pairs = [(ck.paper(lin), ck.paper(res)) for lin, res in names.values()]
     paper_pairs = ", ".join(f"({lin:g}, {res:g})" for lin, res in pairs)
@@ -162,10 +172,8 @@ def _section_4_4_1(ck: Checker) -> list[Claim]:
 
 def _section_4_4_2_3(ck: Checker) -> list[Claim]:
     """Figs. 13-14: the joint friction c and the masses m1, m2."""
-    cache, out = ck.cache, []
-    for c in STUDY_VALUES["c"]:
-        out += _peak_claims(ck, f"c{round(10 * c)}-peak", REF.replace(c=c))
-    amps_c = np.array([cache.refined_peak(REF.replace(c=c))[1] for c in STUDY_VALUES["c"]])
+    cache = ck.cache
+    out, amps_c = _study_peaks(ck, "c", lambda c: f"c{round(10 * c)}-peak")
     prod = amps_c * np.array(STUDY_VALUES["c"])
     out.append(ck.trend("c-inverse", np.ptp(prod) / prod.mean() < 0.1,
                         f"c * max A_y1 = {fmt(prod)}", HB,
@@ -180,8 +188,7 @@ def _section_4_4_2_3(ck: Checker) -> list[Claim]:
                          "above the resonance the damping force c*omega keeps changing A_y2 by "
                          f"more than 5 % (up to omega = {region.max():.3g}): the paper's 'does not "
                          "notably take effect' holds only for a looser threshold"))
-    for m1 in STUDY_VALUES["m1"]:
-        out += _peak_claims(ck, f"m1-{m1:g}-peak", REF.replace(m1=m1))
+    out += _study_peaks(ck, "m1", lambda m1: f"m1-{m1:g}-peak")[0]
     fm1 = [cache.frf(REF.replace(m1=v)) for v in STUDY_VALUES["m1"]]
     hf = fm1[0].omega > 10
     out.append(ck.trend("m1-high-frequency",
