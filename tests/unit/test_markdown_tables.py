@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 from markdown_it import MarkdownIt
 
-from biqs.paper.claims import Claim, write_report
+from biqs.paper.claims import Checker, impulse, write_report
 
 README = Path(__file__).resolve().parents[2] / "README.md"
 PARSER = MarkdownIt("commonmark").enable("table")
@@ -31,7 +31,7 @@ def _columns_agree(row: str, count: int) -> bool:
     return any(t.type == "table_open" for t in probe)
 
 
-def _bad_rows(text: str) -> list[str]:
+def bad_rows(text: str) -> list[str]:
     bad = []
     for table in _tables(text):
         count = table[1].strip().strip("|").count("|") + 1
@@ -42,28 +42,25 @@ def _bad_rows(text: str) -> list[str]:
 def test_the_checker_catches_a_split_cell():
     broken = "| a | b |\n|---|---|\n| `|x|` | 2 |\n"
     fixed = "| a | b |\n|---|---|\n| `\\|x\\|` | 2 |\n"
-    assert _bad_rows(broken) == ["| `|x|` | 2 |"]
-    assert _bad_rows(fixed) == []
+    assert bad_rows(broken) == ["| `|x|` | 2 |"]
+    assert bad_rows(fixed) == []
 
 
 def test_readme_tables_keep_their_columns():
     text = README.read_text()
     assert _tables(text), "README.md has tables"
-    assert _bad_rows(text) == []
+    assert bad_rows(text) == []
 
 
 @pytest.fixture(scope="module")
 def claims_md(tmp_path_factory) -> str:
-    claims = [Claim("a", "Section 4.6", "|y1|max (m)", 0.032, 0.0322, 0.006, "reproduced",
-                    "", 0.02, "RK4"),
-              Claim("b", "Section 4.3", "HB1 agrees with RK4", None,
-                    "|HB1/RK4 - 1| = 1.5 % at omega = 6.7", None, "differs",
-                    "off where |u| is large", None, "RK4 against HB")]
+    """claims.md of a small claims run: the impulse section (quantities such as |y1|max)."""
+    claims = impulse.claims(Checker())
     _, md = write_report(tmp_path_factory.mktemp("claims"), claims)
     return md.read_text()
 
 
 def test_claims_report_tables_keep_their_columns(claims_md):
     assert len(_tables(claims_md)) == 2
-    assert _bad_rows(claims_md) == []
-    assert r"\|y1\|max" in claims_md
+    assert bad_rows(claims_md) == []
+    assert r"\|y1\|max" in claims_md and r"\|y2''\|max" in claims_md

@@ -11,6 +11,8 @@ from biqs.paper import FIGURES, reproduce
 from biqs.paper.claims import (Checker, Claim, check_claims, load_table, number_claim,
                                trend_claim, write_report)
 from biqs.paper.readme import SECTION_NAMES, render_sections, update
+
+from .test_markdown_tables import bad_rows
 from biqs.paper.compute import ResponseCache
 
 
@@ -116,6 +118,7 @@ def test_claims_records_are_complete(claims, run, tmp_path):
     assert {"id", "where", "quantity", "paper_value", "computed_value", "relative_difference",
             "verdict", "explanation"} <= set(data[0])
     assert "Claims that differ" in md.read_text()
+    assert bad_rows(md.read_text()) == []          # every GFM table row keeps its columns
 
 
 def test_converged_peak_against_the_paper_hb1():

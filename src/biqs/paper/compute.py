@@ -20,7 +20,7 @@ import numpy as np
 
 from ..analysis.frequency_response import FrequencyResponse, frequency_response, peaks
 from ..analysis.impulse import ImpulseMetrics
-from ..analysis.studies import impulse_study, make_isolator
+from ..analysis.studies import ImpulseStudy, impulse_study, make_isolator
 from ..params import Params
 from .values import FORCE, IMPULSE, REF, STUDY_VALUES
 
@@ -87,7 +87,7 @@ class ResponseCache:
 
     def __init__(self) -> None:
         self._frf: dict[tuple, FrequencyResponse] = {}
-        self._impulse: dict[tuple, object] = {}
+        self._impulse: dict[tuple, ImpulseStudy] = {}
 
     def frf(self, params: Params = REF, *, isolator: str = "biqs", form: str = "exact",
             order: int = CONVERGED_ORDER, omega: np.ndarray | None = None, quick: bool = False,
@@ -101,7 +101,7 @@ class ResponseCache:
                                                 stability=stability)
         return self._frf[key]
 
-    def impulse_study(self, parameter: str, t_end: float = 10.0, dt: float = 0.01):
+    def impulse_study(self, parameter: str, t_end: float = 10.0, dt: float = 0.01) -> ImpulseStudy:
         """The impulse study of ``parameter`` over its :data:`~biqs.paper.values.STUDY_VALUES`
         (the reference design, impulse :data:`~biqs.paper.values.IMPULSE`, batched RK4)."""
         key = (parameter, tuple(STUDY_VALUES[parameter]), t_end, dt)
