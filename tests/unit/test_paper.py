@@ -181,3 +181,18 @@ def test_claims_table_and_computation_agree(run):
         assert (c.paper_value is None) == (c.tolerance is None)
     with pytest.raises(biqs.ParameterError, match="not in claims.csv"):
         Checker(run[1], table).number("no-such-claim", 1.0, "m")
+
+
+def test_find_peak_interior_and_global():
+    from types import SimpleNamespace
+
+    from biqs.paper.compute import find_peak
+    w = np.linspace(0.0, 10.0, 101)
+    curve = SimpleNamespace(omega=w, y=np.where(w < 1.0, 50.0 - 40 * w, 9.0 - (w - 6.03) ** 2))
+    peak = find_peak(curve, "y", omega_min=2.0)        # interior, parabola through 3 points
+    assert peak.omega == pytest.approx(6.03, abs=1e-9) and peak.value == pytest.approx(9.0)
+    assert w[peak.grid_index] == pytest.approx(6.0)
+    top = find_peak(curve, "y", interior=False)        # the largest sample: the end point
+    assert (top.omega, top.value, top.grid_index) == (0.0, 50.0, 0)
+    with pytest.raises(ValueError, match="no peak"):
+        find_peak(SimpleNamespace(omega=w, y=w), "y")

@@ -24,7 +24,7 @@ from ..analysis.studies import ImpulseStudy, impulse_study, make_isolator
 from ..params import Params
 from .values import FORCE, IMPULSE, REF, STUDY_VALUES
 
-__all__ = ["CONVERGED_ORDER", "PAPER_ORDER", "grid", "Peak", "find_peak", "ResponseCache"]
+__all__ = ["CONVERGED_ORDER", "PAPER_ORDER", "grid", "GridPeak", "find_peak", "ResponseCache"]
 
 CONVERGED_ORDER = 5
 PAPER_ORDER = 1
@@ -40,23 +40,30 @@ def grid(name: str, quick: bool = False) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class Peak:
-    """A maximum of a curve: ``omega`` (rad/s), ``value``, and ``index``, the grid point
-    of the largest sampled value next to it."""
+class GridPeak:
+    """A maximum of a sampled curve: ``omega`` (rad/s), ``value``, and ``grid_index``, the
+    curve point of the largest sampled value next to it.
+
+    The attributes are those of the refined
+    ``biqs.analysis.curves.Peak``, so that :func:`find_peak` can return either.
+    """
 
     omega: float
     value: float
-    index: int
+    grid_index: int
 
 
 def find_peak(response: FrequencyResponse, quantity: str, omega_min: float | None = None,
-              interior: bool = True) -> Peak:
+              interior: bool = True) -> GridPeak:
     """The highest maximum of ``getattr(response, quantity)`` above ``omega_min``.
 
-    The one lookup of peaks and maxima of the paper package.  ``interior``: the
-    highest interior local maximum (refined by a parabola through the grid
-    points, :func:`~biqs.analysis.frequency_response.peaks`); if the curve has
-    none, or with ``interior=False``, the largest sampled value.
+    The one lookup of peaks and maxima of the paper package (figures and
+    claims): switching it to the response's refined peaks
+    (``response.peaks(quantity, omega_min)`` / ``response.maximum(quantity)``)
+    switches them all.  ``interior``: the highest interior local maximum
+    (refined by a parabola through three grid points,
+    :func:`~biqs.analysis.frequency_response.peaks`); with ``interior=False``,
+    the largest sampled value.
 
     Raises
     ------
@@ -64,14 +71,14 @@ def find_peak(response: FrequencyResponse, quantity: str, omega_min: float | Non
         ``interior`` and no interior maximum above ``omega_min``.
     """
     omega, values = response.omega, np.asarray(getattr(response, quantity))
-    k = int(np.nanargmax(values))
     if not interior:
-        return Peak(float(omega[k]), float(values[k]), k)
+        k = int(np.nanargmax(values))
+        return GridPeak(float(omega[k]), float(values[k]), k)
     found = peaks(omega, values, omega_min)
     if not found:
         raise ValueError(f"no peak of {quantity} above omega = {omega_min}")
     w, v = max(found, key=lambda p: p[1])
-    return Peak(w, v, int(np.argmin(np.abs(omega - w))))
+    return GridPeak(w, v, int(np.argmin(np.abs(omega - w))))
 
 
 class ResponseCache:
@@ -133,7 +140,7 @@ class ResponseCache:
         """The global maximum ``(omega, value)`` of a curve over the main grid, refined on a
         fine local grid around the largest sampled value."""
         coarse = self.frf(params, isolator=isolator, form=form, order=order, quick=quick)
-        w0 = float(coarse.omega[find_peak(coarse, which, interior=False).index])
+        w0 = float(coarse.omega[find_peak(coarse, which, interior=False).grid_index])
         step = coarse.omega[1] - coarse.omega[0]
         local = np.linspace(max(w0 - 2 * step, 1e-3), w0 + 2 * step, 81 if quick else 801)
         fine = self.frf(params, isolator=isolator, form=form, order=order, omega=local)
