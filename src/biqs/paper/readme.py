@@ -21,6 +21,7 @@ from ..models import BIQS
 from .claims import TOLERANCE, Claim, check_claims, counts
 from .claims.report import hb_order_difference, table_row
 from .compute import PAPER_ORDER, ResponseCache
+from .impulse_figures import DT
 from .values import IMPULSE, REF, STUDY_VALUES
 
 __all__ = ["render_sections", "update", "main", "SECTION_NAMES"]
@@ -93,7 +94,11 @@ def _impulse_rows(c: Claims) -> list[tuple[str, tuple[str, ...], Callable[[Claim
 
 
 def _impulse_table(c: Claims) -> str:
-    lines = [table_row(["quantity", "paper", "computed", "verdict"]), table_row(["---"] * 4)]
+    lines = [f"Reference design, `I = {IMPULSE:g}` N s, exact model, RK4 with `dt = {DT:g}` s over "
+             f"10 s (the paper's settings); displacements with the drift removed. RK4 and the "
+             "adaptive DOP853 reference agree on every metric to better than 1e-6 relative "
+             "(`tests/unit/test_impulse.py`).", "",
+             table_row(["quantity", "paper", "computed", "verdict"]), table_row(["---"] * 4)]
     for quantity, ids, why in _impulse_rows(c):
         differs = any(c[i].verdict == "differs" for i in ids)
         verdict = "reproduced" if not differs else \
