@@ -4,6 +4,12 @@
 cache=None) -> FigureSpec`` (``cache``: a :class:`~biqs.paper.compute.ResponseCache`
 shared by the figures and the claims of one run; figures that compute nothing
 costly ignore it); :func:`reproduce` computes, draws and writes them.
+
+Modules: :mod:`.values` (the reference design and the study values, defined
+once), :mod:`.compute` (the shared cache and the one peak lookup),
+:mod:`.frf_figures` and :mod:`.impulse_figures` (the figures),
+:mod:`.claims` (the claims report, paper values in ``claims.csv``) and
+:mod:`.readme` (the README's generated numbers).
 """
 
 from __future__ import annotations
