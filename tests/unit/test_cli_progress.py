@@ -12,23 +12,20 @@ import pytest
 
 import biqs.cli.impulse
 from .test_cli import run
-from biqs.cli.progress import call_with_progress
 
 
-def test_call_with_progress_passes_it_only_where_declared():
-    def declares(x, *, progress=None):
-        return x, progress
+def test_impulse_progress_bar_on_stderr(capsys):
+    """--progress draws a tqdm bar of the simulated time on stderr; stdout is unchanged."""
+    code, out, err = run(["impulse", "--t-end", "2", "--progress"], capsys)
+    assert code == 0 and "max_abs_a2" in out
+    assert "integrate" in err and "of 2 s" in err
+    code, _, err = run(["impulse", "--t-end", "2", "--no-progress"], capsys)
+    assert code == 0 and err == ""
 
-    def lacks(x):
-        return x
 
-    def forwards(x, **options):         # would hand `progress` to a callee that refuses it
-        return x, options
-
-    assert call_with_progress(declares, 1, progress=True) == (1, True)
-    assert call_with_progress(declares, 1, progress=None) == (1, None)
-    assert call_with_progress(lacks, 1, progress=False) == 1
-    assert call_with_progress(forwards, 1, progress=True) == (1, {})
+def test_frf_progress_bar_on_stderr(capsys):
+    code, out, err = run(["frf", "--omega", "1:10:20", "--progress"], capsys)
+    assert code == 0 and "peak of A_y1" in out and "20/20" in err
 
 
 @pytest.mark.parametrize("flag,expected", [("--progress", True), ("--no-progress", False),

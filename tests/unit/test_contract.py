@@ -48,9 +48,10 @@ def test_a_high_degree_polynomial_gets_enough_samples_for_an_exact_aft():
     omega = np.array([3.0, 6.0, 9.0])
 
     def residual(samples):
-        return HarmonicBalance(model, N, 2.0, samples=samples).evaluate(x, omega, jacobian=False)
+        return HarmonicBalance(model, N, 2.0, samples=samples).evaluate(
+            x, omega, jacobian=False).residual
 
     dense = residual(301)
-    np.testing.assert_allclose(HarmonicBalance(model, N, 2.0).evaluate(x, omega, jacobian=False),
-                               dense, rtol=1e-12, atol=1e-12 * np.max(np.abs(dense)))
+    default = HarmonicBalance(model, N, 2.0).evaluate(x, omega, jacobian=False).residual
+    np.testing.assert_allclose(default, dense, rtol=1e-12, atol=1e-12 * np.max(np.abs(dense)))
     assert np.max(np.abs(residual(8 * N + 1) - dense)) > 1e-6 * np.max(np.abs(dense))

@@ -1,14 +1,19 @@
 """Every figure at low resolution, and the claims pipeline on claims known independently."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import biqs
 from biqs.paper import FIGURES, reproduce
-from biqs.paper.claims import Claim, _number, _trend, check_claims, write_report
-from biqs.paper.compute import refined_peak
+from biqs.paper.claims import (Checker, Claim, check_claims, load_table, number_claim,
+                               trend_claim, write_report)
+from biqs.paper.readme import SECTION_NAMES, render_sections, update
+
+from .test_markdown_tables import bad_rows
+from biqs.paper.compute import ResponseCache
 
 
 def test_all_25_figures_are_registered():
@@ -62,17 +67,24 @@ def test_fig05_error_is_zero_at_the_origin_and_grows_outwards():
 
 
 def test_verdict_logic():
-    ok = _number("x", "s", "q", 10.0, 10.1, "m")
-    bad = _number("y", "s", "q", 10.0, 11.0, "m", "because")
+    ok = number_claim("x", "s", "q", 10.0, 10.1, "m")
+    bad = number_claim("y", "s", "q", 10.0, 11.0, "m", "because")
     assert ok.verdict == "reproduced" and ok.relative_difference == pytest.approx(0.01)
     assert bad.verdict == "differs" and bad.explanation == "because"
-    assert _trend("t", "s", "q", True, "v", "m").verdict == "reproduced"
-    assert _trend("t", "s", "q", False, "v", "m", "why").explanation == "why"
+    assert trend_claim("t", "s", "q", True, "v", "m").verdict == "reproduced"
+    assert trend_claim("t", "s", "q", False, "v", "m", "why").explanation == "why"
 
 
 @pytest.fixture(scope="module")
-def claims():
-    return {c.id: c for c in check_claims()}
+def run():
+    """The claims at full resolution and the cache they were computed with (~12 s, once)."""
+    cache = ResponseCache()
+    return check_claims(cache), cache
+
+
+@pytest.fixture(scope="module")
+def claims(run):
+    return {c.id: c for c in run[0]}
 
 
 def test_claims_known_independently(claims):
@@ -92,7 +104,7 @@ def test_claims_known_independently(claims):
     assert claims["fig17-td-max-smd"].computed_value == pytest.approx(16.88, rel=0.005)
 
 
-def test_claims_records_are_complete(claims, tmp_path):
+def test_claims_records_are_complete(claims, run, tmp_path):
     for c in claims.values():
         assert isinstance(c, Claim)
         assert c.verdict in ("reproduced", "differs")
@@ -100,17 +112,19 @@ def test_claims_records_are_complete(claims, tmp_path):
             assert c.explanation
         if c.paper_value is not None:
             assert c.relative_difference is not None and c.tolerance
-    js, md = write_report(tmp_path, list(claims.values()))
+    js, md = write_report(tmp_path, run[0], run[1])
     import json
     data = json.loads(js.read_text())
     assert {"id", "where", "quantity", "paper_value", "computed_value", "relative_difference",
             "verdict", "explanation"} <= set(data[0])
     assert "Claims that differ" in md.read_text()
+    assert bad_rows(md.read_text()) == []          # every GFM table row keeps its columns
 
 
 def test_converged_peak_against_the_paper_hb1():
-    w1, a1 = refined_peak(biqs.Params(), form="taylor", order=1, quick=True)
-    w5, a5 = refined_peak(biqs.Params(), quick=True)
+    cache = ResponseCache()
+    w1, a1 = cache.refined_peak(biqs.Params(), form="taylor", order=1, quick=True)
+    w5, a5 = cache.refined_peak(biqs.Params(), quick=True)
     assert w1 == pytest.approx(6.687, abs=0.01) and a1 == pytest.approx(0.0476, rel=5e-3)
     assert w5 > w1 and a5 < a1
 
@@ -139,3 +153,45 @@ def test_studies_api():
     assert i.result.metrics.max_abs_v1.tolist() == pytest.approx([0.15, 0.3])
     with pytest.raises(biqs.ParameterError, match="parameter must be one of"):
         natural_frequency_study(p, "mass", [1.0])
+
+
+def test_readme_numbers_are_those_the_code_computes_now(run):
+    # the generated parts of README.md (impulse table, claims summary, captions, HB5/HB7)
+    # rendered from this run: a stale README fails here; `python -m biqs.paper.readme` fixes it
+    readme = Path(__file__).resolve().parents[2] / "README.md"
+    text = readme.read_text()
+    sections = render_sections(*run)
+    assert set(sections) == set(SECTION_NAMES)
+    assert update(text, sections) == text
+
+
+def test_readme_markers_are_required():
+    with pytest.raises(biqs.ParameterError, match="impulse-table"):
+        update("no markers here", {"impulse-table": "x"})
+    text = "a\n<!-- begin: s -->\nold\n<!-- end: s -->\nb"
+    assert update(text, {"s": "new"}) == "a\n<!-- begin: s -->\nnew\n<!-- end: s -->\nb"
+
+
+def test_claims_table_and_computation_agree(run):
+    table = load_table()
+    assert [c.id for c in run[0]] == list(table)          # every row computed, in table order
+    for c in run[0]:
+        row = table[c.id]
+        assert c.where == row.where and c.quantity == row.label
+        assert (c.paper_value is None) == (c.tolerance is None)
+    with pytest.raises(biqs.ParameterError, match="not in claims.csv"):
+        Checker(run[1], table).number("no-such-claim", 1.0, "m")
+
+
+def test_find_peak_interior_and_global():
+    """The paper's one peak lookup returns the response's refined peaks."""
+    from biqs.paper.compute import find_peak
+    f = biqs.frequency_response(biqs.SMD.equivalent(biqs.Params()), np.linspace(0.3, 30, 60),
+                                2.0, harmonics=1)
+    peak = find_peak(f, "amplitude_y1", omega_min=2.0)      # the resonance, between points
+    assert peak.refined and not np.any(np.isclose(f.omega, peak.omega))
+    assert peak == max(f.peaks("amplitude_y1", omega_min=2.0), key=lambda p: p.value)
+    top = find_peak(f, "amplitude_y1", interior=False)      # the rigid-body end: omega = 0.3
+    assert top == f.maximum("amplitude_y1") and top.boundary and top.omega == pytest.approx(0.3)
+    with pytest.raises(ValueError, match="no peak"):
+        find_peak(f, "amplitude_y1", omega_min=10.0)

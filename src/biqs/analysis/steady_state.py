@@ -29,7 +29,8 @@ class SteadyState:
 
 def steady_state_amplitudes(model: Isolator, omega: ArrayLike, force_amplitude: float = 2.0, *,
                             periods: int | None = None, settle_time: float = 20.0,
-                            steps_per_period: int = 256) -> SteadyState:
+                            steps_per_period: int = 256,
+                            progress: bool | None = None) -> SteadyState:
     """Half peak-to-peak amplitudes over the last period of RK4 runs from rest.
 
     One batched integration covers every frequency (each with its own step
@@ -48,7 +49,7 @@ def steady_state_amplitudes(model: Isolator, omega: ArrayLike, force_amplitude: 
     else:
         periods_each = np.full(omega.size, check_positive_integer("periods", periods))
     dt = T / spp_each
-    r = integrate(model, periods_each * T, dt, forcing=Harmonic(A, omega))
+    r = integrate(model, periods_each * T, dt, forcing=Harmonic(A, omega), progress=progress)
     amp1, amp2 = np.empty(omega.size), np.empty(omega.size)
     for b in range(omega.size):
         end = int(periods_each[b] * spp_each[b]) + 1

@@ -16,7 +16,7 @@ from ..models import SMD
 from .messages import CliError, fmt, handle_errors
 from .options import build_params, make_model, model_options, output_options, params_options
 from .output import prepare_output, prepare_table_and_figure, write_columns, write_figure
-from .progress import call_with_progress, progress_option
+from .progress import progress_option
 
 __all__ = ["frf", "omega_grid"]
 
@@ -46,7 +46,7 @@ def _rk4_check(curve: FrequencyResponse, points: int,
     reported with advice in the options of ``frf``, not the library's arguments.
     """
     try:
-        return call_with_progress(curve.compare_steady_state, points, progress=progress)
+        return curve.compare_steady_state(points, progress=progress)
     except ParameterError as exc:
         reason, advice, _ = str(exc).partition("; use ")
         hint = ("; use fewer --rk4-points or a higher lowest --omega (the lowest frequency "

@@ -11,7 +11,7 @@ from ..analysis.impulse import impulse_response
 from .messages import fmt, handle_errors
 from .options import build_params, make_model, model_options, output_options, params_options
 from .output import prepare_table_and_figure, write_columns, write_figure
-from .progress import call_with_progress, progress_option
+from .progress import progress_option
 
 __all__ = ["impulse", "CSV_COLUMNS"]
 
@@ -41,7 +41,7 @@ def impulse(config: str | None, isolator: str, form: str | None, impulse: float,
     to_stdout = csv_out is not None and csv_out.is_stdout
     p = build_params(config, **flags)
     model = make_model(p, isolator, form)
-    r = call_with_progress(impulse_response, model, impulse=impulse, t_end=t_end, dt=dt,
+    r = impulse_response(model, impulse=impulse, t_end=t_end, dt=dt,
                            method=method, impulse_m2=impulse_m2, progress=progress)
     metrics = r.metrics.as_dict()
     if csv_out:

@@ -18,7 +18,7 @@ import click
 from .messages import CliError, handle_errors
 from .options import overwrite_option
 from .output import prepare_folder
-from .progress import call_with_progress, progress_on_terminal, progress_option
+from .progress import progress_on_terminal, progress_option
 
 __all__ = ["reproduce", "figure_list", "MANIFEST"]
 
@@ -92,7 +92,7 @@ def reproduce(out: str, figures: str | None, quick: bool, progress: bool | None,
     try:
         # reproduce's bar counts figures; a run of them is always long, so by default it
         # shows whenever stderr is a terminal
-        summary = call_with_progress(run, folder, numbers, quick=quick, claims=claims,
+        summary = run(folder, numbers, quick=quick, claims=claims,
                                      progress=progress_on_terminal(progress))
     except OSError as exc:
         raise CliError(f"cannot write {exc.filename or folder}: {exc.strerror or exc}") from None
