@@ -155,7 +155,7 @@ def test_progress_default_shows_only_long_work_on_a_terminal(capsys, monkeypatch
     monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
     frequency_response(biqs.BIQS(REF), np.linspace(1, 20, 30), 2.0, stability=False)
     assert capsys.readouterr().err == ""          # short work: silent even on a terminal
-    monkeypatch.setattr(fr, "LONG_WORK", 0.0)
+    monkeypatch.setattr(fr, "JACOBIAN_WORK_PER_SECOND", 1e-300)   # every run "long"
     frequency_response(biqs.BIQS(SOFT), [8.0, 5.0], 0.5, harmonics=3, strategy="continuation",
                        stability=False)
     assert "point" in capsys.readouterr().err     # continuation: points counted, no total

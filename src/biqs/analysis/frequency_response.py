@@ -18,7 +18,6 @@ Fig. 8).  :func:`steady_state_amplitudes`, :class:`SteadyState` and
 
 from __future__ import annotations
 
-import sys
 import warnings
 from dataclasses import dataclass, field
 from typing import Callable
@@ -32,6 +31,7 @@ from ..models.base import Isolator
 from ..solvers.continuation import Fold, continue_curve
 from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.nonlinear import SOLVERS
+from ..solvers.progress import Progress
 from ..solvers.stability import floquet_multipliers, is_stable
 from .curves import (QUANTITIES, CurveRefiner, Peak, curve_scaling, local_maxima, peaks,
                      response_quantities)
@@ -43,9 +43,9 @@ __all__ = ["FrequencyResponse", "frequency_response", "STRATEGIES", "Peak",
            "steady_state_amplitudes", "SteadyState", "peaks"]  # re-exported: .steady_state, .curves
 
 STRATEGIES = ("sweep", "continuation")
-#: A run is "long" (worth a progress bar on a terminal) above this many multiply-adds of
-#: AFT Jacobians, ``points * unknowns**2 * samples`` — about two seconds on one core.
-LONG_WORK = 1e8
+#: Multiply-adds of AFT Jacobians (``points * unknowns**2 * samples``) per second on one
+#: core, to estimate whether a run is long enough for a progress bar (1e8: about 2 s).
+JACOBIAN_WORK_PER_SECOND = 5e7
 #: The path points a continuation is assumed to take, for that estimate.
 TYPICAL_PATH_POINTS = 500
 #: The largest workspace (Jacobians and AFT samples of a batched solve) allowed.
@@ -260,18 +260,6 @@ class FrequencyResponse:
         return {prefix + k: v for k, v in cols.items()}
 
 
-def _progress_bar(progress: bool | None, points: int | None, work: float):
-    """A tqdm bar on stderr (points solved), or None: see :func:`frequency_response`."""
-    if progress is None:
-        progress = bool(getattr(sys.stderr, "isatty", lambda: False)()) and work > LONG_WORK
-    if not progress:
-        return None
-    from tqdm import tqdm
-
-    return tqdm(total=points, file=sys.stderr, unit="point", desc="frequency response",
-                leave=True)
-
-
 def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float = 2.0,
                        harmonics: int = 1, strategy: str = "sweep", solver: str = "newton", *,
                        samples: int | None = None, tol: float = 1e-10, stability: bool = True,
@@ -308,7 +296,7 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
     progress : bool or None
         A tqdm bar on stderr counting the points solved: True always, False
         never, None (default) only when stderr is a terminal and the work is
-        long (:data:`LONG_WORK`).
+        long (:data:`~biqs.solvers.progress.LONG_RUN_SECONDS`).
     method : str, optional
         Deprecated alias of ``strategy`` (DeprecationWarning).
 
@@ -339,25 +327,23 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
             f"Jacobians, more than the limit of {MAX_WORKSPACE_BYTES / 1e9:g} GB; use fewer "
             "frequencies per call or a lower order")
     points = omega.size if strategy == "sweep" else TYPICAL_PATH_POINTS
-    bar = _progress_bar(progress, omega.size if strategy == "sweep" else None,
-                        points * hb.size**2 * hb.basis.samples)
-    solved: Callable | None = None if bar is None else (lambda n=1, *_: bar.update(n))
+    bar = Progress(progress, omega.size if strategy == "sweep" else None,
+                   points * hb.size**2 * hb.basis.samples / JACOBIAN_WORK_PER_SECOND,
+                   desc="frequency response", unit="point")
+    solved: Callable | None = (lambda n=1, *_: bar.advance(n)) if bar.enabled else None
     folds: tuple[Fold, ...] = ()
     message = "ok"
-    try:
+    with bar:
         if strategy == "sweep":
             X, iters = sweep(hb, omega, solver, tol, on_points=solved)
             hb.check_orbit(X, omega)
             w = omega
         else:
             X, w, iters, folds, message = _continuation(hb, omega, tol, ds, ds_max, max_points,
-                                                        None if bar is None else
-                                                        (lambda _w: bar.update(1)))
+                                                        (lambda _w: bar.advance(1))
+                                                        if bar.enabled else None)
             refiner = CurveRefiner(hb, w, X, along_path=True, stability=False)
             folds = tuple(refiner.fold(fd) for fd in folds)
-    finally:
-        if bar is not None:
-            bar.close()
     R = hb.evaluate(X, w, jacobian=False).residual
     residual = np.max(np.abs(R), axis=1) / abs(A)
     a, b = hb.split(X)

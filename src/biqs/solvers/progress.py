@@ -1,4 +1,4 @@
-"""A progress bar over simulated time, for long integrations.
+"""The one progress bar of biqs: over simulated time (integrations) or points solved.
 
 ``progress=True`` always shows a :mod:`tqdm` bar on stderr, ``False`` never,
 ``None`` (the default) only when stderr is a terminal and the run is estimated
@@ -13,7 +13,7 @@ from typing import Any
 
 from tqdm import tqdm
 
-__all__ = ["Progress", "LONG_RUN_SECONDS", "estimated_seconds"]
+__all__ = ["Progress", "LONG_RUN_SECONDS", "estimated_seconds", "wanted"]
 
 #: A run estimated to be longer than this shows a bar by default (on a terminal).
 LONG_RUN_SECONDS = 2.0
@@ -31,6 +31,15 @@ def estimated_seconds(n_steps: int, n_designs: int, adaptive: bool) -> float:
     return n_steps * (STEP_SECONDS + n_designs * STEP_DESIGN_SECONDS)
 
 
+def wanted(progress: bool | None, seconds: float) -> bool:
+    """Whether to show a bar: ``progress`` itself, or for None, on a terminal when
+    the estimated ``seconds`` exceed :data:`LONG_RUN_SECONDS`."""
+    if progress is None:
+        isatty = getattr(sys.stderr, "isatty", None)
+        return bool(isatty and isatty()) and seconds > LONG_RUN_SECONDS
+    return bool(progress)
+
+
 class Progress:
     """A bar over ``total`` seconds of simulated time, or nothing.
 
@@ -39,38 +48,43 @@ class Progress:
     progress : bool or None
         True: show; False: do not; None: show when stderr is a terminal and
         ``seconds > LONG_RUN_SECONDS``.
-    total : float
-        Simulated time of the whole run, s.
+    total : float or None
+        Simulated time of the whole run (s), or the number of points; None
+        when not known in advance (a continuation).
     seconds : float
         Estimated wall-clock time (for ``progress=None``).
     desc : str
         Label of the bar.
+    unit : str
+        ``"s"`` (simulated time) or what is counted, e.g. ``"point"``.
 
-    Use as a context manager; :meth:`advance` adds simulated time.
+    Use as a context manager; :meth:`advance` adds simulated time or points.
     """
 
-    def __init__(self, progress: bool | None, total: float, seconds: float,
-                 desc: str = "integrate") -> None:
-        if progress is None:
-            isatty = getattr(sys.stderr, "isatty", None)
-            progress = bool(isatty and isatty()) and seconds > LONG_RUN_SECONDS
-        self.enabled = bool(progress)
-        self.total = float(total)
+    def __init__(self, progress: bool | None, total: float | None, seconds: float,
+                 desc: str = "integrate", unit: str = "s") -> None:
+        self.enabled = wanted(progress, seconds)
+        self.total = None if total is None else float(total)
         self._bar: Any = None
         self._desc = desc
+        self._unit = unit
 
     def __enter__(self) -> "Progress":
         if self.enabled:
-            self._bar = tqdm(total=self.total, desc=self._desc, unit="s", file=sys.stderr,
+            simulated_time = self._unit == "s" and self.total is not None
+            self._bar = tqdm(total=self.total, desc=self._desc, unit=self._unit, file=sys.stderr,
                              unit_scale=False, mininterval=0.5, leave=True,
                              bar_format="{desc}: {percentage:3.0f}%|{bar}| t = {n:.4g} of "
-                                        "{total:.4g} s [{elapsed}<{remaining}]")
+                                        "{total:.4g} s [{elapsed}<{remaining}]"
+                             if simulated_time else None)
         return self
 
-    def advance(self, simulated: float) -> None:
-        """Add ``simulated`` seconds of simulated time."""
+    def advance(self, amount: float = 1) -> None:
+        """Add ``amount`` (seconds of simulated time, or points solved)."""
         if self._bar is not None:
-            self._bar.update(min(simulated, self.total - self._bar.n))   # no rounding overshoot
+            if self.total is not None:
+                amount = min(amount, self.total - self._bar.n)          # no rounding overshoot
+            self._bar.update(amount)
 
     def __exit__(self, *exc: object) -> None:
         if self._bar is not None:
