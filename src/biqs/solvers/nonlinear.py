@@ -67,6 +67,7 @@ class SolveResult:
 
     @property
     def all_converged(self) -> bool:
+        """Whether every one of the batch's systems converged."""
         return bool(np.all(self.success))
 
 

@@ -1,0 +1,119 @@
+"""Sphinx helpers of the biqs docs: which page documents a name, and the CLI help.
+
+Kept in an importable module (not in ``conf.py``) so that Sphinx can pickle
+the functions handed to the autosummary templates.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+from typing import Any, Callable
+
+from docutils import nodes
+from sphinx.util.docutils import SphinxDirective
+
+__all__ = ["ApiPages", "CommandHelp", "setup"]
+
+
+def _canonical(module: str, name: str) -> str | None:
+    """The full name of ``module.name`` where it is defined, or None if defined here.
+
+    A name re-exported from a public module of biqs is documented there; one
+    defined here, a module, data, or one from a private module is documented here.
+    """
+    value = getattr(importlib.import_module(module), name, None)
+    if inspect.ismodule(value) or not (inspect.isclass(value) or callable(value)):
+        return None
+    home = getattr(value, "__module__", None) or module
+    qualname = getattr(value, "__qualname__", name)
+    if home == module or not home.startswith("biqs") or "._" in f".{home}":
+        return None
+    return f"{home}.{qualname}"
+
+
+class ApiPages:
+    """Which page documents a name: given to the autosummary templates as ``pages``.
+
+    An instance (not plain functions) so that Sphinx can cache the configuration.
+    """
+
+    def own(self, module: str, names: list[str]) -> list[str]:
+        """Names of ``names`` documented on the page of ``module``."""
+        return [n for n in names if _canonical(module, n) is None]
+
+    def reexported(self, module: str, names: list[str]) -> list[str]:
+        """Full names of the objects that ``module`` re-exports from another public module."""
+        return [c for n in names if (c := _canonical(module, n)) is not None]
+
+    def submodules(self, package: str) -> list[str]:
+        """Names, relative to ``package``, of its public modules (every file whose name has no leading ``_``).
+
+        Found on disk, not from ``__all__``: a module added or moved appears by itself.
+        """
+        path = getattr(importlib.import_module(package), "__path__", None)
+        if path is None:
+            return []
+        return sorted(info.name for info in pkgutil.iter_modules(path)
+                      if not info.name.startswith("_"))
+
+
+# --- the command line's own help, printed at build time (always current) ---------
+
+
+class CommandHelp(SphinxDirective):
+    """``.. biqs-command-help::`` — the ``--help`` text of ``biqs`` and of each command."""
+
+    def run(self) -> list[nodes.Node]:
+        import click
+
+        from biqs.cli import cli
+
+        root = click.Context(cli, info_name="biqs")
+        result: list[nodes.Node] = [_plain(cli.get_help(root))]
+        for name in cli.list_commands(root):
+            command = cli.get_command(root, name)
+            context = click.Context(command, info_name=name, parent=root)
+            result.append(nodes.rubric(text=f"biqs {name}"))
+            result.append(_plain(command.get_help(context)))
+        return result
+
+
+def _plain(text: str) -> nodes.literal_block:
+    """A literal block shown as typed (no syntax highlighting)."""
+    block = nodes.literal_block(text, text)
+    block["language"] = "text"
+    return block
+
+
+def setup(app: Any) -> dict[str, Any]:
+    """Register :class:`CommandHelp` as ``.. biqs-command-help::``."""
+    app.add_directive("biqs-command-help", CommandHelp)
+    from sphinx.ext import autosummary
+
+    if hasattr(autosummary, "_import_by_name"):   # Sphinx >= 7.1
+        autosummary._import_by_name = _prefer_modules(autosummary._import_by_name)
+    return {"parallel_read_safe": True}
+
+
+def _prefer_modules(import_by_name: Callable[..., tuple[Any, Any, str]]) -> Callable[..., tuple[Any, Any, str]]:
+    """Wrap autosummary's importer so that a module shadowed by a name in its package is found.
+
+    ``biqs.solvers.integrate`` is both a module and, in ``biqs.solvers``'s
+    namespace, the function it defines; autosummary resolves ``package.name``
+    as an attribute first and would document the module's page as the
+    function.  A name that is an importable module means the module.
+    """
+
+    def resolve(name: str, *args: Any, **kwargs: Any) -> tuple[Any, Any, str]:
+        found = import_by_name(name, *args, **kwargs)
+        if not inspect.ismodule(found[0]) and "." in name:
+            try:
+                module = importlib.import_module(name)
+            except ImportError:
+                return found
+            return module, None, name
+        return found
+
+    return resolve

@@ -1,0 +1,56 @@
+"""Sphinx configuration of the biqs API reference (``make docs``).
+
+The reference is generated, not maintained: ``autosummary`` walks the package
+from ``biqs`` recursively (every public module, i.e. every module whose name
+does not start with ``_``) and documents each module's ``__all__``.  A module
+that is added, moved or renamed therefore appears without editing these files.
+Each object has one page, under the module that defines it; a package that
+re-exports it (``biqs.BIQS`` is ``biqs.models.biqs.BIQS``) links to that page.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import biqs
+
+sys.path.insert(0, str(Path(__file__).parent / "_ext"))
+from biqs_docs import ApiPages  # noqa: E402  (importable, so the config can be cached)
+
+project = "biqs"
+author = "biqs developers"
+copyright = "the biqs developers"  # noqa: A001 (Sphinx's name)
+release = biqs.__version__
+version = release
+
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.mathjax",
+    "numpydoc",
+    "myst_parser",
+    "biqs_docs",        # docs/_ext: templates' helpers, the CLI help directive
+]
+source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+root_doc = "index"
+exclude_patterns = ["_build", "_templates"]
+templates_path = ["_templates"]
+
+# Robust to a package being refactored: no hand-kept module list, no network.
+nitpicky = False
+autosummary_generate = True
+autosummary_ignore_module_all = False      # a module's __all__ is its public API
+autosummary_imported_members = False
+autodoc_typehints = "none"                 # numpydoc sections carry the types
+autodoc_member_order = "bysource"
+numpydoc_show_class_members = False        # members come from autodoc (no duplicates)
+numpydoc_class_members_toctree = False
+numpydoc_validation_checks: set[str] = set()
+myst_heading_anchors = 3
+suppress_warnings = ["myst.header"]        # README fragments start below its title
+
+html_theme = "alabaster"
+html_title = f"biqs {release}"
+html_static_path: list[str] = []
+autosummary_context = {"pages": ApiPages()}   # used by _templates/autosummary/module.rst

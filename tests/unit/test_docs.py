@@ -1,0 +1,181 @@
+"""The API reference: every public object has a docstring, and the docs build has no warning.
+
+The public API is what ``biqs.__all__``, ``biqs.solvers.__all__``,
+``biqs.models.__all__`` and the ``__all__`` of every public module (a module
+whose dotted name has no part starting with ``_``) export.  Modules are found
+on disk, so one added or moved by a refactoring is checked without editing this
+file.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import importlib
+import inspect
+import pkgutil
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+from types import ModuleType
+
+import pytest
+
+import biqs
+
+ROOT = Path(__file__).resolve().parents[2]
+DOCS = ROOT / "docs"
+
+
+def public_modules() -> list[ModuleType]:
+    """``biqs`` and every public module under it, imported."""
+    names = ["biqs"] + [info.name for info in pkgutil.walk_packages(biqs.__path__, "biqs.")
+                        if not any(part.startswith("_") for part in info.name.split("."))]
+    return [importlib.import_module(name) for name in sorted(names)]
+
+
+def exports(module: ModuleType) -> dict[str, object]:
+    """The objects named in ``module.__all__``; without one, its public names defined there.
+
+    (Without ``__all__`` the reference documents the same names: autosummary's rule.)
+    """
+    if hasattr(module, "__all__"):
+        return {name: getattr(module, name) for name in module.__all__}
+    return {name: obj for name, obj in vars(module).items()
+            if not name.startswith("_") and getattr(obj, "__module__", None) == module.__name__}
+
+
+def _own_doc(obj: object) -> str:
+    """The docstring written for ``obj`` itself (not inherited, not generated)."""
+    if inspect.isclass(obj):
+        doc = obj.__dict__.get("__doc__") or ""
+        if dataclasses.is_dataclass(obj) and doc.startswith(f"{obj.__name__}("):
+            return ""  # the signature that @dataclass writes when there is no docstring
+        return doc.strip()
+    if isinstance(obj, (property, functools.cached_property)):
+        return (obj.__doc__ or "").strip()
+    return (getattr(inspect.unwrap(obj), "__doc__", None) or "").strip()
+
+
+def _members(cls: type) -> dict[str, object]:
+    """Public methods and properties written in the body of ``cls``."""
+    found = {}
+    for name, value in vars(cls).items():
+        if name.startswith("_"):
+            continue
+        if isinstance(value, (staticmethod, classmethod)):
+            value = value.__func__
+        if inspect.isfunction(value) or isinstance(value, (property, functools.cached_property)):
+            found[name] = value
+    return found
+
+
+def is_code(obj: object) -> bool:
+    """Whether ``obj`` is a class or a function (not a module, data or a typing alias)."""
+    return inspect.isclass(obj) or inspect.isroutine(inspect.unwrap(obj))
+
+
+def undocumented(where: str, objects: dict[str, object]) -> list[str]:
+    """Names of the public functions, classes and class members without a docstring."""
+    missing = []
+    for name, obj in objects.items():
+        if not is_code(obj):
+            continue  # modules are checked on their own; data has no docstring of its own
+        if not _own_doc(obj):
+            missing.append(f"{where}.{name}")
+        if inspect.isclass(obj):
+            # a method that overrides a documented one inherits its docstring (as in autodoc)
+            missing += [f"{where}.{name}.{member}" for member in _members(obj)
+                        if not (inspect.getdoc(getattr(obj, member)) or "").strip()]
+    return missing
+
+
+def canonical_name(module: ModuleType, name: str, obj: object) -> str:
+    """The dotted name under which the reference documents ``module.name``."""
+    home = getattr(obj, "__module__", "") or ""
+    if home.startswith("biqs") and not any(p.startswith("_") for p in home.split(".")):
+        return f"{home}.{obj.__qualname__}"
+    return f"{module.__name__}.{name}"
+
+
+MODULES = public_modules()
+
+
+def test_the_walk_finds_the_packages_and_their_modules():
+    names = {module.__name__ for module in MODULES}
+    assert {"biqs", "biqs.models", "biqs.solvers", "biqs.analysis", "biqs.cli"} <= names
+    assert not any("._" in name for name in names)
+
+
+@pytest.mark.parametrize("module", MODULES, ids=lambda m: m.__name__)
+def test_every_public_module_has_a_docstring_and_a_true_all(module):
+    assert (module.__doc__ or "").strip(), f"{module.__name__} has no module docstring"
+    absent = [name for name in getattr(module, "__all__", ()) if not hasattr(module, name)]
+    assert not absent, f"{module.__name__}.__all__ names what it does not define: {absent}"
+
+
+@pytest.mark.parametrize("module", MODULES, ids=lambda m: m.__name__)
+def test_every_exported_function_and_class_has_a_docstring(module):
+    missing = undocumented(module.__name__, exports(module))
+    assert not missing, "no docstring: " + ", ".join(missing)
+
+
+def test_the_three_front_doors_are_checked():
+    for module in (biqs, biqs.solvers, biqs.models):
+        assert module in MODULES and len(exports(module)) >= 10
+
+
+def test_the_docstring_check_finds_what_is_missing():
+    def bare(x):
+        return x
+
+    @dataclasses.dataclass(frozen=True)
+    class Bare:
+        x: float
+
+        @property
+        def twice(self) -> float:
+            return 2 * self.x
+
+    class Documented:
+        """A class."""
+
+        def method(self):
+            pass
+
+    assert undocumented("m", {"bare": bare, "Bare": Bare, "Documented": Documented,
+                              "CONSTANT": 1.0, "os": shutil}) == [
+        "m.bare", "m.Bare", "m.Bare.twice", "m.Documented.method"]
+    assert undocumented("m", {"Params": biqs.Params, "integrate": biqs.solvers.integrate}) == []
+
+
+def _build(tmp_path: Path) -> Path:
+    """Run ``sphinx-build -W --keep-going -b html`` on a copy of docs/ (the tree stays clean)."""
+    source = tmp_path / "docs"
+    shutil.copytree(DOCS, source, ignore=shutil.ignore_patterns("_build", "api"))
+    shutil.copy(ROOT / "README.md", tmp_path / "README.md")  # the pages include its examples
+    out = tmp_path / "html"
+    run = subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q",
+                          "-b", "html", str(source), str(out)],
+                         capture_output=True, text=True, timeout=600, cwd=tmp_path)
+    assert run.returncode == 0, f"the docs build failed or warned:\n{run.stderr[-6000:]}"
+    return out
+
+
+@pytest.mark.slow
+def test_the_docs_build_without_warning_and_document_every_public_object(tmp_path):
+    out = _build(tmp_path)
+    html = {path: path.read_text(encoding="utf-8") for path in out.rglob("*.html")}
+    anchors = {m for text in html.values() for m in re.findall(r'id="(?:module-)?(biqs[\w.]*)"', text)}
+    expected = {module.__name__ for module in MODULES}
+    expected |= {canonical_name(module, name, obj)
+                 for module in MODULES for name, obj in exports(module).items()
+                 if is_code(obj)}
+    assert not expected - anchors, f"not in the reference: {sorted(expected - anchors)}"
+    assert "biqs.solvers.integrate.ButcherTableau" in anchors  # a module shadowed by its function
+    cli = (out / "command-line.html").read_text(encoding="utf-8")
+    for command in ("info", "impulse", "frf", "reproduce"):
+        assert f"Usage: biqs {command} [OPTIONS]" in cli  # its --help, printed at build time
+    assert "impulse_response" in (out / "getting-started.html").read_text(encoding="utf-8")
