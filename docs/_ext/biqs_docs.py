@@ -14,7 +14,12 @@ from typing import Any, Callable
 from docutils import nodes
 from sphinx.util.docutils import SphinxDirective
 
-__all__ = ["ApiPages", "CommandHelp", "setup"]
+__all__ = ["ApiPages", "CommandHelp", "drop_type_docstring", "setup"]
+
+
+def _is_code(value: object) -> bool:
+    """Whether ``value`` is a class or a function (what gets a page of its own)."""
+    return inspect.isclass(value) or inspect.isroutine(inspect.unwrap(value))
 
 
 def _canonical(module: str, name: str) -> str | None:
@@ -24,7 +29,7 @@ def _canonical(module: str, name: str) -> str | None:
     defined here, a module, data, or one from a private module is documented here.
     """
     value = getattr(importlib.import_module(module), name, None)
-    if inspect.ismodule(value) or not (inspect.isclass(value) or callable(value)):
+    if not _is_code(value):
         return None
     home = getattr(value, "__module__", None) or module
     qualname = getattr(value, "__qualname__", name)
@@ -46,6 +51,18 @@ class ApiPages:
     def reexported(self, module: str, names: list[str]) -> list[str]:
         """Full names of the objects that ``module`` re-exports from another public module."""
         return [c for n in names if (c := _canonical(module, n)) is not None]
+
+    def data(self, module: str) -> list[str] | None:
+        """Names in ``module.__all__`` that are neither classes, functions nor modules.
+
+        None without an ``__all__`` (the template then takes autosummary's
+        ``attributes``: the module's constants that have a ``#:`` comment).
+        """
+        obj = importlib.import_module(module)
+        if not hasattr(obj, "__all__"):
+            return None
+        return [n for n in getattr(obj, "__all__", ()) if not _is_code(getattr(obj, n, None))
+                and not inspect.ismodule(getattr(obj, n, None))]
 
     def submodules(self, package: str) -> list[str]:
         """Names, relative to ``package``, of its public modules (every file whose name has no leading ``_``).
@@ -87,9 +104,25 @@ def _plain(text: str) -> nodes.literal_block:
     return block
 
 
+def drop_type_docstring(app: Any, what: str, name: str, obj: object, options: Any,
+                        lines: list[str]) -> None:
+    """Leave a constant without a ``#:`` comment undescribed, not described by its type.
+
+    autodoc falls back to the docstring of the value's class: ``FORMS`` would
+    read "Built-in immutable sequence...", ``REF`` would repeat all of
+    :class:`biqs.Params`.  (Connected before numpydoc so it sees the raw text.)
+    """
+    if what not in ("data", "attribute") or _is_code(obj) or isinstance(obj, property):
+        return
+    type_doc = inspect.cleandoc(type(obj).__doc__ or "")
+    if type_doc and "\n".join(lines).strip() == type_doc.strip():
+        lines.clear()
+
+
 def setup(app: Any) -> dict[str, Any]:
     """Register :class:`CommandHelp` as ``.. biqs-command-help::``."""
     app.add_directive("biqs-command-help", CommandHelp)
+    app.connect("autodoc-process-docstring", drop_type_docstring, priority=100)
     from sphinx.ext import autosummary
 
     if hasattr(autosummary, "_import_by_name"):   # Sphinx >= 7.1

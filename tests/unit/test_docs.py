@@ -173,9 +173,38 @@ def test_the_docs_build_without_warning_and_document_every_public_object(tmp_pat
     expected |= {canonical_name(module, name, obj)
                  for module in MODULES for name, obj in exports(module).items()
                  if is_code(obj)}
+    expected |= {f"{module.__name__}.{name}" for module in MODULES
+                 for name, obj in exports(module).items()
+                 if hasattr(module, "__all__") and not (is_code(obj) or inspect.ismodule(obj))}
     assert not expected - anchors, f"not in the reference: {sorted(expected - anchors)}"
     assert "biqs.solvers.integrate.ButcherTableau" in anchors  # a module shadowed by its function
     cli = (out / "command-line.html").read_text(encoding="utf-8")
     for command in ("info", "impulse", "frf", "reproduce"):
         assert f"Usage: biqs {command} [OPTIONS]" in cli  # its --help, printed at build time
     assert "impulse_response" in (out / "getting-started.html").read_text(encoding="utf-8")
+
+
+def _docs_extension():
+    sys.path.insert(0, str(DOCS / "_ext"))
+    try:
+        return importlib.import_module("biqs_docs")
+    finally:
+        sys.path.remove(str(DOCS / "_ext"))
+
+
+def test_each_name_has_one_page_under_the_module_that_defines_it():
+    pages = _docs_extension().ApiPages()
+    assert pages.reexported("biqs", ["BIQS", "errors"]) == ["biqs.models.biqs.BIQS"]
+    assert pages.own("biqs.models.biqs", ["BIQS", "FORMS"]) == ["BIQS", "FORMS"]
+    assert "integrate" in pages.submodules("biqs.solvers")  # though biqs.solvers.integrate is a function
+    assert "RK4" in pages.data("biqs.solvers") and "integrate" not in pages.data("biqs.solvers")
+
+
+def test_a_constant_is_not_described_by_the_docstring_of_its_type():
+    drop = _docs_extension().drop_type_docstring
+    lines = inspect.cleandoc(tuple.__doc__).splitlines()
+    drop(None, "data", "m.FORMS", ("exact",), {}, lines)
+    assert lines == []
+    own = ["The model forms."]
+    drop(None, "data", "m.FORMS", ("exact",), {}, own)
+    assert own == ["The model forms."]
