@@ -9,12 +9,13 @@ from __future__ import annotations
 import importlib
 import inspect
 import pkgutil
+import re
 from typing import Any, Callable
 
 from docutils import nodes
 from sphinx.util.docutils import SphinxDirective
 
-__all__ = ["ApiPages", "CommandHelp", "drop_type_docstring", "setup"]
+__all__ = ["ApiPages", "CommandHelp", "drop_type_docstring", "resolve_reexport", "tidy_signature", "setup"]
 
 
 def _is_code(value: object) -> bool:
@@ -119,10 +120,41 @@ def drop_type_docstring(app: Any, what: str, name: str, obj: object, options: An
         lines.clear()
 
 
+def resolve_reexport(app: Any, env: Any, node: Any, contnode: Any) -> Any:
+    """Link a reference to a re-exported name (``biqs.Params``) to its page (``biqs.params.Params``)."""
+    target = node.get("reftarget", "")
+    if node.get("refdomain") != "py" or not target.startswith("biqs."):
+        return None
+    module, _, name = target.rpartition(".")
+    try:
+        home = _canonical(module, name)
+    except ImportError:
+        return None
+    if home is None or home == target:
+        return None
+    return env.get_domain("py").resolve_xref(env, node.get("refdoc", ""), app.builder,
+                                             node.get("reftype", "obj"), home, node, contnode)
+
+
+_FORWARD_REF = re.compile(r"TypeAliasForwardRef\('([^']*)'\)")
+
+
+def tidy_signature(app: Any, what: str, name: str, obj: object, options: Any,
+                   signature: str | None, return_annotation: str | None
+                   ) -> tuple[str | None, str | None]:
+    """Show ``ArrayLike | None`` for an alias in a union (Sphinx prints its wrapper's repr)."""
+    def tidy(text: str | None) -> str | None:
+        return None if text is None else _FORWARD_REF.sub(r"\1", text)
+
+    return tidy(signature), tidy(return_annotation)
+
+
 def setup(app: Any) -> dict[str, Any]:
     """Register :class:`CommandHelp` as ``.. biqs-command-help::``."""
     app.add_directive("biqs-command-help", CommandHelp)
     app.connect("autodoc-process-docstring", drop_type_docstring, priority=100)
+    app.connect("missing-reference", resolve_reexport)
+    app.connect("autodoc-process-signature", tidy_signature)
     from sphinx.ext import autosummary
 
     if hasattr(autosummary, "_import_by_name"):   # Sphinx >= 7.1
