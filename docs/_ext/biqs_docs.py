@@ -80,19 +80,29 @@ class ApiPages:
 # --- the command line's own help, printed at build time (always current) ---------
 
 
+def _command_group() -> Any:
+    """The click group behind the ``biqs`` command, found in :mod:`biqs.cli` by type, not name."""
+    import click
+
+    module = importlib.import_module("biqs.cli")
+    groups = [v for v in vars(module).values() if isinstance(v, click.Group)]
+    if len(groups) != 1:
+        raise RuntimeError(f"biqs.cli should define one click group, found {len(groups)}")
+    return groups[0]
+
+
 class CommandHelp(SphinxDirective):
     """``.. biqs-command-help::`` — the ``--help`` text of ``biqs`` and of each command."""
 
     def run(self) -> list[nodes.Node]:
-        import click
-
-        from biqs.cli import cli
-
-        root = click.Context(cli, info_name="biqs")
+        cli = _command_group()
+        # make_context applies the group's context_settings (``-h``); a fixed width
+        # keeps the page the same on every machine.
+        root = cli.make_context("biqs", [], resilient_parsing=True, terminal_width=88)
         result: list[nodes.Node] = [_plain(cli.get_help(root))]
         for name in cli.list_commands(root):
             command = cli.get_command(root, name)
-            context = click.Context(command, info_name=name, parent=root)
+            context = command.make_context(name, [], parent=root, resilient_parsing=True)
             result.append(nodes.rubric(text=f"biqs {name}"))
             result.append(_plain(command.get_help(context)))
         return result
