@@ -10,12 +10,14 @@ re-exports it (``biqs.BIQS`` is ``biqs.models.biqs.BIQS``) links to that page.
 
 from __future__ import annotations
 
+import shutil
 import sys
 from pathlib import Path
 
 import biqs
 
-sys.path.insert(0, str(Path(__file__).parent / "_ext"))
+HERE = Path(__file__).parent
+sys.path.insert(0, str(HERE / "_ext"))
 from biqs_docs import ApiPages  # noqa: E402  (importable, so the config can be cached)
 
 project = "biqs"
@@ -38,6 +40,9 @@ exclude_patterns = ["_build", "_templates"]
 templates_path = ["_templates"]
 
 # Robust to a package being refactored: no hand-kept module list, no network.
+# The pages of api/ are generated anew at every build (and git-ignored): a stub
+# left from a module since moved or removed would fail the build.
+shutil.rmtree(HERE / "api", ignore_errors=True)
 nitpicky = False
 autosummary_generate = True
 autosummary_ignore_module_all = False      # a module's __all__ is its public API

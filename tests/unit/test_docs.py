@@ -156,6 +156,9 @@ def _build(tmp_path: Path) -> Path:
     source = tmp_path / "docs"
     shutil.copytree(DOCS, source, ignore=shutil.ignore_patterns("_build", "api"))
     shutil.copy(ROOT / "README.md", tmp_path / "README.md")  # the pages include its examples
+    # a page generated for a module that has since been moved: regenerated away, not read
+    (source / "api").mkdir()
+    (source / "api" / "biqs.moved.rst").write_text("biqs.moved\n==========\n\n.. automodule:: biqs.moved\n")
     out = tmp_path / "html"
     run = subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q",
                           "-b", "html", str(source), str(out)],
