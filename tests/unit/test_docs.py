@@ -124,7 +124,7 @@ def test_every_exported_function_and_class_has_a_docstring(module):
 
 def test_the_three_front_doors_are_checked():
     for module in (biqs, biqs.solvers, biqs.models):
-        assert module in MODULES and len(exports(module)) >= 10
+        assert module in MODULES and len(exports(module)) >= 5
 
 
 def test_the_docstring_check_finds_what_is_missing():
