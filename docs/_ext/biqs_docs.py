@@ -10,6 +10,7 @@ import importlib
 import inspect
 import pkgutil
 import re
+import sys
 from typing import Any, Callable
 
 from docutils import nodes
@@ -26,8 +27,9 @@ def _is_code(value: object) -> bool:
 def _canonical(module: str, name: str) -> str | None:
     """The full name of ``module.name`` where it is defined, or None if defined here.
 
-    A name re-exported from a public module of biqs is documented there; one
-    defined here, a module, data, or one from a private module is documented here.
+    A name re-exported from a public module of biqs that lists it in its
+    ``__all__`` is documented there; one defined here, a module, data, or one
+    from a private module (or not exported by its own) is documented here.
     """
     value = getattr(importlib.import_module(module), name, None)
     if not _is_code(value):
@@ -36,6 +38,9 @@ def _canonical(module: str, name: str) -> str | None:
     qualname = getattr(value, "__qualname__", name)
     if home == module or not home.startswith("biqs") or "._" in f".{home}":
         return None
+    exported = getattr(sys.modules.get(home), "__all__", None)
+    if exported is not None and qualname.split(".")[0] not in exported:
+        return None  # its own module does not list it: no page there
     return f"{home}.{qualname}"
 
 

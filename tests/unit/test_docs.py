@@ -93,10 +93,15 @@ def undocumented(where: str, objects: dict[str, object]) -> list[str]:
 
 
 def canonical_name(module: ModuleType, name: str, obj: object) -> str:
-    """The dotted name under which the reference documents ``module.name``."""
+    """The dotted name under which the reference documents ``module.name``.
+
+    Where it is defined, if that module is public and exports it; else where it is exported.
+    """
     home = getattr(obj, "__module__", "") or ""
     if home.startswith("biqs") and not any(p.startswith("_") for p in home.split(".")):
-        return f"{home}.{obj.__qualname__}"
+        exported = getattr(sys.modules[home], "__all__", None)
+        if exported is None or obj.__qualname__ in exported:
+            return f"{home}.{obj.__qualname__}"
     return f"{module.__name__}.{name}"
 
 
@@ -201,6 +206,21 @@ def test_each_name_has_one_page_under_the_module_that_defines_it():
     assert pages.own("biqs.models.biqs", ["BIQS", "FORMS"]) == ["BIQS", "FORMS"]
     assert "integrate" in pages.submodules("biqs.solvers")  # though biqs.solvers.integrate is a function
     assert "RK4" in pages.data("biqs.solvers") and "integrate" not in pages.data("biqs.solvers")
+
+
+def test_a_name_its_own_module_does_not_export_is_documented_where_exported(monkeypatch):
+    home, front = ModuleType("biqs.home"), ModuleType("biqs.front")
+    Hidden = type("Hidden", (), {"__module__": "biqs.home", "__doc__": "A class."})
+    Shown = type("Shown", (), {"__module__": "biqs.home", "__doc__": "A class."})
+    home.__all__, front.__all__ = ["Shown"], ["Hidden", "Shown"]
+    home.Hidden, home.Shown, front.Hidden, front.Shown = Hidden, Shown, Hidden, Shown
+    monkeypatch.setitem(sys.modules, "biqs.home", home)
+    monkeypatch.setitem(sys.modules, "biqs.front", front)
+    pages = _docs_extension().ApiPages()
+    assert pages.own("biqs.front", ["Hidden", "Shown"]) == ["Hidden"]
+    assert pages.reexported("biqs.front", ["Hidden", "Shown"]) == ["biqs.home.Shown"]
+    assert canonical_name(front, "Hidden", Hidden) == "biqs.front.Hidden"
+    assert canonical_name(front, "Shown", Shown) == "biqs.home.Shown"
 
 
 def test_a_constant_is_not_described_by_the_docstring_of_its_type():
