@@ -1,7 +1,14 @@
-"""Sphinx helpers of the biqs docs: which page documents a name, and the CLI help.
+"""The Sphinx extension of the biqs docs (``"biqs_docs"`` in ``conf.py``).
 
-Kept in an importable module (not in ``conf.py``) so that Sphinx can pickle
-the functions handed to the autosummary templates.
+* :class:`ApiPages`: which page documents a name (used by
+  ``_templates/autosummary/module.rst``);
+* :func:`resolve_reexport`: links to ``biqs.Params`` reach ``biqs.params.Params``;
+* :func:`drop_type_docstring`, :func:`tidy_signature`: no text or type
+  expansion that the source does not have;
+* :class:`CommandHelp`: the ``--help`` of every command, printed at build time.
+
+An importable module, not code in ``conf.py``, so that Sphinx can cache a
+configuration that refers to it.
 """
 
 from __future__ import annotations
@@ -16,7 +23,8 @@ from typing import Any, Callable
 from docutils import nodes
 from sphinx.util.docutils import SphinxDirective
 
-__all__ = ["ApiPages", "CommandHelp", "drop_type_docstring", "resolve_reexport", "tidy_signature", "setup"]
+__all__ = ["ApiPages", "CommandHelp", "drop_type_docstring", "resolve_reexport", "tidy_signature",
+           "setup"]
 
 
 def _is_code(value: object) -> bool:
@@ -67,11 +75,11 @@ class ApiPages:
         obj = importlib.import_module(module)
         if not hasattr(obj, "__all__"):
             return None
-        return [n for n in getattr(obj, "__all__", ()) if not _is_code(getattr(obj, n, None))
+        return [n for n in obj.__all__ if not _is_code(getattr(obj, n, None))
                 and not inspect.ismodule(getattr(obj, n, None))]
 
     def submodules(self, package: str) -> list[str]:
-        """Names, relative to ``package``, of its public modules (every file whose name has no leading ``_``).
+        """Names, relative to ``package``, of its public modules (no leading ``_``).
 
         Found on disk, not from ``__all__``: a module added or moved appears by itself.
         """
@@ -136,7 +144,10 @@ def drop_type_docstring(app: Any, what: str, name: str, obj: object, options: An
 
 
 def resolve_reexport(app: Any, env: Any, node: Any, contnode: Any) -> Any:
-    """Link a reference to a re-exported name (``biqs.Params``) to its page (``biqs.params.Params``)."""
+    """Link a reference to a re-exported name (``biqs.Params``) to its page.
+
+    The page is that of the defining module (``biqs.params.Params``).
+    """
     target = node.get("reftarget", "")
     if node.get("refdomain") != "py" or not target.startswith("biqs."):
         return None
@@ -164,20 +175,10 @@ def tidy_signature(app: Any, what: str, name: str, obj: object, options: Any,
     return tidy(signature), tidy(return_annotation)
 
 
-def setup(app: Any) -> dict[str, Any]:
-    """Register :class:`CommandHelp` as ``.. biqs-command-help::``."""
-    app.add_directive("biqs-command-help", CommandHelp)
-    app.connect("autodoc-process-docstring", drop_type_docstring, priority=100)
-    app.connect("missing-reference", resolve_reexport)
-    app.connect("autodoc-process-signature", tidy_signature)
-    from sphinx.ext import autosummary
-
-    if hasattr(autosummary, "_import_by_name"):   # Sphinx >= 7.1
-        autosummary._import_by_name = _prefer_modules(autosummary._import_by_name)
-    return {"parallel_read_safe": True}
+Importer = Callable[..., tuple[Any, Any, str]]
 
 
-def _prefer_modules(import_by_name: Callable[..., tuple[Any, Any, str]]) -> Callable[..., tuple[Any, Any, str]]:
+def _prefer_modules(import_by_name: Importer) -> Importer:
     """Wrap autosummary's importer so that a module shadowed by a name in its package is found.
 
     ``biqs.solvers.integrate`` is both a module and, in ``biqs.solvers``'s
@@ -196,4 +197,19 @@ def _prefer_modules(import_by_name: Callable[..., tuple[Any, Any, str]]) -> Call
             return module, None, name
         return found
 
+    resolve.prefers_modules = True  # type: ignore[attr-defined]
     return resolve
+
+
+def setup(app: Any) -> dict[str, Any]:
+    """Register the directive and the event handlers; make autosummary find shadowed modules."""
+    app.add_directive("biqs-command-help", CommandHelp)
+    app.connect("autodoc-process-docstring", drop_type_docstring, priority=100)
+    app.connect("missing-reference", resolve_reexport)
+    app.connect("autodoc-process-signature", tidy_signature)
+    from sphinx.ext import autosummary
+
+    importer = getattr(autosummary, "_import_by_name", None)   # Sphinx >= 7.1
+    if importer is not None and not getattr(importer, "prefers_modules", False):
+        autosummary._import_by_name = _prefer_modules(autosummary._import_by_name)
+    return {"parallel_read_safe": True}

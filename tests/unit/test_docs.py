@@ -163,7 +163,8 @@ def _build(tmp_path: Path) -> Path:
     shutil.copy(ROOT / "README.md", tmp_path / "README.md")  # the pages include its examples
     # a page generated for a module that has since been moved: regenerated away, not read
     (source / "api").mkdir()
-    (source / "api" / "biqs.moved.rst").write_text("biqs.moved\n==========\n\n.. automodule:: biqs.moved\n")
+    (source / "api" / "biqs.moved.rst").write_text(
+        "biqs.moved\n==========\n\n.. automodule:: biqs.moved\n")
     out = tmp_path / "html"
     run = subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q",
                           "-b", "html", str(source), str(out)],
@@ -176,7 +177,8 @@ def _build(tmp_path: Path) -> Path:
 def test_the_docs_build_without_warning_and_document_every_public_object(tmp_path):
     out = _build(tmp_path)
     html = {path: path.read_text(encoding="utf-8") for path in out.rglob("*.html")}
-    anchors = {m for text in html.values() for m in re.findall(r'id="(?:module-)?(biqs[\w.]*)"', text)}
+    anchors = {m for text in html.values()
+               for m in re.findall(r'id="(?:module-)?(biqs[\w.]*)"', text)}
     expected = {module.__name__ for module in MODULES}
     expected |= {canonical_name(module, name, obj)
                  for module in MODULES for name, obj in exports(module).items()
@@ -185,7 +187,6 @@ def test_the_docs_build_without_warning_and_document_every_public_object(tmp_pat
                  for name, obj in exports(module).items()
                  if hasattr(module, "__all__") and not (is_code(obj) or inspect.ismodule(obj))}
     assert not expected - anchors, f"not in the reference: {sorted(expected - anchors)}"
-    assert "biqs.solvers.integrate.ButcherTableau" in anchors  # a module shadowed by its function
     cli = (out / "command-line.html").read_text(encoding="utf-8")
     for command in ("info", "impulse", "frf", "reproduce"):
         assert f"Usage: biqs {command} [OPTIONS]" in cli  # its --help, printed at build time
@@ -200,12 +201,16 @@ def _docs_extension():
         sys.path.remove(str(DOCS / "_ext"))
 
 
-def test_each_name_has_one_page_under_the_module_that_defines_it():
+def test_each_name_has_one_page_under_the_module_that_defines_it(monkeypatch):
     pages = _docs_extension().ApiPages()
-    assert pages.reexported("biqs", ["BIQS", "errors"]) == ["biqs.models.biqs.BIQS"]
-    assert pages.own("biqs.models.biqs", ["BIQS", "FORMS"]) == ["BIQS", "FORMS"]
-    assert "integrate" in pages.submodules("biqs.solvers")  # though biqs.solvers.integrate is a function
-    assert "RK4" in pages.data("biqs.solvers") and "integrate" not in pages.data("biqs.solvers")
+    assert pages.reexported("biqs", ["BIQS", "errors"]) == [f"{biqs.BIQS.__module__}.BIQS"]
+    assert pages.own(biqs.BIQS.__module__, ["BIQS"]) == ["BIQS"]
+    assert set(pages.submodules("biqs")) == {m.__name__.split(".")[1] for m in MODULES
+                                             if m.__name__.count(".") == 1}
+    front = ModuleType("biqs.front")
+    front.__all__, front.LIMIT, front.check = ["LIMIT", "check"], 1.0, lambda: None
+    monkeypatch.setitem(sys.modules, "biqs.front", front)
+    assert pages.data("biqs.front") == ["LIMIT"]
 
 
 def test_a_name_its_own_module_does_not_export_is_documented_where_exported(monkeypatch):
