@@ -153,7 +153,7 @@ def test_the_docstring_check_finds_what_is_missing():
     assert undocumented("m", {"bare": bare, "Bare": Bare, "Documented": Documented,
                               "CONSTANT": 1.0, "os": shutil}) == [
         "m.bare", "m.Bare", "m.Bare.twice", "m.Documented.method"]
-    assert undocumented("m", {"Params": biqs.Params, "integrate": biqs.solvers.integrate}) == []
+    assert undocumented("m", {"Params": biqs.Params, "BIQS": biqs.BIQS}) == []
 
 
 def _build(tmp_path: Path) -> Path:
