@@ -62,7 +62,7 @@ class StepRule:
     target_iterations: int = 4
 
     def after_success(self, iterations: int) -> None:
-        """Scale the step by ``2**((target - iterations)/2)``, clipped to [0.5, 2] and to the bounds."""
+        """After a converged corrector: scale ``ds`` by a factor in [0.5, 2], within its bounds."""
         factor = np.clip(2.0 ** ((self.target_iterations - iterations) / 2.0), 0.5, 2.0)
         self.ds = float(np.clip(self.ds * factor, self.ds_min, self.ds_max))
 
