@@ -15,7 +15,7 @@ import numpy as np
 from ..analysis.impulse import IMPULSE_PANELS, ImpulseResponse
 from .draw import new_figure, response_curve
 
-__all__ = ["impulse_panels", "frequency_response_panels"]
+__all__ = ["impulse_panels", "frequency_response_panels", "steady_state_markers"]
 
 
 def impulse_panels(results: ImpulseResponse | Sequence[ImpulseResponse],

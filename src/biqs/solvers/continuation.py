@@ -190,6 +190,8 @@ class StepRule:
         return angle <= self.max_angle or self.ds <= self.ds_min
 
     def after_success(self, iterations: int, angle: float) -> None:
+        """After a converged corrector: scale ``ds`` by a factor in [0.5, 2], within its
+        bounds, the smaller of what the turn ``angle`` and the ``iterations`` ask for."""
         by_angle = self.target_angle / max(angle, 1e-12)
         by_effort = 2.0 ** ((self.target_iterations - iterations) / 2.0)
         factor = np.clip(min(by_angle, by_effort), 0.5, 2.0)

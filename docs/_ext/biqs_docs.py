@@ -1,0 +1,215 @@
+"""The Sphinx extension of the biqs docs (``"biqs_docs"`` in ``conf.py``).
+
+* :class:`ApiPages`: which page documents a name (used by
+  ``_templates/autosummary/module.rst``);
+* :func:`resolve_reexport`: links to ``biqs.Params`` reach ``biqs.params.Params``;
+* :func:`drop_type_docstring`, :func:`tidy_signature`: no text or type
+  expansion that the source does not have;
+* :class:`CommandHelp`: the ``--help`` of every command, printed at build time.
+
+An importable module, not code in ``conf.py``, so that Sphinx can cache a
+configuration that refers to it.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+import re
+import sys
+from typing import Any, Callable
+
+from docutils import nodes
+from sphinx.util.docutils import SphinxDirective
+
+__all__ = ["ApiPages", "CommandHelp", "drop_type_docstring", "resolve_reexport", "tidy_signature",
+           "setup"]
+
+
+def _is_code(value: object) -> bool:
+    """Whether ``value`` is a class or a function (what gets a page of its own)."""
+    return inspect.isclass(value) or inspect.isroutine(inspect.unwrap(value))
+
+
+def _canonical(module: str, name: str) -> str | None:
+    """The full name of ``module.name`` where it is defined, or None if defined here.
+
+    A name re-exported from a public module of biqs that lists it in its
+    ``__all__`` is documented there; one defined here, a module, data, or one
+    from a private module (or not exported by its own) is documented here.
+    """
+    value = getattr(importlib.import_module(module), name, None)
+    if not _is_code(value):
+        return None
+    home = getattr(value, "__module__", None) or module
+    qualname = getattr(value, "__qualname__", name)
+    if home == module or not home.startswith("biqs") or "._" in f".{home}":
+        return None
+    exported = getattr(sys.modules.get(home), "__all__", None)
+    if exported is not None and qualname.split(".")[0] not in exported:
+        return None  # its own module does not list it: no page there
+    return f"{home}.{qualname}"
+
+
+class ApiPages:
+    """Which page documents a name: given to the autosummary templates as ``pages``.
+
+    An instance (not plain functions) so that Sphinx can cache the configuration.
+    """
+
+    def own(self, module: str, names: list[str]) -> list[str]:
+        """Names of ``names`` documented on the page of ``module``."""
+        return [n for n in names if _canonical(module, n) is None]
+
+    def reexported(self, module: str, names: list[str]) -> list[str]:
+        """Full names of the objects that ``module`` re-exports from another public module."""
+        return [c for n in names if (c := _canonical(module, n)) is not None]
+
+    def data(self, module: str) -> list[str] | None:
+        """Names in ``module.__all__`` that are neither classes, functions nor modules.
+
+        None without an ``__all__`` (the template then takes autosummary's
+        ``attributes``: the module's constants that have a ``#:`` comment).
+        """
+        obj = importlib.import_module(module)
+        if not hasattr(obj, "__all__"):
+            return None
+        return [n for n in obj.__all__ if not _is_code(getattr(obj, n, None))
+                and not inspect.ismodule(getattr(obj, n, None))]
+
+    def submodules(self, package: str) -> list[str]:
+        """Names, relative to ``package``, of its public modules (no leading ``_``).
+
+        Found on disk, not from ``__all__``: a module added or moved appears by itself.
+        """
+        path = getattr(importlib.import_module(package), "__path__", None)
+        if path is None:
+            return []
+        return sorted(info.name for info in pkgutil.iter_modules(path)
+                      if not info.name.startswith("_"))
+
+
+# --- the command line's own help, printed at build time (always current) ---------
+
+
+def _command_group() -> Any:
+    """The click group behind the ``biqs`` command, found in :mod:`biqs.cli` by type, not name."""
+    import click
+
+    module = importlib.import_module("biqs.cli")
+    groups = [v for v in vars(module).values() if isinstance(v, click.Group)]
+    if len(groups) != 1:
+        raise RuntimeError(f"biqs.cli should define one click group, found {len(groups)}")
+    return groups[0]
+
+
+class CommandHelp(SphinxDirective):
+    """``.. biqs-command-help::`` — the ``--help`` text of ``biqs`` and of each command."""
+
+    def run(self) -> list[nodes.Node]:
+        cli = _command_group()
+        # make_context applies the group's context_settings (``-h``); a fixed width
+        # keeps the page the same on every machine.
+        root = cli.make_context("biqs", [], resilient_parsing=True, terminal_width=88)
+        result: list[nodes.Node] = [_plain(cli.get_help(root))]
+        for name in cli.list_commands(root):
+            command = cli.get_command(root, name)
+            context = command.make_context(name, [], parent=root, resilient_parsing=True)
+            result.append(nodes.rubric(text=f"biqs {name}"))
+            result.append(_plain(command.get_help(context)))
+        return result
+
+
+def _plain(text: str) -> nodes.literal_block:
+    """A literal block shown as typed (no syntax highlighting)."""
+    block = nodes.literal_block(text, text)
+    block["language"] = "text"
+    return block
+
+
+def drop_type_docstring(app: Any, what: str, name: str, obj: object, options: Any,
+                        lines: list[str]) -> None:
+    """Leave a constant without a ``#:`` comment undescribed, not described by its type.
+
+    autodoc falls back to the docstring of the value's class: ``FORMS`` would
+    read "Built-in immutable sequence...", ``REF`` would repeat all of
+    :class:`biqs.Params`.  (Connected before numpydoc so it sees the raw text.)
+    """
+    if what not in ("data", "attribute") or _is_code(obj) or isinstance(obj, property):
+        return
+    type_doc = inspect.cleandoc(type(obj).__doc__ or "")
+    if type_doc and "\n".join(lines).strip() == type_doc.strip():
+        lines.clear()
+
+
+def resolve_reexport(app: Any, env: Any, node: Any, contnode: Any) -> Any:
+    """Link a reference to a re-exported name (``biqs.Params``) to its page.
+
+    The page is that of the defining module (``biqs.params.Params``).
+    """
+    target = node.get("reftarget", "")
+    if node.get("refdomain") != "py" or not target.startswith("biqs."):
+        return None
+    module, _, name = target.rpartition(".")
+    try:
+        home = _canonical(module, name)
+    except ImportError:
+        return None
+    if home is None or home == target:
+        return None
+    return env.get_domain("py").resolve_xref(env, node.get("refdoc", ""), app.builder,
+                                             node.get("reftype", "obj"), home, node, contnode)
+
+
+_FORWARD_REF = re.compile(r"TypeAliasForwardRef\('([^']*)'\)")
+
+
+def tidy_signature(app: Any, what: str, name: str, obj: object, options: Any,
+                   signature: str | None, return_annotation: str | None
+                   ) -> tuple[str | None, str | None]:
+    """Show ``ArrayLike | None`` for an alias in a union (Sphinx prints its wrapper's repr)."""
+    def tidy(text: str | None) -> str | None:
+        return None if text is None else _FORWARD_REF.sub(r"\1", text)
+
+    return tidy(signature), tidy(return_annotation)
+
+
+Importer = Callable[..., tuple[Any, Any, str]]
+
+
+def _prefer_modules(import_by_name: Importer) -> Importer:
+    """Wrap autosummary's importer so that a module shadowed by a name in its package is found.
+
+    ``biqs.solvers.integrate`` is both a module and, in ``biqs.solvers``'s
+    namespace, the function it defines; autosummary resolves ``package.name``
+    as an attribute first and would document the module's page as the
+    function.  A name that is an importable module means the module.
+    """
+
+    def resolve(name: str, *args: Any, **kwargs: Any) -> tuple[Any, Any, str]:
+        found = import_by_name(name, *args, **kwargs)
+        if not inspect.ismodule(found[0]) and "." in name:
+            try:
+                module = importlib.import_module(name)
+            except ImportError:
+                return found
+            return module, None, name
+        return found
+
+    resolve.prefers_modules = True  # type: ignore[attr-defined]
+    return resolve
+
+
+def setup(app: Any) -> dict[str, Any]:
+    """Register the directive and the event handlers; make autosummary find shadowed modules."""
+    app.add_directive("biqs-command-help", CommandHelp)
+    app.connect("autodoc-process-docstring", drop_type_docstring, priority=100)
+    app.connect("missing-reference", resolve_reexport)
+    app.connect("autodoc-process-signature", tidy_signature)
+    from sphinx.ext import autosummary
+
+    importer = getattr(autosummary, "_import_by_name", None)   # Sphinx >= 7.1
+    if importer is not None and not getattr(importer, "prefers_modules", False):
+        autosummary._import_by_name = _prefer_modules(autosummary._import_by_name)
+    return {"parallel_read_safe": True}
