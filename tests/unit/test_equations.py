@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import biqs
-from biqs.models.equations import CentreOfMass, accelerations, state_derivative, tangent_matrix
+from biqs.models.equations import (CentreOfMass, accelerations, dynamic_stiffness,
+                                   state_derivative, tangent_matrix)
 from biqs.models.linear import linear_state_matrix
 
 
@@ -41,3 +42,16 @@ def test_centre_of_mass_split_is_eq_18_in_other_coordinates():
     A = split.relative_tangent_matrix(q_u, q_v)
     assert A[1, 0] == pytest.approx(-q_u / float(split.reduced_mass))
     assert float(split.reduced_mass) == pytest.approx(200 / 102)
+
+
+@pytest.mark.parametrize("kb", [0.0, 300.0])
+def test_dynamic_stiffness_is_the_state_matrix_in_the_laplace_domain(kb):
+    """Z(s) Y = [1, 0] and (s I - A) x = [0, 0, 1/m1, 0] give the same amplitudes."""
+    model = biqs.BIQS(biqs.Params(kb=kb))
+    k, c = float(model.linear_stiffness), float(model.linear_damping)
+    A = tangent_matrix(model, k, c)
+    for s in (0.7j, 3.1 + 2.0j, 9.5j):
+        Z11, Z12, Z22 = dynamic_stiffness(model, s, k, c)
+        Y = np.linalg.solve(np.array([[Z11, Z12], [Z12, Z22]]), [1.0, 0.0])
+        x = np.linalg.solve(s * np.eye(4) - A, [0.0, 0.0, 1.0 / float(model.m1), 0.0])
+        np.testing.assert_allclose(Y, x[:2], rtol=1e-12)

@@ -31,7 +31,7 @@ from numpy.typing import ArrayLike
 
 from .base import Isolator
 
-__all__ = ["accelerations", "state_derivative", "tangent_matrix", "CentreOfMass"]
+__all__ = ["accelerations", "state_derivative", "tangent_matrix", "dynamic_stiffness", "CentreOfMass"]
 
 
 def accelerations(model: Isolator, q: ArrayLike, force: ArrayLike, y2: ArrayLike
@@ -94,6 +94,31 @@ def tangent_matrix(model: Isolator, dq_du: ArrayLike, dq_ddu: ArrayLike) -> np.n
     A[..., 3, 0], A[..., 3, 1] = k / m2, -(k + kb) / m2
     A[..., 3, 2], A[..., 3, 3] = c / m2, -c / m2
     return A
+
+
+def dynamic_stiffness(model: Isolator, s: ArrayLike, dq_du: ArrayLike, dq_ddu: ArrayLike
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The linearised Eq. (18) in the Laplace domain: ``Z(s) = M s^2 + C s + K``.
+
+    With the internal force linearised as ``Q ~ dq_du u + dq_ddu u'``, the
+    forced motion ``F = A e^{st}`` has amplitudes ``Z [Y1, Y2] = [A, 0]``.
+
+    Parameters
+    ----------
+    model : Isolator
+    s : array_like
+        Laplace variable, e.g. ``1j * omega``, shape ``(P,)`` or broadcastable.
+    dq_du, dq_ddu : array_like
+        Stiffness ``dQ/du`` and damping ``dQ/du'`` of the linearisation.
+
+    Returns
+    -------
+    Z11, Z12, Z22 : ndarray
+        The entries of the symmetric 2x2 matrix ``Z`` (``Z21 = Z12``).
+    """
+    s = np.asarray(s)
+    q = np.asarray(dq_ddu) * s + np.asarray(dq_du)
+    return model.m1 * s**2 + q, -q, model.m2 * s**2 + q + model.kb
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,7 @@ from numpy.typing import ArrayLike
 from .._validation import as_real, check_positive_integer
 from ..errors import GeometryLimitError, ParameterError
 from ..models.base import Isolator
+from ..models.equations import dynamic_stiffness
 
 __all__ = ["HarmonicBasis", "HarmonicBalance", "Evaluation", "default_samples", "half_peak_to_peak"]
 
@@ -328,14 +329,9 @@ class HarmonicBalance:
     def linear_guess(self, omega: ArrayLike) -> np.ndarray:
         """Exact HB solution of the linearised isolator (first harmonic only)."""
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
-        k = float(self.model.linear_stiffness)
-        c = float(self.model.linear_damping)
-        m1, m2, kb = self.m1, self.m2, self.kb
         # complex amplitudes: [-w^2 M + i w C + K] Y = [A, 0]
-        s = 1j * omega
-        Z11 = m1 * s**2 + c * s + k
-        Z12 = -(c * s + k)
-        Z22 = m2 * s**2 + c * s + k + kb
+        Z11, Z12, Z22 = dynamic_stiffness(self.model, 1j * omega, float(self.model.linear_stiffness),
+                                          float(self.model.linear_damping))
         det = Z11 * Z22 - Z12 * Z12
         Y1 = self.force_amplitude * Z22 / det
         Y2 = -self.force_amplitude * Z12 / det
