@@ -136,7 +136,7 @@ def run() -> dict:
 
     start = time.perf_counter()
     cont = frequency_response(iso, [OMEGA[0], OMEGA[-1]], FORCE, harmonics=1,
-                              method="continuation", stability=False)
+                              strategy="continuation", stability=False)
     t_cont = time.perf_counter() - start
 
     rel = np.max(np.abs(ours.amplitude_y1 - theirs) / theirs)

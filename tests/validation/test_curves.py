@@ -7,21 +7,13 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 import biqs
+
+from ..closed_forms import smd_receptance
 from biqs.analysis.curves import Peak
 from biqs.analysis.frequency_response import frequency_response
 
 REF = biqs.Params()
 SOFT = biqs.Params(c=0.02, Cd=0.0)   # lightly damped: the response folds back at F = 0.5
-
-
-def smd_receptance(p, smd, omega, A):
-    """Closed form: relative motion m_eq u'' + Cd u' + k u = (m_eq/m1) F; M yc'' = F."""
-    M = p.m1 + p.m2
-    meq = p.m1 * p.m2 / M
-    k, cd = float(smd.k), float(smd.Cd)
-    U = (meq / p.m1) * A / (k - meq * omega**2 + 1j * cd * omega)
-    Yc = -A / (M * omega**2)
-    return np.abs(Yc + p.m2 / M * U), np.abs(Yc - p.m1 / M * U)
 
 
 def closed_form_maximum(fun, lo, hi):

@@ -6,6 +6,8 @@ import numpy as np
 import pytest
 
 import biqs
+
+from ..closed_forms import smd_receptance
 from biqs.analysis.frequency_response import (frequency_response, peaks,
                                               steady_state_amplitudes)
 from biqs.errors import ConvergenceError, GeometryLimitError, ParameterError
@@ -16,16 +18,6 @@ from biqs.solvers.nonlinear import newton, oia
 from biqs.solvers.stability import floquet_multipliers
 
 REF = biqs.Params()
-
-
-def smd_receptance(p, smd, omega, A):
-    """Closed form: relative motion m_eq u'' + Cd u' + k u = (m_eq/m1) F; M yc'' = F."""
-    M = p.m1 + p.m2
-    meq = p.m1 * p.m2 / M
-    k, cd = float(smd.k), float(smd.Cd)
-    U = (meq / p.m1) * A / (k - meq * omega**2 + 1j * cd * omega)
-    Yc = -A / (M * omega**2)
-    return np.abs(Yc + p.m2 / M * U), np.abs(Yc - p.m1 / M * U)
 
 
 @pytest.mark.parametrize("harmonics", [1, 3])
