@@ -1,7 +1,8 @@
 """Run every benchmark (``make bench``) and write ``benchmarks/out/<name>.json``.
 
 Each benchmark times biqs against the obvious alternative a researcher would
-write, in the same run, and reports the speed ratio and the accuracy.
+write, in the same run, and reports the speed ratio and the accuracy; the
+README's benchmark table is then rewritten from the results.
 Wall-clock numbers vary with the machine; the ratios are what to compare.
 """
 
@@ -17,6 +18,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 import bench_frf  # noqa: E402
 import bench_impulse  # noqa: E402
 import bench_reproduce  # noqa: E402
+import readme_table  # noqa: E402
 
 BENCHMARKS = {"impulse": bench_impulse.run, "frf": bench_frf.run,
               "reproduce": bench_reproduce.run}
@@ -31,6 +33,7 @@ def main(names: list[str]) -> None:
         result["wall_seconds"] = time.perf_counter() - start
         (out / f"{name}.json").write_text(json.dumps(result, indent=2))
         print(json.dumps(result, indent=2))
+    readme_table.write(out)         # the README's table: the numbers of this run
 
 
 if __name__ == "__main__":

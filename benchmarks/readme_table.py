@@ -1,0 +1,73 @@
+"""The README's benchmark table, rendered from the results of ``make bench``.
+
+``benchmarks/run.py`` calls :func:`write` after the benchmarks, so the numbers
+in README.md between ``<!-- begin: benchmarks -->`` and ``<!-- end: benchmarks -->``
+are those of the latest run on this machine, never typed by hand.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from biqs.paper.readme import update
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def _s(seconds: float) -> str:
+    return f"{1000 * seconds:.3g} ms" if seconds < 0.1 else f"{seconds:.3g} s"
+
+
+def render(results: dict[str, dict]) -> str:
+    """The Markdown table of the benchmark results (``name -> JSON of bench_<name>``)."""
+    rows = ["| benchmark | biqs | alternative | ratio | accuracy |", "|---|---|---|---|---|"]
+    if "impulse" in results:
+        r = results["impulse"]
+        rows.append(
+            f"| impulse responses of {r['designs']:,} random designs ({r['t_end']:g} s, "
+            f"{r['steps_per_period']} steps per natural period) | batched RK4: "
+            f"{_s(r['biqs_batched_rk4_s'])} (best of 3) | `solve_ivp` (DOP853, rtol 1e-9) per "
+            f"design: {_s(r['solve_ivp_dop853_per_design_s'])} | {r['speed_ratio']:.3g}× | every "
+            f"metric within {r['worst_metric_difference']:.2g} relative |")
+    if "frf" in results:
+        r = results["frf"]
+        newton = _s(r["biqs_newton_sweep_s"])
+        rows.append(
+            f"| HB1 curve of the reference design, 1,000 frequencies 0.3–30, `F = 2 cos ωt` | "
+            f"Newton sweep: {newton} (best of 5) | `fsolve` per frequency, numerical Jacobian, "
+            f"warm-started: {_s(r['fsolve_per_frequency_s'])} | {r['speed_ratio_vs_fsolve']:.3g}× | "
+            f"amplitudes within {r['max_relative_difference_vs_fsolve']:.2g} |")
+        m = r.get("mousai_hb1")
+        if isinstance(m, dict):
+            rows.append(
+                f"| same curve with [mousai](https://pypi.org/project/mousai/) (`hb_time`, "
+                f"relative coordinates, warm-started) | {newton} | {_s(m['seconds'])} | "
+                f"{m['speed_ratio_biqs_over_mousai']:.3g}× | mousai's HB1 collocates on 3 time "
+                f"points: median {100 * m['median_relative_difference']:.2g} %, at most "
+                f"{100 * m['max_relative_difference']:.2g} % (at ω = "
+                f"{m['omega_of_max_difference']:.3g}) off the Galerkin HB1 |")
+        rows.append(
+            f"| same curve, OIA instead of Newton | {_s(r['biqs_oia_sweep_s'])} "
+            f"({r['oia_iterations_total']:,} iterations against Newton's "
+            f"{r['newton_iterations_total']:,}) | Newton | OIA {r['oia_time_over_newton']:.3g}× "
+            f"slower | {r['oia_vs_newton_max_relative_difference']:.2g} |")
+        rows.append(f"| same curve by continuation | {r['continuation_points']:,} points, "
+                    f"{r['continuation_ms_per_point']:.3g} ms per point | | | |")
+        rows.append(f"| same curve with Floquet stability of every point | "
+                    f"{_s(r['biqs_newton_sweep_with_floquet_s'])} | | | |")
+    if "reproduce" in results:
+        r = results["reproduce"]
+        figures = {k: v for k, v in r["seconds"].items() if k.startswith("fig")}
+        slowest = max(figures, key=figures.get)
+        rows.append(
+            f"| `make reproduce` after installation: {len(figures)} figures, their data, the "
+            f"claims | {r['total_seconds']:.3g} s (Fig. {int(slowest[3:])}: "
+            f"{figures[slowest]:.2g} s, claims: {r['seconds'].get('claims', 0):.2g} s) | | | |")
+    return "\n".join(rows)
+
+
+def write(out: Path, readme: Path = README) -> None:
+    """Rewrite the README's benchmark table from every ``out/*.json`` there is."""
+    results = {p.stem: json.loads(p.read_text()) for p in sorted(out.glob("*.json"))}
+    readme.write_text(update(readme.read_text(), {"benchmarks": render(results)}))

@@ -1,0 +1,41 @@
+"""The README's benchmark table is rendered from benchmark results (not typed)."""
+
+import sys
+from pathlib import Path
+
+BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
+sys.path.insert(0, str(BENCHMARKS))
+
+import readme_table  # noqa: E402
+
+from .test_markdown_tables import bad_rows  # noqa: E402
+
+RESULTS = {
+    "impulse": {"designs": 1000, "t_end": 8.0, "steps_per_period": 140,
+                "biqs_batched_rk4_s": 1.25, "solve_ivp_dop853_per_design_s": 30.0,
+                "speed_ratio": 24.0, "worst_metric_difference": 5.5e-7},
+    "frf": {"biqs_newton_sweep_s": 0.009, "fsolve_per_frequency_s": 0.9,
+            "speed_ratio_vs_fsolve": 100.0, "max_relative_difference_vs_fsolve": 8e-11,
+            "mousai_hb1": "not installed", "biqs_oia_sweep_s": 0.35,
+            "oia_iterations_total": 52505, "newton_iterations_total": 3416,
+            "oia_time_over_newton": 38.0, "oia_vs_newton_max_relative_difference": 1.5e-10,
+            "continuation_points": 1311, "continuation_ms_per_point": 0.86,
+            "biqs_newton_sweep_with_floquet_s": 0.16},
+    "reproduce": {"total_seconds": 26.0, "seconds": {"fig05": 0.7, "fig08": 3.5, "claims": 2.8}},
+}
+
+
+def test_the_table_shows_the_numbers_of_the_run(tmp_path):
+    table = readme_table.render(RESULTS)
+    assert bad_rows(table) == []
+    assert "| 24× |" in table and "30 s" in table and "52,505" in table and "Fig. 8: 3.5 s" in table
+    assert "mousai" not in table           # not installed: no row
+    readme = tmp_path / "README.md"
+    readme.write_text("intro\n<!-- begin: benchmarks -->\nold\n<!-- end: benchmarks -->\nend\n")
+    out = tmp_path / "out"
+    out.mkdir()
+    for name, result in RESULTS.items():
+        (out / f"{name}.json").write_text(__import__("json").dumps(result))
+    readme_table.write(out, readme)
+    text = readme.read_text()
+    assert "old" not in text and table in text and text.endswith("end\n")
