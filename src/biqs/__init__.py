@@ -14,8 +14,9 @@ from . import errors
 from .analysis.frequency_response import (FrequencyResponse, frequency_response,
                                           steady_state_amplitudes)
 from .analysis.impulse import ImpulseMetrics, ImpulseResponse, impulse_response
+from .analysis.transient import TransientResponse, transient_response
 from .errors import ConvergenceError, GeometryLimitError, ParameterError
-from .models import BIQS, SMD, Constant, Harmonic, natural_frequencies
+from .models import BIQS, SMD, Constant, Harmonic, loads, natural_frequencies
 from .params import Params
 
 __version__ = "0.1.0"
@@ -23,6 +24,7 @@ __version__ = "0.1.0"
 __all__ = [
     "Params", "BIQS", "SMD", "Harmonic", "Constant", "natural_frequencies",
     "impulse_response", "ImpulseResponse", "ImpulseMetrics",
+    "loads", "transient_response", "TransientResponse",
     "frequency_response", "FrequencyResponse", "steady_state_amplitudes",
     "ParameterError", "GeometryLimitError", "ConvergenceError", "errors",
 ]

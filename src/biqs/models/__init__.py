@@ -1,5 +1,6 @@
 """Isolator models: the BIQS (exact and Taylor forms), the SMD, kinematics, forces."""
 
+from . import loads
 from .base import Isolator
 from .biqs import BIQS, FORMS, taylor_alphas, taylor_gammas, true_alpha4
 from .forcing import Constant, Harmonic, as_forcing
@@ -7,5 +8,5 @@ from .linear import natural_frequencies
 from .polynomial import PolynomialIsolator
 from .smd import SMD
 
-__all__ = ["Isolator", "BIQS", "FORMS", "SMD", "Harmonic", "Constant", "as_forcing",
+__all__ = ["loads", "Isolator", "BIQS", "FORMS", "SMD", "Harmonic", "Constant", "as_forcing",
            "natural_frequencies", "PolynomialIsolator", "taylor_alphas", "taylor_gammas", "true_alpha4"]

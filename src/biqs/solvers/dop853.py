@@ -23,9 +23,13 @@ __all__ = ["integrate_dop853", "dop853_one_design"]
 
 
 def dop853_one_design(model: Isolator, forcing: Callable, y0: np.ndarray, t_out: np.ndarray,
-                      rtol: float, atol: float, design: int | None = None
+                      rtol: float, atol: float, design: int | None = None,
+                      forcing_m2: Callable | None = None, breakpoints: tuple[float, ...] = ()
                       ) -> tuple[np.ndarray, int, int]:
     """DOP853 of one design from ``t = 0`` to ``t_out[-1]``.
+
+    The integration restarts at every time of ``breakpoints`` (where the force
+    or its slope is not smooth), so that no step straddles a pulse's corner.
 
     Parameters
     ----------
@@ -37,16 +41,45 @@ def dop853_one_design(model: Isolator, forcing: Callable, y0: np.ndarray, t_out:
         Output times.
     design : int, optional
         The design's index in the caller's batch (for the error message).
+    forcing_m2 : callable, optional
+        External force on ``m2``.
+    breakpoints : tuple of float
+        Times at which to restart the integration.
 
     Returns
     -------
     history : ndarray, shape (nt, 4)
     n_steps, n_evaluations : int
     """
+    t_final = float(t_out[-1])
+    cuts = sorted({float(b) for b in breakpoints if 0.0 < b < t_final})
+    if cuts:
+        edges = [0.0] + cuts + [t_final]
+        history = np.empty((t_out.size, 4))
+        y, n_steps, n_eval = np.asarray(y0, dtype=float), 0, 0
+        for k, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+            last = k == len(edges) - 2
+            pick = (t_out >= a) & ((t_out <= b) if last else (t_out < b))
+            part, ns, nf = _dop853_segment(model, forcing, y, np.concatenate(
+                [t_out[pick], [b]]), rtol, atol, design, forcing_m2, a)
+            history[pick] = part[:-1]
+            y, n_steps, n_eval = part[-1], n_steps + ns, n_eval + nf
+        return history, n_steps, n_eval
+    return _dop853_segment(model, forcing, y0, t_out, rtol, atol, design, forcing_m2, 0.0)
+
+
+def _dop853_segment(model: Isolator, forcing: Callable, y0: np.ndarray, t_out: np.ndarray,
+                    rtol: float, atol: float, design: int | None,
+                    forcing_m2: Callable | None, t_start: float
+                    ) -> tuple[np.ndarray, int, int]:
+    """DOP853 of one design from ``t_start`` to ``t_out[-1]`` (one smooth stretch)."""
     lo, hi = float(model.u_min), float(model.u_max)
 
     def fun(t: float, y: np.ndarray) -> np.ndarray:
-        return state_derivative(model, forcing, t, y)
+        dy = state_derivative(model, forcing, t, y)
+        if forcing_m2 is not None:
+            dy[3] += forcing_m2(t) / model.m2
+        return dy
 
     def lower(t: float, y: np.ndarray) -> float:
         return y[0] - y[1] - lo
@@ -60,7 +93,7 @@ def dop853_one_design(model: Isolator, forcing: Callable, y0: np.ndarray, t_out:
             event.terminal = True  # type: ignore[attr-defined]
             events.append(event)
     with np.errstate(invalid="ignore", divide="ignore"):
-        sol = solve_ivp(fun, (0.0, float(t_out[-1])), y0, method="DOP853", dense_output=True,
+        sol = solve_ivp(fun, (t_start, float(t_out[-1])), y0, method="DOP853", dense_output=True,
                         rtol=rtol, atol=atol, events=events or None)
     u_last = float(sol.y[0, -1] - sol.y[1, -1])
     near = lo if abs(u_last - lo) < abs(u_last - hi) else hi
@@ -84,7 +117,8 @@ def dop853_one_design(model: Isolator, forcing: Callable, y0: np.ndarray, t_out:
 
 def integrate_dop853(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarray,
                      steps: np.ndarray, batch: tuple[int, ...], rtol: float, atol: float,
-                     on_design: Callable[[int], None] | None = None
+                     on_design: Callable[[int], None] | None = None,
+                     forcing_m2: Callable | None = None, breakpoints: tuple[float, ...] = ()
                      ) -> tuple[list[np.ndarray], int, int]:
     """DOP853 for every design of a batch, on each design's own output grid.
 
@@ -96,6 +130,8 @@ def integrate_dop853(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.n
         Output spacing and number of output steps of each design.
     on_design : callable, optional
         Called with the index of each design when it is done (progress).
+    forcing_m2, breakpoints
+        As :func:`dop853_one_design`.
 
     Returns
     -------
@@ -116,8 +152,14 @@ def integrate_dop853(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.n
             value = np.asarray(forcing(t), dtype=float)
             return np.broadcast_to(value, batch)[b] if b is not None else value
 
+        def f2_b(t: float, b: int | None = b) -> np.ndarray:
+            value = np.asarray(forcing_m2(t), dtype=float)     # type: ignore[misc]
+            return np.broadcast_to(value, batch)[b] if b is not None else value
+
         hist, ns, nf = dop853_one_design(sub, f_b, y[:, b] if b is not None else y,
-                                         dtb * np.arange(nb + 1), rtol, atol, design=b)
+                                         dtb * np.arange(nb + 1), rtol, atol, design=b,
+                                         forcing_m2=None if forcing_m2 is None else f2_b,
+                                         breakpoints=breakpoints)
         if b is None:
             history[: nb + 1] = hist
         else:
@@ -131,4 +173,6 @@ def integrate_dop853(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.n
     with np.errstate(invalid="ignore"):
         q = model.force(series[0] - series[1], series[2] - series[3])
         series.extend(accelerations(model, q, forcing(tt), series[1]))
+        if forcing_m2 is not None:
+            series[5] = series[5] + forcing_m2(tt) / model.m2
     return series, steps_taken, n_eval

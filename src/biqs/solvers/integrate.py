@@ -153,7 +153,9 @@ def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
               forcing: ForcingLike = None, y0: ArrayLike | None = None,
               impulse: ArrayLike = 0.0, impulse_m2: ArrayLike = 0.0,
               method: str | ButcherTableau = "rk4", rtol: float = 1e-10, atol: float = 1e-13,
-              check_step: bool = True, progress: bool | None = None) -> TimeResponse:
+              check_step: bool = True, progress: bool | None = None,
+              forcing_m2: ForcingLike = None, breakpoints: tuple[float, ...] = ()
+              ) -> TimeResponse:
     """Integrate the equations of motion (Eq. 18) from ``t = 0`` to ``t_end``.
 
     Parameters
@@ -182,6 +184,11 @@ def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
     progress : bool or None
         A progress bar over simulated time on stderr: always (True), never
         (False), or when stderr is a terminal and the run is long (None).
+    forcing_m2 : None, number or callable ``F2(t)``
+        External force on the platform ``m2``.
+    breakpoints : tuple of float
+        Times where the forces are not smooth (a pulse's corners):
+        ``"dop853"`` restarts there instead of stepping over them.
 
     Returns
     -------
@@ -216,9 +223,11 @@ def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
     check_positive("rtol", rtol)
     check_nonnegative("atol", atol)
     force = as_forcing(forcing)
+    force_m2 = None if forcing_m2 is None else as_forcing(forcing_m2)
     y = _initial_state(model, y0, impulse, impulse_m2)
     try:
         batch = np.broadcast_shapes(model.batch_shape, y.shape[1:], np.shape(force(0.0)),
+                                    np.shape(force_m2(0.0)) if force_m2 else (),
                                     dt_arr.shape, t_end_arr.shape)
     except ValueError:
         raise ParameterError("the model, y0, impulses, forcing, dt and t_end have incompatible "
@@ -252,12 +261,14 @@ def integrate(model: Isolator, t_end: ArrayLike, dt: ArrayLike = 0.01, *,
         if tableau is not None:
             dt_rk = np.broadcast_to(dt_arr, batch).copy() if dt_arr.ndim else dt_arr
             series, n_eval = integrate_rk(model, force, y, dt_rk, n_steps, tableau,
-                                          on_steps=lambda k: bar.advance(k * horizon / n_steps))
+                                          on_steps=lambda k: bar.advance(k * horizon / n_steps),
+                                          forcing_m2=force_m2)
             steps_taken = n_steps
         else:
             series, steps_taken, n_eval = integrate_dop853(
                 model, force, y, dt_arr, steps, batch, rtol, atol,
-                on_design=lambda b: bar.advance(horizon))
+                on_design=lambda b: bar.advance(horizon), forcing_m2=force_m2,
+                breakpoints=tuple(breakpoints))
 
     index = np.arange(n_steps + 1).reshape((-1,) + (1,) * len(batch))
     if per_design and np.any(steps < n_steps):

@@ -230,7 +230,8 @@ def explicit_rk(deriv: Derivative, z: np.ndarray, dt: np.ndarray, n_steps: int,
 
 def integrate_rk(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarray,
                  n_steps: int, tableau: ButcherTableau = RK4,
-                 on_steps: Callable[[int], None] | None = None) -> tuple[list[np.ndarray], int]:
+                 on_steps: Callable[[int], None] | None = None,
+                 forcing_m2: Callable | None = None) -> tuple[list[np.ndarray], int]:
     """Batched fixed-step integration of Eq. (18).
 
     Parameters
@@ -239,6 +240,8 @@ def integrate_rk(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarr
         Initial state ``[y1, y2, y1', y2']`` (after the impulses).
     dt : float or ndarray of shape ``batch``
         Step(s).
+    forcing_m2 : callable, optional
+        External force ``F2(t)`` on the platform ``m2`` (added to Eq. 14).
 
     Returns
     -------
@@ -255,7 +258,7 @@ def integrate_rk(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarr
     same up to rounding, at half the cost (and the centre of mass is dropped
     from the state when there is no force).
     """
-    zero_force = isinstance(forcing, Constant) and not np.any(forcing.value)
+    zero_force = isinstance(forcing, Constant) and not np.any(forcing.value) and forcing_m2 is None
     n_eval = n_steps * tableau.stages + 1
     if np.any(model.kb):
         def full(t: np.ndarray | None, yj: np.ndarray, out: np.ndarray) -> None:
@@ -263,6 +266,8 @@ def integrate_rk(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarr
             out[0] = yj[2]
             out[1] = yj[3]
             out[2], out[3] = accelerations(model, q, 0.0 if t is None else forcing(t), yj[1])
+            if forcing_m2 is not None and t is not None:
+                out[3] += forcing_m2(t) / model.m2
 
         hy, ry = explicit_rk(full, y, dt, n_steps, lambda z: z[0] - z[1], lambda z: z[2] - z[3],
                              model, tableau, needs_time=not zero_force, on_steps=on_steps)
@@ -274,15 +279,24 @@ def integrate_rk(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarr
     u0, du0, yc0, vc0 = split.split(y)
     z = np.stack([u0, du0] if zero_force else [u0, du0, yc0, vc0])
 
+    def forces(t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        # (the force on m1 equivalent for u, the total force on the centre of mass):
+        # u'' = (F1 - (m1/m2) F2) / m1 - Q / m_eq and y_c'' = (F1 + F2) / M
+        f = forcing(t)
+        if forcing_m2 is None:
+            return f, f
+        f2 = forcing_m2(t)
+        return f - (split.m1 / split.m2) * f2, f + f2
+
     def relative(t: np.ndarray | None, zj: np.ndarray, out: np.ndarray) -> None:
         out[0] = zj[1]
         if t is None:
             scaled_kernel(zj[0], zj[1], out[1, ...])
         else:
-            f = forcing(t)
+            f, fc = forces(t)
             out[1] = split.relative_acceleration(kernel(zj[0], zj[1], out[1, ...]), f)
             out[2] = zj[3]
-            out[3] = split.centre_acceleration(f)
+            out[3] = split.centre_acceleration(fc)
 
     def relative_one(t: np.ndarray | None, zj: np.ndarray, out: np.ndarray) -> None:
         # one design: scalar arithmetic beats in-place array calls
@@ -291,10 +305,10 @@ def integrate_rk(model: Isolator, forcing: Callable, y: np.ndarray, dt: np.ndarr
         if t is None:
             out[1] = split.relative_acceleration(q)
         else:
-            f = forcing(t)
+            f, fc = forces(t)
             out[1] = split.relative_acceleration(q, f)
             out[2] = zj[3]
-            out[3] = split.centre_acceleration(f)
+            out[3] = split.centre_acceleration(fc)
 
     hz, rz = explicit_rk(relative if z.ndim > 1 else relative_one, z, dt, n_steps,
                          lambda zz: zz[0], lambda zz: zz[1], model, tableau,

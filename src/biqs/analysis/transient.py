@@ -1,0 +1,187 @@
+"""Response to any capture load: an ideal impulse, a finite pulse or a measured force.
+
+The ideal impulse (Eq. 17) is an initial velocity, as in
+:func:`~biqs.analysis.impulse.impulse_response`.  A finite load ``F(t)`` enters
+Eq. (13) (on ``m1``) or Eq. (14) (on ``m2``) as an external force, integrated
+from rest with
+
+* ``"rk4"`` (or any tableau): the fixed step must resolve the load.  A load
+  active for less than :data:`MIN_STEPS_PER_PULSE` steps is **refused**
+  (:class:`~biqs.errors.ParameterError` naming ``dt``, the duration and the
+  largest ``dt`` allowed); it is not sub-stepped.  Where the force jumps (the
+  end of a rectangular or sawtooth pulse), the step must land on the jump:
+  the integration stops there and restarts, so that every Runge-Kutta stage
+  sees the force from its own side of the jump (a jump off the grid is refused).
+* ``"dop853"``: the adaptive reference restarts at every corner of the load
+  (its ``breakpoints``), so no step straddles one.
+
+The metrics are those of Section 4.6 (:class:`~biqs.analysis.impulse.ImpulseMetrics`,
+accelerations in m/s² and mg).  With ``kb = 0`` the drift removed from the
+displacements is ``v_d t`` with ``v_d = I / (m1 + m2)``; after a pulse the
+centre of mass lags that line by ``v_d t_c`` (``t_c`` the pulse's centroid,
+``T / 2`` for the symmetric pulses), which stays in ``y_i - v_d t``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import as_real_array
+from ..errors import ParameterError
+from ..models.base import Isolator
+from ..models.loads import ForceHistory, Impulse, Load, Pulse
+from ..solvers.integrate import TimeResponse, integrate
+from ..solvers.rk import ButcherTableau
+from .impulse import ImpulseResponse, impulse_metrics, impulse_response
+
+__all__ = ["TransientResponse", "transient_response", "MIN_STEPS_PER_PULSE"]
+
+#: A fixed step must fit this many times into the time a load is active.
+MIN_STEPS_PER_PULSE = 10
+
+
+@dataclass(frozen=True)
+class TransientResponse(ImpulseResponse):
+    """Time history after a load, with its metrics (an :class:`ImpulseResponse` plus the load).
+
+    ``impulse`` is the load's integral ``int F dt`` (N s); ``load`` the load itself.
+    """
+
+    load: Load | None = None
+
+
+def _check_load(load: object) -> None:
+    if not isinstance(load, (Impulse, Pulse, ForceHistory)):
+        raise ParameterError(f"load must be an Impulse, a pulse or a ForceHistory, got "
+                             f"{type(load).__name__}", field="load", value=repr(load))
+
+
+def _check_fixed_step(load: Pulse | ForceHistory, dt: np.ndarray) -> None:
+    """Refuse a fixed step that does not resolve the load or misses one of its jumps."""
+    start = float(load.t[0]) if isinstance(load, ForceHistory) else 0.0
+    active = load.duration - start
+    dt_max = float(np.max(dt))
+    limit = active / MIN_STEPS_PER_PULSE
+    if dt_max > limit * (1 + 1e-9):
+        raise ParameterError(
+            f"dt = {dt_max:g} s is too coarse for a load active for {active:g} s: the fixed-step "
+            f"integrator needs at least {MIN_STEPS_PER_PULSE} steps across it, use "
+            f"dt <= {limit:.6g} (or method dop853)", field="dt", value=dt_max, limit=limit)
+    if load.jumps and dt.ndim:
+        raise ParameterError("a load whose force jumps needs one dt for all designs with a "
+                             "fixed-step integrator", field="dt", value=dt.tolist())
+    for jump in load.jumps:
+        steps = jump / dt_max
+        if abs(steps - round(steps)) > 1e-6 * max(steps, 1.0):
+            raise ParameterError(
+                f"the force jumps at t = {jump:g} s, which is not a multiple of dt = {dt_max:g} s: "
+                f"a fixed step must land on the jump (choose dt = {jump:g} / N, N >= "
+                f"{MIN_STEPS_PER_PULSE}, or method dop853)", field="dt", value=dt_max,
+                limit=jump / max(round(steps), 1))
+
+
+def _on_its_side(load: Load, a: float, b: float):
+    """The force on ``[a, b]`` in the segment's own time ``t - a``, its end value the left limit."""
+    inside = np.nextafter(b, a)
+
+    def force(t: ArrayLike) -> np.ndarray:
+        return load(np.clip(np.asarray(t) + a, a, inside))
+    return force
+
+
+def _join(parts: list[TimeResponse], starts: list[float], model: Isolator) -> TimeResponse:
+    """One response from consecutive segments (each later one's first sample replaces the end)."""
+    names = ("y1", "y2", "v1", "v2", "a1", "a2")
+    series = {n: np.concatenate([getattr(p, n)[:-1] for p in parts[:-1]] + [getattr(parts[-1], n)])
+              for n in names}
+    t = np.concatenate([p.t[:-1] + a for p, a in zip(parts[:-1], starts[:-1])] +
+                       [parts[-1].t + starts[-1]])
+    return TimeResponse(t=t, **series, method=parts[0].method, dt=parts[0].dt,
+                        n_steps=sum(p.n_steps for p in parts),
+                        n_evaluations=sum(p.n_evaluations for p in parts), model=model)
+
+
+def transient_response(model: Isolator, load: Load, t_end: ArrayLike = 10.0,
+                       dt: ArrayLike = 0.01, method: str | ButcherTableau = "rk4", *,
+                       progress: bool | None = None, **options) -> TransientResponse:
+    """Response of an isolator at rest to a capture load (Section 4.6, any load).
+
+    Parameters
+    ----------
+    model : Isolator
+        Any isolator, one design or a batch of ``B``.
+    load : Impulse, Pulse or ForceHistory
+        The load (:mod:`biqs.models.loads`), on ``m1`` or ``m2``.
+    t_end, dt : float or array of shape (B,)
+        Duration and time step (output spacing for ``"dop853"``); ``t_end``
+        must cover the load.
+    method : {"rk4", "dop853"} or ButcherTableau
+    progress : bool or None
+        Progress bar (see :func:`biqs.solvers.integrate`).
+    **options
+        Passed to :func:`biqs.solvers.integrate` (``rtol``, ``atol``, ``check_step``).
+
+    Returns
+    -------
+    TransientResponse
+        Arrays of shape ``(nt,)`` or ``(nt, B)``; metrics as
+        :func:`~biqs.analysis.impulse.impulse_metrics`.
+
+    Raises
+    ------
+    ParameterError
+        A load that is not one, a load longer than ``t_end``, or a fixed step
+        that does not resolve the load (see the module notes).
+
+    Examples
+    --------
+    >>> import biqs
+    >>> pulse = biqs.loads.HalfSine(impulse=0.6, duration=0.05)
+    >>> r = transient_response(biqs.SMD.equivalent(biqs.Params()), pulse, t_end=2.0, dt=0.005)
+    >>> round(float(r.metrics.drift_velocity * 102), 6)     # momentum = impulse
+    0.6
+    """
+    _check_load(load)
+    if isinstance(load, Impulse):
+        on_m1 = load.on == "m1"
+        r = impulse_response(model, impulse=load.impulse if on_m1 else 0.0, t_end=t_end, dt=dt,
+                             method=method, impulse_m2=0.0 if on_m1 else load.impulse,
+                             progress=progress, **options)
+        return TransientResponse(impulse=load.impulse, response=r.response, metrics=r.metrics,
+                                 load=load)
+    t_end_arr = as_real_array("t_end", t_end, max_ndim=1)
+    dt_arr = as_real_array("dt", dt, max_ndim=1)
+    if np.any(t_end_arr < load.duration):
+        raise ParameterError(f"the load lasts until t = {load.duration:g} s, longer than t_end = "
+                             f"{float(np.min(t_end_arr)):g} s", field="t_end",
+                             value=float(np.min(t_end_arr)), limit=load.duration)
+    adaptive = isinstance(method, str) and method == "dop853"
+    side = {"forcing": None, "forcing_m2": None}
+    key = "forcing" if load.on == "m1" else "forcing_m2"
+    if adaptive or not load.jumps:
+        if not adaptive:
+            _check_fixed_step(load, dt_arr)
+        side[key] = load
+        response = integrate(model, t_end, dt, method=method, progress=progress,
+                             breakpoints=load.breakpoints if adaptive else (), **side, **options)
+    else:
+        _check_fixed_step(load, dt_arr)
+        if t_end_arr.ndim:
+            raise ParameterError("a load whose force jumps needs one t_end for all designs with "
+                                 "a fixed-step integrator", field="t_end", value=t_end_arr.tolist())
+        edges = [0.0] + [j for j in load.jumps if j < float(t_end_arr)] + [float(t_end_arr)]
+        parts: list[TimeResponse] = []
+        y0 = None
+        for a, b in zip(edges[:-1], edges[1:]):
+            side[key] = _on_its_side(load, a, b)
+            part = integrate(model, b - a, dt, method=method, progress=progress, y0=y0,
+                             **side, **options)
+            last = part.y1[-1], part.y2[-1], part.v1[-1], part.v2[-1]
+            y0 = np.stack(np.broadcast_arrays(*last))
+            parts.append(part)
+        response = _join(parts, edges[:-1], model)
+    return TransientResponse(impulse=load.impulse, response=response,
+                             metrics=impulse_metrics(response), load=load)

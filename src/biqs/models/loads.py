@@ -1,0 +1,404 @@
+"""Capture and docking loads: the ideal impulse, finite pulses, a measured force history.
+
+The paper models capture as an ideal impulse ``I`` on ``m1`` (Eq. 17:
+``m1 y1'(0+) = I``).  A real capture load lasts a finite time ``T``.  Every
+load here is a frozen dataclass acting on ``m1`` (the capture mechanism, the
+paper's case) or ``m2`` (the platform), with
+
+* ``load(t)``: the force in N at the times ``t`` (vectorised, any shape);
+* ``load.impulse``: its integral ``int F dt`` in N s;
+* ``load.duration``: the time at which it ends, s (0 for the ideal impulse);
+* ``load.breakpoints``: the times where ``F`` or its slope is not smooth (an
+  adaptive integrator must stop there) and ``load.jumps``: the times in
+  ``(0, duration]`` where ``F`` itself jumps (a fixed step must land there).
+
+The pulses of a given impulse ``I`` and duration ``T`` (``s = t / T``, force zero
+outside ``0 <= t < T``):
+
+============== ========================================== ===========
+pulse          ``F(t)``                                   peak
+============== ========================================== ===========
+half-sine      ``(pi I / 2T) sin(pi s)``                   ``pi I/2T``
+rectangular    ``I / T``                                  ``I / T``
+triangular     ``(2I/T) (1 - |2s - 1|)`` (symmetric)       ``2I / T``
+sawtooth       ``(2I/T) s`` (terminal peak, then drops)    ``2I / T``
+haversine      ``(I/T) (1 - cos(2 pi s))``                 ``2I / T``
+============== ========================================== ===========
+
+As ``T -> 0`` every pulse tends to the ideal impulse of the same ``I``.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import ClassVar, Union
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import check_positive, plain
+from ..errors import ParameterError
+
+__all__ = ["Impulse", "Pulse", "HalfSine", "Rectangular", "Triangular", "Sawtooth", "Haversine",
+           "ForceHistory", "Load", "PULSES", "MASSES", "pulse"]
+
+#: The masses a load can act on.
+MASSES = ("m1", "m2")
+
+
+def _check_on(on: object) -> None:
+    if on not in MASSES:
+        raise ParameterError(f"a load acts on m1 or m2, got on = {plain(on)}", field="on",
+                             value=on, limit=MASSES)
+
+
+def _finite(name: str, value: object) -> float:
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} must be a number, got {plain(value)}", field=name,
+                             value=value) from None
+    if isinstance(value, bool) or not math.isfinite(number):
+        raise ParameterError(f"{name} must be a finite number, got {plain(value)}", field=name,
+                             value=value)
+    return number
+
+
+@dataclass(frozen=True)
+class Impulse:
+    """The ideal impulse of the paper (Eq. 17): ``F = I delta(t)``.
+
+    It acts as a jump of velocity at ``t = 0+`` (``y_i'(0+) = I / m_i``), so
+    ``__call__`` is 0 for every ``t``: the integrators take it as an initial
+    condition, not as a force.
+
+    Parameters
+    ----------
+    impulse : float
+        ``I`` in N s (any sign, finite).
+    on : {"m1", "m2"}
+    """
+
+    impulse: float = 0.6
+    on: str = "m1"
+    duration: ClassVar[float] = 0.0
+    breakpoints: ClassVar[tuple[float, ...]] = ()
+    jumps: ClassVar[tuple[float, ...]] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "impulse", _finite("impulse", self.impulse))
+        _check_on(self.on)
+
+    def __call__(self, t: ArrayLike) -> np.ndarray:
+        """The force for ``t > 0``: zero (the impulse is the initial velocity)."""
+        return np.zeros(np.shape(t))
+
+    @property
+    def peak_force(self) -> float:
+        """Unbounded for an ideal impulse: ``inf``."""
+        return math.inf
+
+
+@dataclass(frozen=True)
+class Pulse:
+    """A finite pulse of impulse ``I`` and duration ``T`` (base of the five shapes).
+
+    Parameters
+    ----------
+    impulse : float
+        ``I = int F dt`` in N s (any sign, finite, non-zero).
+    duration : float
+        ``T`` in s, ``> 0``.
+    on : {"m1", "m2"}
+
+    Notes
+    -----
+    A subclass defines ``shape(s)`` on ``0 <= s <= 1`` with unit mean
+    (``int_0^1 shape ds = 1``), so that ``F(t) = (I / T) shape(t / T)``.
+    """
+
+    impulse: float = 0.6
+    duration: float = 0.01
+    on: str = "m1"
+    #: Name used by the command line (``--pulse``).
+    name: ClassVar[str] = ""
+    #: Whether ``F`` jumps at ``t = T`` (it always starts from the shape's value at 0).
+    ends_with_jump: ClassVar[bool] = False
+    #: Slope breaks inside the pulse, as fractions of ``T``.
+    kinks: ClassVar[tuple[float, ...]] = ()
+    #: ``max |shape|``.
+    shape_peak: ClassVar[float] = 1.0
+
+    def __post_init__(self) -> None:
+        impulse = _finite("impulse", self.impulse)
+        if impulse == 0.0:
+            raise ParameterError("impulse of a pulse must be non-zero, got 0", field="impulse",
+                                 value=impulse, limit=0.0)
+        object.__setattr__(self, "impulse", impulse)
+        object.__setattr__(self, "duration", check_positive("duration", self.duration))
+        _check_on(self.on)
+
+    @staticmethod
+    def shape(s: np.ndarray) -> np.ndarray:
+        """The unit-mean shape on ``0 <= s <= 1`` (defined by each pulse)."""
+        raise NotImplementedError
+
+    def __call__(self, t: ArrayLike) -> np.ndarray:
+        """``F(t)`` in N, zero outside ``0 <= t < T``; same shape as ``t``."""
+        t = np.asarray(t, dtype=float)
+        s = t / self.duration
+        inside = (s >= 0.0) & (s < 1.0)
+        return np.where(inside, (self.impulse / self.duration) * self.shape(np.clip(s, 0.0, 1.0)),
+                        0.0)
+
+    @property
+    def peak_force(self) -> float:
+        """``max |F|`` in N."""
+        return abs(self.impulse) / self.duration * self.shape_peak
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        """Times where ``F`` or its slope is not smooth: 0, the kinks and ``T``."""
+        return (0.0,) + tuple(k * self.duration for k in self.kinks) + (self.duration,)
+
+    @property
+    def jumps(self) -> tuple[float, ...]:
+        """Times ``> 0`` where ``F`` jumps: ``(T,)`` when the pulse ends on a jump."""
+        return (self.duration,) if self.ends_with_jump else ()
+
+
+@dataclass(frozen=True)
+class HalfSine(Pulse):
+    """Half-sine pulse ``F = (pi I / 2T) sin(pi t / T)`` (the classical shock pulse)."""
+
+    name: ClassVar[str] = "half-sine"
+    shape_peak: ClassVar[float] = math.pi / 2
+
+    @staticmethod
+    def shape(s: np.ndarray) -> np.ndarray:
+        """``(pi/2) sin(pi s)``."""
+        return 0.5 * math.pi * np.sin(math.pi * s)
+
+
+@dataclass(frozen=True)
+class Rectangular(Pulse):
+    """Rectangular pulse ``F = I / T`` on ``0 <= t < T`` (two steps of the force)."""
+
+    name: ClassVar[str] = "rectangular"
+    ends_with_jump: ClassVar[bool] = True
+
+    @staticmethod
+    def shape(s: np.ndarray) -> np.ndarray:
+        """1."""
+        return np.ones_like(s)
+
+
+@dataclass(frozen=True)
+class Triangular(Pulse):
+    """Symmetric triangular pulse, peak ``2I / T`` at ``t = T / 2``."""
+
+    name: ClassVar[str] = "triangular"
+    kinks: ClassVar[tuple[float, ...]] = (0.5,)
+    shape_peak: ClassVar[float] = 2.0
+
+    @staticmethod
+    def shape(s: np.ndarray) -> np.ndarray:
+        """``2 (1 - |2s - 1|)``."""
+        return 2.0 * (1.0 - np.abs(2.0 * s - 1.0))
+
+
+@dataclass(frozen=True)
+class Sawtooth(Pulse):
+    """Terminal-peak sawtooth: rises linearly to ``2I / T`` at ``t = T``, then drops to 0."""
+
+    name: ClassVar[str] = "sawtooth"
+    ends_with_jump: ClassVar[bool] = True
+    shape_peak: ClassVar[float] = 2.0
+
+    @staticmethod
+    def shape(s: np.ndarray) -> np.ndarray:
+        """``2 s``."""
+        return 2.0 * s
+
+
+@dataclass(frozen=True)
+class Haversine(Pulse):
+    """Haversine pulse ``F = (I / T)(1 - cos(2 pi t / T))`` (smooth at both ends)."""
+
+    name: ClassVar[str] = "haversine"
+    shape_peak: ClassVar[float] = 2.0
+
+    @staticmethod
+    def shape(s: np.ndarray) -> np.ndarray:
+        """``1 - cos(2 pi s)``."""
+        return 1.0 - np.cos(2.0 * math.pi * s)
+
+
+#: The pulses by their command-line names.
+PULSES: dict[str, type[Pulse]] = {cls.name: cls for cls in
+                                  (HalfSine, Rectangular, Triangular, Sawtooth, Haversine)}
+
+
+def pulse(name: str, impulse: float, duration: float, on: str = "m1") -> Pulse:
+    """The pulse called ``name`` (a key of :data:`PULSES`) of impulse ``I`` and duration ``T``."""
+    if name not in PULSES:
+        raise ParameterError(f"pulse must be one of {', '.join(PULSES)}, got {plain(name)}",
+                             field="pulse", value=name, limit=tuple(PULSES))
+    return PULSES[name](impulse=impulse, duration=duration, on=on)
+
+
+@dataclass(frozen=True)
+class ForceHistory:
+    """A measured force history ``F(t)``, linear between samples, zero outside ``[t[0], t[-1])``.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times in s: ``t[0] >= 0``, strictly increasing, finite, ``n >= 2``.
+    force : array_like, shape (n,)
+        Forces in N at those times, finite.
+    on : {"m1", "m2"}
+    source : str
+        Where the samples came from (a file name), used in messages.
+    """
+
+    t: np.ndarray = field(repr=False)
+    force: np.ndarray = field(repr=False)
+    on: str = "m1"
+    source: str = "force history"
+
+    def __post_init__(self) -> None:
+        _check_on(self.on)
+        t = np.array(self.t, dtype=float).reshape(-1)
+        f = np.array(self.force, dtype=float).reshape(-1)
+        where = f"in {self.source}"
+        if t.size != f.size:
+            raise ParameterError(f"t and F {where} have {t.size} and {f.size} samples",
+                                 field="force", value=f.size, limit=t.size)
+        if t.size < 2:
+            raise ParameterError(f"a force history needs at least 2 samples, {where} has "
+                                 f"{t.size}", field="t", value=t.size, limit=2)
+        for name, values in (("t", t), ("F", f)):
+            bad = np.flatnonzero(~np.isfinite(values))
+            if bad.size:
+                raise ParameterError(f"{name} = {values[bad[0]]} at sample {bad[0]} {where} is "
+                                     "not finite", field=name, value=float(values[bad[0]]))
+        if t[0] < 0.0:
+            raise ParameterError(f"the force history {where} starts at t = {t[0]:g} < 0",
+                                 field="t", value=float(t[0]), limit=0.0)
+        step = np.diff(t)
+        if np.any(step <= 0.0):
+            k = int(np.argmax(step <= 0.0)) + 1
+            raise ParameterError(f"t must increase strictly {where}: t = {t[k]:g} at sample {k} "
+                                 f"follows t = {t[k - 1]:g}", field="t", value=float(t[k]),
+                                 limit=float(t[k - 1]))
+        t.flags.writeable = False
+        f.flags.writeable = False
+        object.__setattr__(self, "t", t)
+        object.__setattr__(self, "force", f)
+
+    @classmethod
+    def from_csv(cls, path: str | Path, on: str = "m1") -> "ForceHistory":
+        """Read a CSV file with the header ``t,F`` (s, N) and one sample per row.
+
+        Raises
+        ------
+        ParameterError
+            A missing file, other columns, a cell that is not a finite number,
+            a negative first time or times that do not increase strictly; the
+            message names the file, the row (1 = the header) and the value.
+        """
+        name = str(path)
+        try:
+            text = Path(path).read_text(encoding="utf-8")
+        except OSError as exc:
+            raise ParameterError(f"cannot read force file {name}: {exc.strerror}",
+                                 field="force_csv", value=name) from None
+        except UnicodeDecodeError:
+            raise ParameterError(f"force file {name} is not UTF-8 text", field="force_csv",
+                                 value=name) from None
+        rows = [row for row in csv.reader(text.splitlines())]
+        header = [cell.strip() for cell in rows[0]] if rows else []
+        if header != ["t", "F"]:
+            raise ParameterError(f"force file {name} must have the columns t,F (row 1), got "
+                                 f"{','.join(header) or 'nothing'}", field="force_csv",
+                                 value=header, limit=["t", "F"])
+        times, forces = [], []
+        previous = None
+        for number, row in enumerate(rows[1:], start=2):
+            if not any(cell.strip() for cell in row):
+                continue
+            if len(row) != 2:
+                raise ParameterError(f"force file {name} row {number}: expected 2 values (t,F), "
+                                     f"got {len(row)}", field="force_csv", value=row)
+            values = []
+            for column, cell in zip(("t", "F"), row):
+                try:
+                    value = float(cell)
+                except ValueError:
+                    value = math.nan
+                if not math.isfinite(value):
+                    raise ParameterError(f"force file {name} row {number}: {column} = "
+                                         f"{cell.strip()!r} is not a finite number",
+                                         field=column, value=cell.strip())
+                values.append(value)
+            t, f = values
+            if previous is None and t < 0.0:
+                raise ParameterError(f"force file {name} row {number}: t = {t:g} must "
+                                     "be >= 0", field="t", value=t, limit=0.0)
+            if previous is not None and t <= previous:
+                raise ParameterError(f"force file {name} row {number}: t = {t:g} does "
+                                     f"not increase (previous t = {previous:g})",
+                                     field="t", value=t, limit=previous)
+            previous = t
+            times.append(t)
+            forces.append(f)
+        return cls(t=np.array(times), force=np.array(forces), on=on, source=name)
+
+    def __call__(self, t: ArrayLike) -> np.ndarray:
+        """``F(t)`` by linear interpolation on ``t[0] <= t < t[-1]``, 0 outside (as a pulse)."""
+        t = np.asarray(t, dtype=float)
+        return np.where(t < self.t[-1], np.interp(t, self.t, self.force, left=0.0), 0.0)
+
+    @property
+    def impulse(self) -> float:
+        """``int F dt`` of the piecewise-linear history (trapezoidal rule, exact), N s."""
+        return float(np.sum(0.5 * (self.force[1:] + self.force[:-1]) * np.diff(self.t)))
+
+    @property
+    def duration(self) -> float:
+        """The time of the last sample, s (the force is zero after it)."""
+        return float(self.t[-1])
+
+    @property
+    def peak_force(self) -> float:
+        """``max |F|`` in N."""
+        return float(np.max(np.abs(self.force)))
+
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        """Every sample time (the slope changes at each)."""
+        return tuple(float(x) for x in self.t)
+
+    @property
+    def jumps(self) -> tuple[float, ...]:
+        """The first and last sample times where the force is non-zero (there ``F`` jumps)."""
+        out = []
+        if self.force[0] != 0.0 and self.t[0] > 0.0:
+            out.append(float(self.t[0]))
+        if self.force[-1] != 0.0:
+            out.append(float(self.t[-1]))
+        return tuple(out)
+
+    def __eq__(self, other: object) -> bool:
+        return (isinstance(other, ForceHistory) and self.on == other.on
+                and np.array_equal(self.t, other.t) and np.array_equal(self.force, other.force))
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+#: Every load a transient response accepts.
+Load = Union[Impulse, Pulse, ForceHistory]
