@@ -14,6 +14,7 @@ from . import errors
 from .analysis.frequency_response import (FrequencyResponse, frequency_response,
                                           steady_state_amplitudes)
 from .analysis.impulse import ImpulseMetrics, ImpulseResponse, impulse_response
+from .analysis.shock import ShockSpectrum, response_srs, srs
 from .analysis.transient import TransientResponse, transient_response
 from .errors import ConvergenceError, GeometryLimitError, ParameterError
 from .models import BIQS, SMD, Constant, Harmonic, loads, natural_frequencies
@@ -24,7 +25,7 @@ __version__ = "0.1.0"
 __all__ = [
     "Params", "BIQS", "SMD", "Harmonic", "Constant", "natural_frequencies",
     "impulse_response", "ImpulseResponse", "ImpulseMetrics",
-    "loads", "transient_response", "TransientResponse",
+    "loads", "transient_response", "TransientResponse", "srs", "response_srs", "ShockSpectrum",
     "frequency_response", "FrequencyResponse", "steady_state_amplitudes",
     "ParameterError", "GeometryLimitError", "ConvergenceError", "errors",
 ]
