@@ -195,7 +195,8 @@ def test_batched_designs():
 def test_fixed_step_refuses_a_pulse_shorter_than_the_minimum_steps():
     with pytest.raises(ParameterError) as info:
         biqs.transient_response(biqs.BIQS(P), HalfSine(0.6, 0.05), dt=0.01)
-    assert info.value.field == "dt" and info.value.limit == pytest.approx(0.05 / MIN_STEPS_PER_PULSE)
+    assert info.value.field == "dt"
+    assert info.value.limit == pytest.approx(0.05 / MIN_STEPS_PER_PULSE)
     assert "0.05" in str(info.value) and "dt <= 0.005" in str(info.value)
     biqs.transient_response(biqs.BIQS(P), HalfSine(0.6, 0.05), dt=0.005, t_end=0.5)   # accepted
 

@@ -38,7 +38,7 @@ from .curves import (QUANTITIES, CurveRefiner, Peak, curve_scaling, local_maxima
 from .steady_state import SteadyState, SteadyStateComparison, steady_state_amplitudes
 from .sweep import solve_by_force_homotopy, solve_failure, solve_points, sweep
 
-__all__ = ["FrequencyResponse", "frequency_response", "STRATEGIES", "Peak",
+__all__ = ["FrequencyResponse", "frequency_response", "transmissibility_db", "STRATEGIES", "Peak",
            "SteadyStateComparison",
            "steady_state_amplitudes", "SteadyState", "peaks"]  # re-exported: .steady_state, .curves
 
@@ -50,6 +50,12 @@ JACOBIAN_WORK_PER_SECOND = 5e7
 TYPICAL_PATH_POINTS = 500
 #: The largest workspace (Jacobians and AFT samples of a batched solve) allowed.
 MAX_WORKSPACE_BYTES = 4e9
+
+
+def transmissibility_db(ratio: ArrayLike) -> np.ndarray:
+    """A transmissibility (amplitude ratio) in decibels, ``20 log10 ratio``."""
+    with np.errstate(divide="ignore"):
+        return 20.0 * np.log10(np.asarray(ratio, dtype=float))
 
 
 @dataclass(frozen=True)
@@ -94,6 +100,11 @@ class FrequencyResponse:
     message: str
     model: Isolator = field(repr=False, compare=False)
     _refined: dict = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    @property
+    def transmissibility_db(self) -> np.ndarray:
+        """``20 log10 T_d`` in dB (0 dB: as much motion as the capture mechanism's)."""
+        return transmissibility_db(self.transmissibility)
 
     @property
     def method(self) -> str:

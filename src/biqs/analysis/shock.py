@@ -5,7 +5,8 @@ of a single-degree-of-freedom oscillator (``omega_n = 2 pi f_n``, damping
 ``zeta = 1 / (2 Q)``) mounted on a base that moves with the given acceleration
 ``a(t)``, starting at rest at ``t = 0``::
 
-    z'' + 2 zeta omega_n z' + omega_n^2 z = -a(t),     x'' = a + z'' = -(2 zeta omega_n z' + omega_n^2 z)
+    z'' + 2 zeta omega_n z' + omega_n^2 z = -a(t)
+    x'' = a + z'' = -(2 zeta omega_n z' + omega_n^2 z)
 
 (``z`` the relative displacement).  The *maximax* spectrum takes the largest
 ``|x''|`` during the history and after it (the residual free vibration);

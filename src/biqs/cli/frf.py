@@ -9,7 +9,7 @@ from typing import Any
 import click
 import numpy as np
 
-from ..analysis.frequency_response import FrequencyResponse, frequency_response
+from ..analysis.frequency_response import FrequencyResponse, frequency_response, transmissibility_db
 from ..analysis.steady_state import SteadyStateComparison
 from ..errors import ParameterError
 from ..models import SMD
@@ -70,6 +70,8 @@ def _rk4_check(curve: FrequencyResponse, points: int,
               default=None, hidden=True, help="Deprecated name of --strategy.")
 @click.option("--solver", type=click.Choice(["newton", "oia"]), default="newton", show_default=True)
 @click.option("--compare-smd", is_flag=True, help="Also solve the equivalent SMD (Fig. 17).")
+@click.option("--db", "in_db", is_flag=True,
+              help="Transmissibility also in dB (20 log10 T_d): CSV column, JSON, text.")
 @click.option("--rk4-points", type=int, default=0, show_default=True,
               help="Check against the steady state of long RK4 runs at this many frequencies "
                    "(Fig. 8); written to FILE_rk4.csv beside --csv.")
@@ -79,7 +81,7 @@ def _rk4_check(curve: FrequencyResponse, points: int,
 @handle_errors
 def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
         force: float, harmonics: int, strategy: str | None, old_method: str | None, solver: str,
-        compare_smd: bool, rk4_points: int, as_json: bool, csv_path: str | None,
+        compare_smd: bool, in_db: bool, rk4_points: int, as_json: bool, csv_path: str | None,
         plot_path: str | None, overwrite: bool, progress: bool | None, **flags: Any) -> None:
     """Frequency response to F = A cos(ω t) by harmonic balance (Sections 3.2, 4.1-4.5)."""
     if old_method is not None:
@@ -124,6 +126,9 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
         for name, f in curves.items():
             columns.update(f.as_columns() if name == isolator else
                            f.as_columns(prefix=f"{name}_", amplitudes_only=True))
+            if in_db:
+                columns[("" if name == isolator else f"{name}_") + "transmissibility_db"] = \
+                    f.transmissibility_db
         write_columns(csv_out, columns)
     if plot_out:
         from .. import plotting
@@ -136,8 +141,12 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
                 plotting.steady_state_markers(axes, check.steady)
             write_figure(axes[0].figure, plot_out)
     if as_json:
-        click.echo(json.dumps({"force": force, "params": p.as_dict(),
-                               "curves": {n: f.summary() for n, f in curves.items()},
+        summaries = {n: f.summary() for n, f in curves.items()}
+        if in_db:
+            for summary in summaries.values():
+                summary["max_transmissibility_db"] = float(
+                    transmissibility_db(summary["max_transmissibility"]["value"]))
+        click.echo(json.dumps({"force": force, "params": p.as_dict(), "curves": summaries,
                                "rk4_check": None if check is None else check.summary()},
                               indent=2))
         return
@@ -145,4 +154,6 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
         lines = [] if check is None else check.summary_lines()
         for name, f in curves.items():
             lines += f.summary_lines(label=name)
+            if in_db:
+                lines.append(f"  max T_d: {float(transmissibility_db(f.maximum().value)):.4g} dB")
         click.echo("\n".join(lines))

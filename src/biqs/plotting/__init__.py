@@ -21,12 +21,12 @@ from .spec import Curve, FigureSpec, Panel
 
 __all__ = ["Curve", "Panel", "FigureSpec", "style", "new_figure", "save", "render",
            "draw_panel", "response_curve", "impulse_panels", "frequency_response_panels",
-           "steady_state_markers"]
+           "steady_state_markers", "shock_spectrum_panels"]
 
 _DRAWING = {"style": "draw", "new_figure": "draw", "save": "draw", "render": "draw",
             "draw_panel": "draw", "response_curve": "draw",
             "impulse_panels": "results", "frequency_response_panels": "results",
-            "steady_state_markers": "results"}
+            "steady_state_markers": "results", "shock_spectrum_panels": "results"}
 
 
 def __getattr__(name: str):

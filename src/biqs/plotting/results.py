@@ -1,4 +1,4 @@
-"""Plots of biqs result objects (impulse and frequency responses), as the CLI draws them.
+"""Plots of biqs result objects (impulse, frequency and shock responses), as the CLI draws them.
 
 Every function takes the axes to draw on (``axes=None`` makes a new figure,
 see :func:`~biqs.plotting.draw.new_figure`) and returns them; nothing is
@@ -15,7 +15,8 @@ import numpy as np
 from ..analysis.impulse import IMPULSE_PANELS, ImpulseResponse
 from .draw import new_figure, response_curve
 
-__all__ = ["impulse_panels", "frequency_response_panels", "steady_state_markers"]
+__all__ = ["impulse_panels", "frequency_response_panels", "steady_state_markers",
+           "shock_spectrum_panels"]
 
 
 def impulse_panels(results: ImpulseResponse | Sequence[ImpulseResponse],
@@ -93,3 +94,44 @@ def steady_state_markers(axes: Sequence, steady) -> None:
     for ax, values in zip(axes, (steady.amplitude_y1, steady.amplitude_y2)):
         ax.plot(steady.omega, values, "o", color="k", markersize=3, label="RK4 steady state")
     axes[0].legend()
+
+
+def shock_spectrum_panels(spectra, labels: Sequence[str] | None = None,
+                          axes: np.ndarray | None = None, title: str | None = None) -> np.ndarray:
+    """Shock response spectra in log-log, and the ratio of the first to each other one.
+
+    Parameters
+    ----------
+    spectra : ShockSpectrum or sequence of them (one design each), e.g. BIQS and its SMD
+    labels : legend entries, one per spectrum
+    axes : array of 2 Axes, optional (the ratio panel is left empty for one spectrum)
+    title : figure title (only when new axes are made)
+
+    Returns
+    -------
+    ndarray of 2 Axes, shape (2,)
+    """
+    if not isinstance(spectra, (list, tuple)):
+        spectra = [spectra]
+    if axes is None:
+        fig, grid = new_figure(1, 2, (10.0, 4.0))
+        axes = grid[0]
+        if title:
+            fig.suptitle(title)
+    names = list(labels) if labels else [f"{i}" for i in range(len(spectra))]
+    for spectrum, name in zip(spectra, names):
+        axes[0].loglog(spectrum.frequency_hz, spectrum.srs, label=name)
+    for spectrum, name in zip(spectra[1:], names[1:]):
+        axes[1].semilogx(spectrum.frequency_hz, spectra[0].srs / spectrum.srs,
+                         label=f"{names[0]} / {name}")
+    if len(spectra) > 1:
+        axes[1].axhline(1.0, color="0.5", lw=0.8)
+        axes[1].legend()
+    axes[0].set_ylabel(f"SRS, Q = {spectra[0].q:g} (m/s$^2$)")
+    axes[1].set_ylabel("SRS ratio")
+    for ax, tag in zip(axes, ("(a)", "(b)")):
+        ax.set_xlabel("natural frequency (Hz)")
+        ax.set_title(tag, loc="left")
+    if labels:
+        axes[0].legend()
+    return np.asarray(axes)
