@@ -1,6 +1,8 @@
 """Shock response spectra (biqs.srs) against direct integration of each oscillator."""
 
 import math
+import subprocess
+import sys
 from types import SimpleNamespace
 
 import numpy as np
@@ -135,3 +137,13 @@ def test_frequency_grid():
         frequency_grid(10.0, 1.0, 5)
     with pytest.raises(ParameterError):
         frequency_grid(1.0, 10.0, 1)
+
+
+def test_computing_an_srs_leaves_numpys_printing_alone():
+    """pyyeti's import sets legacy 1.13 printing globally: biqs must not pass that on.
+    (A fresh interpreter: in this one pyyeti may already be imported.)"""
+    code = ("import numpy as np, biqs; biqs.srs([0.0, 1.0, 0.0], 0.01, [1.0]); "
+            "print(np.get_printoptions()['legacy'], np.array([0.5, 1.25]))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert out == "False [0.5  1.25]"

@@ -127,6 +127,18 @@ def _check(acceleration: ArrayLike, dt: float, frequency_hz: ArrayLike, q: float
     return a, dt, f, q
 
 
+def _pyyeti_srs():
+    """``pyyeti.srs``, imported on first use (it takes seconds).
+
+    Importing pyyeti sets numpy's printing to ``legacy="1.13"`` for the whole
+    process (in ``pyyeti.nastran.n2p``); the import runs inside
+    ``np.printoptions()``, which puts the caller's options back.
+    """
+    with np.printoptions():
+        from pyyeti import srs as yeti
+    return yeti
+
+
 def _upsampled(a: np.ndarray, dt: float, rate: float) -> tuple[np.ndarray, float]:
     """``a`` linearly interpolated to at least ``rate`` samples per second.
 
@@ -177,7 +189,7 @@ def srs(acceleration: ArrayLike, dt: float, frequency_hz: ArrayLike, q: float = 
     array([1.68, 1.13])
     """
     a, dt, f, q = _check(acceleration, dt, frequency_hz, q)
-    from pyyeti import srs as yeti    # imported on use: it takes seconds
+    yeti = _pyyeti_srs()
 
     a, dt = _upsampled(a, dt, POINTS_PER_CYCLE * float(np.max(f)))
 
