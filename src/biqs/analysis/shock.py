@@ -183,10 +183,10 @@ def srs(acceleration: ArrayLike, dt: float, frequency_hz: ArrayLike, q: float = 
     Examples
     --------
     >>> import numpy as np
-    >>> t = np.arange(0, 0.011, 1e-4)
-    >>> s = srs(np.sin(np.pi * t / 0.011), 1e-4, [1000.0, 5000.0])
-    >>> s.srs.round(2)               # -> the peak input, 1, at high frequency
-    array([1.68, 1.13])
+    >>> t = np.arange(0, 0.0111, 1e-4)                 # an 11 ms half-sine of 1 m/s^2
+    >>> s = srs(np.sin(np.pi * t / 0.011), 1e-4, [10.0, 100.0, 5000.0])
+    >>> s.srs.round(3)               # rises ~ f, peaks near 1/T, -> the peak input at high f
+    array([0.405, 1.591, 1.   ])
     """
     a, dt, f, q = _check(acceleration, dt, frequency_hz, q)
     yeti = _pyyeti_srs()

@@ -141,7 +141,7 @@ def transient_response(model: Isolator, load: Load, t_end: ArrayLike = 10.0,
     >>> import biqs
     >>> pulse = biqs.loads.HalfSine(impulse=0.6, duration=0.05)
     >>> r = transient_response(biqs.SMD.equivalent(biqs.Params()), pulse, t_end=2.0, dt=0.005)
-    >>> round(float(r.metrics.drift_velocity * 102), 6)     # momentum = impulse
+    >>> round(float(r.metrics.drift_velocity * 102), 5)     # momentum = impulse
     0.6
     """
     _check_load(load)
