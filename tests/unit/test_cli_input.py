@@ -47,8 +47,9 @@ def test_csv_dash_writes_the_table_to_stdout(tmp_path, capsys, monkeypatch):
     assert code == 0, err
     assert not (tmp_path / "-").exists()
     lines = out.splitlines()
-    assert lines[0] == "t,y1,y2,v1,v2,a1,a2,y1_vibration,y2_vibration" and len(lines) == 102
-    assert np.loadtxt(lines[1:], delimiter=",").shape == (101, 9)
+    assert lines[0] == "t,y1,y2,v1,v2,a1,a2,y1_vibration,y2_vibration,a1_mg,a2_mg"
+    assert len(lines) == 102
+    assert np.loadtxt(lines[1:], delimiter=",").shape == (101, 11)
     code, _, err = run(["impulse", "--csv", "-", "--json"], capsys)
     assert code == 2 and "both write to standard output" in err
     code, _, err = run(["frf", "--csv", "-", "--rk4-points", "3"], capsys)

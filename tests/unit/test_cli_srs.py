@@ -76,6 +76,14 @@ def test_impulse_with_a_pulse_and_a_force_file(tmp_path):
     assert "max_abs_a2_mg" in text and "max_abs_a2 " in text
 
 
+def test_impulse_csv_has_accelerations_in_mg(tmp_path):
+    table = tmp_path / "r.csv"
+    ok(["impulse", "--t-end", "1", "--csv", str(table)])
+    rows = list(csv.DictReader(table.open()))
+    assert float(rows[3]["a2_mg"]) == pytest.approx(1e3 * float(rows[3]["a2"]) / 9.80665)
+    assert float(rows[3]["a1_mg"]) == pytest.approx(1e3 * float(rows[3]["a1"]) / 9.80665)
+
+
 def test_ideal_impulse_flags_are_todays_behaviour():
     a = json.loads(ok(["impulse", "--json"]))
     r = biqs.impulse_response(biqs.BIQS(biqs.Params()), 0.6)

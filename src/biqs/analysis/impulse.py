@@ -164,6 +164,16 @@ class ImpulseResponse:
         """``y2 - v_d t``: displacement of ``m2`` with the drift removed."""
         return self.y2 - self.metrics.drift_velocity * self._t()
 
+    @property
+    def a1_mg(self) -> np.ndarray:
+        """``y1''`` in milli-g (``g = 9.80665 m/s**2``)."""
+        return 1e3 * self.a1 / STANDARD_GRAVITY
+
+    @property
+    def a2_mg(self) -> np.ndarray:
+        """``y2''`` in milli-g (``g = 9.80665 m/s**2``)."""
+        return 1e3 * self.a2 / STANDARD_GRAVITY
+
     def _t(self) -> np.ndarray:
         t = self.response.t
         return t if t.ndim == self.y1.ndim else t.reshape((-1,) + (1,) * (self.y1.ndim - 1))

@@ -27,7 +27,8 @@ __all__ = ["impulse", "CSV_COLUMNS", "load_options", "make_load", "load_response
            "describe_load"]
 
 #: The time series written by ``--csv`` (attributes of :class:`~biqs.ImpulseResponse`).
-CSV_COLUMNS = ("t", "y1", "y2", "v1", "v2", "a1", "a2", "y1_vibration", "y2_vibration")
+CSV_COLUMNS = ("t", "y1", "y2", "v1", "v2", "a1", "a2", "y1_vibration", "y2_vibration",
+               "a1_mg", "a2_mg")
 
 
 def load_options(func: Callable) -> Callable:
