@@ -228,3 +228,17 @@ def test_force_history_on_m2_matches_the_same_pulse(tmp_path):
     b = biqs.transient_response(biqs.BIQS(P), tri, t_end=1.0, dt=0.001, method="dop853")
     assert a.metrics.max_abs_a2 == pytest.approx(b.metrics.max_abs_a2, rel=1e-9)
     assert a.v2[-1] * P.m2 + a.v1[-1] * P.m1 == pytest.approx(0.6, rel=1e-9)
+
+
+@pytest.mark.parametrize("shape", [pulse("haversine", 0.6, 0.1, on="m2"),
+                                   Rectangular(0.6, 0.1, on="m2")])
+def test_load_on_m2_with_a_ground_spring_rk4_agrees_with_dop853(shape):
+    """kb > 0 takes the full equations (no centre-of-mass split): the force on m2 enters
+    Eq. (14); RK4 and DOP853 agree and the output satisfies m2 y2'' = Q - kb y2 + F2."""
+    iso = biqs.BIQS(P.replace(kb=50.0))
+    a = biqs.transient_response(iso, shape, t_end=2.0, dt=1e-3)
+    b = biqs.transient_response(iso, shape, t_end=2.0, dt=1e-3, method="dop853")
+    scale = np.max(np.abs(b.y2))
+    assert np.max(np.abs(a.y2 - b.y2)) < 1e-8 * scale
+    q = iso.force(b.u, b.du)
+    np.testing.assert_allclose(P.m2 * b.a2, q - 50.0 * b.y2 + shape(b.t), atol=1e-12)
