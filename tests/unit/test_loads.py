@@ -46,6 +46,11 @@ def test_bad_pulses_are_refused(kwargs, field):
     assert info.value.field == field
 
 
+def test_the_base_pulse_has_no_shape():
+    with pytest.raises(TypeError, match="HalfSine"):
+        biqs.loads.Pulse(0.6, 0.01)
+
+
 def test_unknown_pulse_name():
     with pytest.raises(ParameterError, match="half-sine"):
         pulse("square", 0.6, 0.01)

@@ -133,6 +133,9 @@ class Pulse:
     shape_peak: ClassVar[float] = 1.0
 
     def __post_init__(self) -> None:
+        if not type(self).name:
+            raise TypeError("Pulse is the base of the pulse shapes: use HalfSine, Rectangular, "
+                            "Triangular, Sawtooth or Haversine (or pulse(name, ...))")
         impulse = _finite("impulse", self.impulse)
         if impulse == 0.0:
             raise ParameterError("impulse of a pulse must be non-zero, got 0", field="impulse",
