@@ -247,3 +247,26 @@ def test_load_on_m2_with_a_ground_spring_rk4_agrees_with_dop853(shape):
     assert np.max(np.abs(a.y2 - b.y2)) < 1e-8 * scale
     q = iso.force(b.u, b.du)
     np.testing.assert_allclose(P.m2 * b.a2, q - 50.0 * b.y2 + shape(b.t), atol=1e-12)
+
+
+@pytest.mark.parametrize("load", [Sawtooth(0.6, 0.2), HalfSine(0.6, 0.2),
+                                  ForceHistory([0.05, 0.1, 0.3], [0.0, 6.0, 0.0])])
+def test_drift_removed_from_the_load_centroid(load):
+    """kb = 0: after the load, the centre of mass is v_d (t - t_c); the drift-removed
+    vibrations then balance, m1 (y1 - v_d (t - t_c)) + m2 (y2 - ...) = 0."""
+    r = biqs.transient_response(biqs.BIQS(P), load, t_end=2.0, dt=0.001, method="dop853")
+    after = r.t > load.duration
+    balance = P.m1 * r.y1_vibration + P.m2 * r.y2_vibration
+    assert np.max(np.abs(balance[after])) < 1e-9 * P.m2 * np.max(np.abs(r.y2_vibration))
+    m = r.metrics
+    assert m.max_abs_y2 == pytest.approx(np.max(np.abs(r.y2_vibration)), rel=1e-12)
+
+
+def test_centroids():
+    assert Sawtooth(1.0, 3.0).centroid == pytest.approx(2.0)
+    assert Triangular(1.0, 3.0).centroid == pytest.approx(1.5)
+    assert Impulse(1.0).centroid == 0.0
+    t = np.linspace(0.1, 0.4, 30001)
+    h = ForceHistory([0.1, 0.2, 0.4], [1.0, 5.0, 2.0])
+    f = np.interp(t, h.t, h.force)          # the history on its closed interval
+    assert h.centroid == pytest.approx(np.trapezoid(t * f, t) / np.trapezoid(f, t), rel=1e-8)

@@ -94,8 +94,13 @@ def _decay_time(t: np.ndarray, a: np.ndarray, fraction: float) -> np.ndarray:
     return np.where(peak > 0, t0 + np.clip(w, 0.0, 1.0) * (t1 - t0), 0.0)
 
 
-def impulse_metrics(response: TimeResponse) -> ImpulseMetrics:
-    """Metrics of Section 4.6 computed from a time history."""
+def impulse_metrics(response: TimeResponse, drift_origin: float = 0.0) -> ImpulseMetrics:
+    """Metrics of Section 4.6 computed from a time history.
+
+    ``drift_origin`` is the time ``t_c`` from which the drift is removed,
+    ``y_i - v_d (t - t_c)``: 0 for the ideal impulse, the centroid of a finite
+    load (after it, the centre of mass is at ``v_d (t - t_c)``).
+    """
     model = response.model
     mass = model.m1 + model.m2
     # the last finite sample of each design (entries past a design's end are NaN)
@@ -106,6 +111,8 @@ def impulse_metrics(response: TimeResponse) -> ImpulseMetrics:
     drift = np.where(np.asarray(model.kb) > 0, 0.0, p_end / mass)
     t = response.t if response.t.ndim == response.y1.ndim else \
         response.t.reshape((-1,) + (1,) * (response.y1.ndim - 1))
+    if drift_origin:
+        t = t - drift_origin
 
     def max_abs(x: np.ndarray) -> np.ndarray:       # NaN-skipping, without a temporary
         # "+ 0.0" turns the -0.0 of a system at rest (-min of zeros) into 0.0
@@ -148,6 +155,8 @@ class ImpulseResponse:
     impulse: float | np.ndarray
     response: TimeResponse = field(repr=False)
     metrics: ImpulseMetrics
+    #: The time ``t_c`` the drift line starts from: ``y_i - v_d (t - t_c)`` (0 for an impulse).
+    drift_origin: float = 0.0
 
     def __getattr__(self, name: str):
         if name in ("t", "y1", "y2", "v1", "v2", "a1", "a2", "u", "du", "model", "method", "dt"):
@@ -156,13 +165,13 @@ class ImpulseResponse:
 
     @property
     def y1_vibration(self) -> np.ndarray:
-        """``y1 - v_d t``: displacement of ``m1`` with the drift removed."""
-        return self.y1 - self.metrics.drift_velocity * self._t()
+        """``y1 - v_d (t - t_c)``: displacement of ``m1`` with the drift removed."""
+        return self.y1 - self.metrics.drift_velocity * (self._t() - self.drift_origin)
 
     @property
     def y2_vibration(self) -> np.ndarray:
-        """``y2 - v_d t``: displacement of ``m2`` with the drift removed."""
-        return self.y2 - self.metrics.drift_velocity * self._t()
+        """``y2 - v_d (t - t_c)``: displacement of ``m2`` with the drift removed."""
+        return self.y2 - self.metrics.drift_velocity * (self._t() - self.drift_origin)
 
     @property
     def a1_mg(self) -> np.ndarray:

@@ -17,9 +17,9 @@ from rest with
 
 The metrics are those of Section 4.6 (:class:`~biqs.analysis.impulse.ImpulseMetrics`,
 accelerations in m/s² and mg).  With ``kb = 0`` the drift removed from the
-displacements is ``v_d t`` with ``v_d = I / (m1 + m2)``; after a pulse the
-centre of mass lags that line by ``v_d t_c`` (``t_c`` the pulse's centroid,
-``T / 2`` for the symmetric pulses), which stays in ``y_i - v_d t``.
+displacements is ``v_d (t - t_c)`` with ``v_d = I / (m1 + m2)`` and ``t_c``
+the load's centroid (``T / 2`` for the symmetric pulses, 0 for the ideal
+impulse): after the load the centre of mass moves exactly on that line.
 """
 
 from __future__ import annotations
@@ -184,4 +184,5 @@ def transient_response(model: Isolator, load: Load, t_end: ArrayLike = 10.0,
             parts.append(part)
         response = _join(parts, edges[:-1], model)
     return TransientResponse(impulse=load.impulse, response=response,
-                             metrics=impulse_metrics(response), load=load)
+                             metrics=impulse_metrics(response, drift_origin=load.centroid),
+                             drift_origin=load.centroid, load=load)

@@ -8,6 +8,8 @@ paper's case) or ``m2`` (the platform), with
 * ``load(t)``: the force in N at the times ``t`` (vectorised, any shape);
 * ``load.impulse``: its integral ``int F dt`` in N s;
 * ``load.duration``: the time at which it ends, s (0 for the ideal impulse);
+* ``load.centroid``: ``int t F dt / int F dt``, s (the centre of mass of a
+  free pair moves as ``v_d (t - t_c)`` after the load);
 * ``load.breakpoints``: the times where ``F`` or its slope is not smooth (an
   adaptive integrator must stop there) and ``load.jumps``: the times in
   ``(0, duration]`` where ``F`` itself jumps (a fixed step must land there).
@@ -97,6 +99,11 @@ class Impulse:
         return np.zeros(np.shape(t))
 
     @property
+    def centroid(self) -> float:
+        """``int t F dt / int F dt``: 0."""
+        return 0.0
+
+    @property
     def peak_force(self) -> float:
         """Unbounded for an ideal impulse: ``inf``."""
         return math.inf
@@ -131,6 +138,8 @@ class Pulse:
     kinks: ClassVar[tuple[float, ...]] = ()
     #: ``max |shape|``.
     shape_peak: ClassVar[float] = 1.0
+    #: ``int_0^1 s shape(s) ds``, the centroid as a fraction of ``T``.
+    shape_centroid: ClassVar[float] = 0.5
 
     def __post_init__(self) -> None:
         if not type(self).name:
@@ -161,6 +170,11 @@ class Pulse:
     def peak_force(self) -> float:
         """``max |F|`` in N."""
         return abs(self.impulse) / self.duration * self.shape_peak
+
+    @property
+    def centroid(self) -> float:
+        """``t_c = int t F dt / int F dt``, s: ``T / 2`` for the symmetric pulses."""
+        return self.duration * self.shape_centroid
 
     @property
     def breakpoints(self) -> tuple[float, ...]:
@@ -220,6 +234,7 @@ class Sawtooth(Pulse):
     name: ClassVar[str] = "sawtooth"
     ends_with_jump: ClassVar[bool] = True
     shape_peak: ClassVar[float] = 2.0
+    shape_centroid: ClassVar[float] = 2.0 / 3.0
 
     @staticmethod
     def shape(s: np.ndarray) -> np.ndarray:
@@ -370,6 +385,14 @@ class ForceHistory:
     def impulse(self) -> float:
         """``int F dt`` of the piecewise-linear history (trapezoidal rule, exact), N s."""
         return float(np.sum(0.5 * (self.force[1:] + self.force[:-1]) * np.diff(self.t)))
+
+    @property
+    def centroid(self) -> float:
+        """``int t F dt / int F dt`` of the piecewise-linear history (exact), s; 0 if no impulse."""
+        ta, tb, fa, fb = self.t[:-1], self.t[1:], self.force[:-1], self.force[1:]
+        moment = float(np.sum((tb - ta) / 6 * (fa * (2 * ta + tb) + fb * (ta + 2 * tb))))
+        impulse = self.impulse
+        return moment / impulse if impulse else 0.0
 
     @property
     def duration(self) -> float:
