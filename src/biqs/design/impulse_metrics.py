@@ -1,33 +1,52 @@
 """Impulse metrics of many designs, without keeping their time histories.
 
 :func:`impulse_metrics` is the entry point of design studies for the response
-to an ideal impulse (Eq. 17).  ``backend="numpy"`` is the reference path: the
-batched RK4 of :func:`biqs.impulse_response` on the whole chunk, the metrics of
-Section 4.6 from the histories, and the stroke (``max_abs_u``,
-``stroke_margin``).  A design that leaves the linkage's valid range gets
-:data:`~biqs.design.metrics.STATUS_LINKAGE_LIMIT` and NaN metrics, and does not
-stop the others; an invalid design (a parameter out of range) gets
+to an ideal impulse (Eq. 17), with two backends that give the same numbers to
+rounding:
+
+* ``"numpy"``, the reference: the batched RK4 of :func:`biqs.impulse_response`
+  on the whole chunk, the metrics of Section 4.6 from the histories, and the
+  stroke (``max_abs_u``, ``stroke_margin``);
+* ``"numba"``: the compiled kernel of :mod:`biqs.design.kernels`, the same RK4
+  streaming the same metrics without histories, on every numba thread
+  (``"auto"``, the default, takes it when numba is installed).
+
+A design that leaves the linkage's valid range gets
+:data:`~biqs.design.metrics.STATUS_LINKAGE_LIMIT`, NaN metrics and the
+message of :meth:`~biqs.models.base.Isolator.limit_error`, and does not stop
+the others; an invalid design (a parameter out of range) gets
 :data:`~biqs.design.metrics.STATUS_INVALID_DESIGN`.
 """
 
 from __future__ import annotations
 
+import importlib.util
+import math
 from typing import Mapping
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ..analysis.impulse import impulse_response
+from .._validation import check_positive, plain
+from ..analysis.impulse import STANDARD_GRAVITY, impulse_response
 from ..errors import GeometryLimitError, ParameterError
 from ..models import BIQS, SMD
 from ..params import Params
+from ..solvers.integrate import check_step_size
+from ..solvers.rk import crossing_time
 from .metrics import (IMPULSE_METRICS, PARAMETERS, STATUS_INVALID_DESIGN, STATUS_LINKAGE_LIMIT,
                       STATUS_OK, MetricBatch)
 
-__all__ = ["impulse_metrics", "design_params", "ISOLATORS", "BACKENDS"]
+__all__ = ["impulse_metrics", "design_params", "numba_available", "ISOLATORS", "BACKENDS"]
 
 ISOLATORS = ("biqs", "smd")
-BACKENDS = ("numpy",)
+#: ``"auto"`` is ``"numba"`` when numba is importable, else ``"numpy"`` (the reference).
+BACKENDS = ("auto", "numpy", "numba")
+
+
+def numba_available() -> bool:
+    """Whether the compiled backend (:mod:`biqs.design.kernels`, numba) can be used."""
+    return importlib.util.find_spec("numba") is not None
 
 
 def design_params(designs: Mapping[str, ArrayLike]) -> tuple[list[Params | None], np.ndarray,
@@ -79,7 +98,12 @@ def _model(params: list[Params], isolator: str, form: str):
 
 def _stroke(model, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``max_abs_u`` and ``stroke_margin`` from a history of ``u`` (T, B)."""
-    top, bottom = np.fmax.reduce(u, axis=0), np.fmin.reduce(u, axis=0)
+    return _stroke_of_extremes(model, np.fmax.reduce(u, axis=0), np.fmin.reduce(u, axis=0))
+
+
+def _stroke_of_extremes(model, top: np.ndarray, bottom: np.ndarray
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """``max_abs_u`` and ``stroke_margin`` from ``max u`` and ``min u`` (B,)."""
     with np.errstate(divide="ignore", invalid="ignore"):
         used = np.maximum(top / model.u_max, bottom / model.u_min)
     bounded = np.isfinite(model.u_max) & np.isfinite(model.u_min)
@@ -88,7 +112,7 @@ def _stroke(model, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
                     form: str = "exact", impulse: float = 0.6, on: str = "m1",
-                    t_end: float = 10.0, dt: float = 0.005, backend: str = "numpy"
+                    t_end: float = 10.0, dt: float = 0.005, backend: str = "auto"
                     ) -> MetricBatch:
     """Impulse metrics (Section 4.6) and stroke of ``B`` designs.
 
@@ -106,14 +130,25 @@ def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
         The mass the impulse hits.
     t_end, dt : float
         Duration and fixed RK4 step (s).
-    backend : {"numpy"}
-        ``"numpy"``: the batched RK4 of :func:`biqs.impulse_response` (reference).
+    backend : {"auto", "numpy", "numba"}
+        ``"numpy"``: the batched RK4 of :func:`biqs.impulse_response`, which
+        stores the histories (the reference); ``"numba"``: the compiled
+        kernel of :mod:`biqs.design.kernels`, which streams the metrics on
+        every numba thread (the same numbers to rounding, see its tests);
+        ``"auto"``: numba when it is installed, else numpy.
 
     Returns
     -------
     MetricBatch
         Every metric of :data:`~biqs.design.metrics.IMPULSE_METRICS`, a status
         and a message per design.
+
+    Raises
+    ------
+    ParameterError
+        An unknown isolator, mass, backend or design parameter; ``t_end`` or
+        ``dt`` not positive, ``dt > t_end``, or ``dt`` beyond the RK4
+        stability limit of a design (:func:`~biqs.solvers.integrate.check_step_size`).
     """
     if isolator not in ISOLATORS:
         raise ParameterError(f"isolator must be one of {', '.join(ISOLATORS)}, got {isolator!r}",
@@ -124,11 +159,29 @@ def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
     if backend not in BACKENDS:
         raise ParameterError(f"backend must be one of {', '.join(BACKENDS)}, got {backend!r}",
                              field="backend", value=backend, limit=BACKENDS)
+    if backend == "auto":
+        backend = "numba" if numba_available() else "numpy"
+    elif backend == "numba" and not numba_available():
+        raise ParameterError("backend 'numba' needs the numba package, which is not installed; "
+                             "use backend='numpy'", field="backend", value=backend,
+                             limit=("numpy",))
     params, status, message = design_params(designs)
     values = {m.name: np.full(status.size, np.nan) for m in IMPULSE_METRICS}
     todo = [i for i in range(status.size) if status[i] == STATUS_OK]
+    run = _numba_metrics if backend == "numba" else _numpy_metrics
+    if todo:
+        run(params, todo, values, status, message, isolator=isolator, form=form,
+            impulse=impulse, on=on, t_end=t_end, dt=dt)
+    return MetricBatch(values=values, status=status, message=message.astype(str))
+
+
+def _numpy_metrics(params: list[Params | None], todo: list[int], values: dict[str, np.ndarray],
+                   status: np.ndarray, message: np.ndarray, *, isolator: str, form: str,
+                   impulse: float, on: str, t_end: float, dt: float) -> None:
+    """The reference: :func:`biqs.impulse_response` on the designs ``todo`` (in place)."""
     kwargs = {"impulse": impulse, "impulse_m2": 0.0} if on == "m1" else \
         {"impulse": 0.0, "impulse_m2": impulse}
+    todo = list(todo)
     while todo:
         model = _model([params[i] for i in todo], isolator, form)
         try:
@@ -148,4 +201,64 @@ def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
         values["max_abs_u"][todo], values["stroke_margin"][todo] = _stroke(model, u.reshape(
             u.shape[0], -1))
         break
-    return MetricBatch(values=values, status=status, message=message.astype(str))
+
+
+def _steps(t_end: float, dt: float) -> int:
+    """Number of fixed steps, as :func:`biqs.solvers.integrate` counts them."""
+    check_positive("t_end", t_end)
+    check_positive("dt", dt)
+    if dt > t_end:
+        raise ParameterError(f"dt = {plain(dt)} must not exceed t_end = {plain(t_end)}",
+                             field="dt", value=dt, limit=t_end)
+    return int(math.ceil(t_end / dt - 1e-9))
+
+
+def _numba_metrics(params: list[Params | None], todo: list[int], values: dict[str, np.ndarray],
+                   status: np.ndarray, message: np.ndarray, *, isolator: str, form: str,
+                   impulse: float, on: str, t_end: float, dt: float) -> None:
+    """The compiled kernel on the designs ``todo`` (in place), metrics as the reference's."""
+    from .kernels import stream_impulse
+
+    n_steps = _steps(float(t_end), float(dt))
+    model = _model([params[i] for i in todo], isolator, form)
+    check_step_size(model, float(dt))
+    m1, m2 = np.asarray(model.m1, dtype=float), np.asarray(model.m2, dtype=float)
+    i1, i2 = (impulse, 0.0) if on == "m1" else (0.0, impulse)
+    zero = np.zeros(model.batch_shape)
+    y0 = np.stack([zero, zero, 0.0 + i1 / m1, 0.0 + i2 / m2])     # Eq. (17)
+    s = stream_impulse(model, y0, n_steps, float(dt))
+    # the reference's formulas (biqs.analysis.impulse.impulse_metrics) on the extremes
+    drift = np.where(np.asarray(model.kb) > 0, 0.0, (m1 * s.v1_end + m2 * s.v2_end) / (m1 + m2))
+    top, bottom = s.u_top, s.u_bottom
+    max_u, margin = _stroke_of_extremes(model, top, bottom)
+    rows = dict(max_abs_y1=s.max_abs_y1, max_abs_y2=s.max_abs_y2, max_abs_v1=s.max_abs_v1,
+                max_abs_v2=s.max_abs_v2, max_abs_a1=s.max_abs_a1, max_abs_a2=s.max_abs_a2,
+                max_abs_a1_mg=1e3 * s.max_abs_a1 / STANDARD_GRAVITY,
+                max_abs_a2_mg=1e3 * s.max_abs_a2 / STANDARD_GRAVITY,
+                drift_velocity=drift, decay_time=s.decay_time, max_abs_u=max_u,
+                stroke_margin=margin)
+    ok = ~s.left_range
+    rows_ok = np.asarray(todo)[ok]
+    for name, value in rows.items():
+        values[name][rows_ok] = value[ok]
+    for k in np.flatnonzero(s.left_range):
+        status[todo[k]] = STATUS_LINKAGE_LIMIT
+        message[todo[k]] = str(_leave_error(model, int(k), s, float(dt)))
+
+
+def _leave_error(model, k: int, s, h: float) -> GeometryLimitError:
+    """The reference's error for design ``k`` that left the range (as ``explicit_rk`` builds it).
+
+    The crossing time is interpolated within the step by
+    :func:`~biqs.solvers.rk.crossing_time`; the message is the one the numpy
+    path gives a design of a batch.
+    """
+    step = int(s.leave_step[k])
+    u0, du0, u1, du1 = (float(x[k]) for x in (s.u0, s.du0, s.u1, s.du1))
+    lo, hi = model.bounds(k)
+    upper = u1 >= hi if math.isfinite(u1) else abs(u0 - hi) < abs(u0 - lo)
+    bound = hi if upper else lo
+    one = model.design(k)
+    if not math.isfinite(bound):
+        return one.limit_error(u1, t=(step + 1) * h)
+    return one.limit_error(bound, t=crossing_time(u0, du0, u1, du1, step * h, h, bound))
