@@ -46,8 +46,10 @@ import numba
 import numpy as np
 
 from ..analysis.impulse import DECAY_FRACTION
+from ..errors import ParameterError
 from ..models.base import Isolator
 from ..models.biqs import BIQS
+from ..models.smd import SMD
 from ..models.equations import CentreOfMass
 from ..solvers.rk import RK4
 
@@ -390,10 +392,12 @@ def _force_coefficients(model: Isolator, size: int, scale: np.ndarray) -> tuple[
     if isinstance(model, BIQS):        # Taylor forms, Eqs. (19)-(20) and (24)
         damping = model.gammas if model.form == "taylor" else model.gammas[:1]
         elastic = (0.0,) + tuple(model.alphas)
-    elif model.polynomial_degree == 1:  # SMD: D = Cd, G = k u (Eqs. 25-26)
+    elif isinstance(model, SMD):        # D = Cd, G = k u (Eqs. 25-26)
         damping, elastic = (model.Cd,), (0.0, model.k)
     else:
-        raise TypeError(f"the kernel knows the BIQS and the SMD, not {type(model).__name__}")
+        raise ParameterError(f"the compiled kernel integrates the BIQS and the SMD, not "
+                             f"{type(model).__name__}; use backend='numpy'", field="model",
+                             value=type(model).__name__, limit=("BIQS", "SMD"))
     for col, value in enumerate(damping):
         coef[:, col] = _per_design(value, size)
     for col, value in enumerate(elastic):
@@ -421,7 +425,7 @@ def stream_impulse(model: Isolator, y0: np.ndarray, n_steps: int, dt: float) -> 
     ----------
     model : BIQS or SMD
         A batch of ``B`` designs (any BIQS form, or the SMD).
-    y0 : ndarray, shape (4, B)
+    y0 : ndarray, shape (4, B) or (4,)
         ``[y1, y2, y1', y2']`` at ``t = 0+`` (after the impulses, Eq. 17).
     n_steps : int
         Fixed RK4 steps; samples at ``t = k dt``, ``k = 0 .. n_steps``.
@@ -433,7 +437,8 @@ def stream_impulse(model: Isolator, y0: np.ndarray, n_steps: int, dt: float) -> 
     StreamedImpulse
     """
     size = model.batch_size
-    y0 = np.ascontiguousarray(np.broadcast_to(np.asarray(y0, dtype=float), (4, size)))
+    y0 = np.ascontiguousarray(np.broadcast_to(np.asarray(y0, dtype=float).reshape(4, -1),
+                                              (4, size)))
     m1, m2, kb = (_per_design(x, size) for x in (model.m1, model.m2, model.kb))
     lo, hi = _per_design(model.u_min, size), _per_design(model.u_max, size)
     out = np.full((size, _NOUT), np.nan)
