@@ -57,7 +57,7 @@ __all__ = ["StreamedImpulse", "stream_impulse", "compile_kernel", "LANES", "FORM
            "FORM_POLYNOMIAL"]
 
 #: Designs advanced together by one thread.
-LANES = 8
+LANES = 32
 #: Force codes of the kernel: the exact BIQS force, or a polynomial ``D(u) u' + G(u)``.
 FORM_EXACT = 0
 FORM_POLYNOMIAL = 1
@@ -168,74 +168,120 @@ def _start(track):
     track[7] = np.inf
 
 
+@numba.njit(inline="always", **_JIT)
+def _exact(cf, j, u, du):
+    """The exact force of lane ``j`` (coefficient rows of ``cf``), as :func:`_force` computes it."""
+    d = u * cf[1, j]
+    s = cf[0, j] - d
+    w = cf[2, j] - s * s
+    den = math.sqrt(w) * cf[4, j] + w
+    return ((d * s) * (s + cf[0, j]) / den) * cf[5, j] + (cf[3, j] / w + cf[6, j]) * du
+
+
+@numba.njit(inline="always", **_JIT)
+def _polynomial(cf, j, u, du):
+    """The polynomial force of lane ``j``, as :func:`_force` computes it."""
+    damping = ((cf[3, j] * u + cf[2, j]) * u + cf[1, j]) * u + cf[0, j]
+    elastic = (((cf[8, j] * u + cf[7, j]) * u + cf[6, j]) * u + cf[5, j]) * u + cf[4, j]
+    return cf[9, j] * (damping * du + elastic)
+
+
+@numba.njit(**_JIT)
+def _stage(form, cf, u, du, ku, kd, h, out_d, out_q):
+    """One RK4 stage of ``[u, u']`` on every lane: ``u' = kd h + du``, rate ``Q(ku h + u, u')``.
+
+    A loop without branches over arrays of runtime length, which the compiler
+    turns into vector instructions (the form is chosen outside the loop).
+    """
+    if form == FORM_EXACT:
+        for j in range(u.size):
+            d = kd[j] * h + du[j]
+            out_d[j] = d
+            out_q[j] = _exact(cf, j, ku[j] * h + u[j], d)
+    else:
+        for j in range(u.size):
+            d = kd[j] * h + du[j]
+            out_d[j] = d
+            out_q[j] = _polynomial(cf, j, ku[j] * h + u[j], d)
+
+
+@numba.njit(**_JIT)
+def _rates(form, cf, u, du, out_q):
+    """The rate ``-Q(u, u') / m_eq`` of every lane at its state."""
+    if form == FORM_EXACT:
+        for j in range(u.size):
+            out_q[j] = _exact(cf, j, u[j], du[j])
+    else:
+        for j in range(u.size):
+            out_q[j] = _polynomial(cf, j, u[j], du[j])
+
+
 @numba.njit(**_JIT)
 def _block_relative(form, coef, state0, body, bounds, n_steps, dt, first, count, out):
     """RK4 of ``[u, u']`` for designs ``first .. first + count - 1`` (``kb = 0``).
 
     ``state0`` rows ``(u, u', y_c, y_c')`` at ``t = 0+``; ``body`` rows
-    ``(m1, m2, kb, m2 / M, m1 / M)``; ``coef`` scaled by ``-1 / m_eq``.
+    ``(m1, m2, kb, m2 / M, m1 / M)``; ``coef`` scaled by ``-1 / m_eq``.  Each
+    stage runs over all :data:`LANES` lanes in a loop without branches (a lane
+    past ``count`` repeats the block's first design, and a design that left
+    the range goes on computing unused numbers), so that the compiler
+    vectorizes it; the rare exits are looked at in a loop of their own.
     """
     a2, a3 = _RK_A2 * dt, _RK_A3 * dt
     b0, b1, b2, b3 = _RK_B0 * dt, _RK_B1 * dt, _RK_B2 * dt, _RK_B3 * dt
-    u = np.empty(LANES)
-    du = np.empty(LANES)
-    k1 = np.empty((LANES, 2))
-    k2 = np.empty((LANES, 2))
-    k3 = np.empty((LANES, 2))
-    track = np.empty((LANES, 13))
+    cf = np.empty((_NCOEF, LANES))
+    u, du, q1 = np.empty(LANES), np.empty(LANES), np.empty(LANES)
+    d2, d3, d4 = np.empty(LANES), np.empty(LANES), np.empty(LANES)
+    q2, q3, q4 = np.empty(LANES), np.empty(LANES), np.empty(LANES)
+    un, dn = np.empty(LANES), np.empty(LANES)
+    w1, w2, yc0, vc = np.empty(LANES), np.empty(LANES), np.empty(LANES), np.empty(LANES)
+    lo, hi = np.empty(LANES), np.empty(LANES)
+    tr = np.empty((LANES, 13))
     active = np.zeros(LANES, dtype=np.bool_)
-    for j in range(count):
-        i = first + j
+    for j in range(LANES):
+        i = first + (j if j < count else 0)
+        for m in range(_NCOEF):
+            cf[m, j] = coef[i, m]
         u[j], du[j] = state0[i, 0], state0[i, 1]
-        k1[j, 0], k1[j, 1] = du[j], _force(form, coef[i], u[j], du[j])
-        _start(track[j])
-        active[j] = True
+        w1[j], w2[j], yc0[j], vc[j] = body[i, 3], body[i, 4], state0[i, 2], state0[i, 3]
+        lo[j], hi[j] = bounds[i, 0], bounds[i, 1]
+        _start(tr[j])
+        active[j] = j < count
+    _rates(form, cf, u, du, q1)
+    left = 0
     for step in range(n_steps + 1):
-        running = False
-        for j in range(count):
-            if not active[j]:
-                continue
-            running = True
-            i = first + j
-            w1, w2 = body[i, 3], body[i, 4]
-            yc = state0[i, 2] + state0[i, 3] * (step * dt)
-            _observe(track[j], step, dt, u[j] * w1 + yc, u[j] * (-w2) + yc,
-                     du[j] * w1 + state0[i, 3], du[j] * (-w2) + state0[i, 3],
-                     k1[j, 1] * w1 + 0.0, k1[j, 1] * (-w2) + 0.0, state0[i, 3])
-        if step == n_steps or not running:
+        t = step * dt
+        for j in range(LANES):
+            yc = yc0[j] + vc[j] * t
+            _observe(tr[j], step, dt, u[j] * w1[j] + yc, u[j] * (-w2[j]) + yc,
+                     du[j] * w1[j] + vc[j], du[j] * (-w2[j]) + vc[j], q1[j] * w1[j] + 0.0,
+                     q1[j] * (-w2[j]) + 0.0, vc[j])
+        if step == n_steps:
             break
-        for j in range(count):       # stage 2
-            if active[j]:
-                i = first + j
-                uj, dj = k1[j, 0] * a2 + u[j], k1[j, 1] * a2 + du[j]
-                k2[j, 0], k2[j, 1] = dj, _force(form, coef[i], uj, dj)
-        for j in range(count):       # stage 3
-            if active[j]:
-                i = first + j
-                uj, dj = k2[j, 0] * a2 + u[j], k2[j, 1] * a2 + du[j]
-                k3[j, 0], k3[j, 1] = dj, _force(form, coef[i], uj, dj)
-        for j in range(count):       # stage 4, the new state, its check and its rate
-            if not active[j]:
-                continue
-            i = first + j
-            uj, dj = k3[j, 0] * a3 + u[j], k3[j, 1] * a3 + du[j]
-            q4 = _force(form, coef[i], uj, dj)
-            un = (((u[j] + k1[j, 0] * b0) + k2[j, 0] * b1) + k3[j, 0] * b2) + dj * b3
-            dn = (((du[j] + k1[j, 1] * b0) + k2[j, 1] * b1) + k3[j, 1] * b2) + q4 * b3
-            if not (un > bounds[i, 0] and un < bounds[i, 1]):
+        _stage(form, cf, u, du, du, q1, a2, d2, q2)
+        _stage(form, cf, u, du, d2, q2, a2, d3, q3)
+        _stage(form, cf, u, du, d3, q3, a3, d4, q4)
+        for j in range(LANES):       # the weighted sum, in explicit_rk's order
+            un[j] = (((u[j] + du[j] * b0) + d2[j] * b1) + d3[j] * b2) + d4[j] * b3
+            dn[j] = (((du[j] + q1[j] * b0) + q2[j] * b1) + q3[j] * b2) + q4[j] * b3
+        for j in range(LANES):
+            if active[j] and not (un[j] > lo[j] and un[j] < hi[j]):
                 active[j] = False
-                row = out[i]
+                left += 1
+                row = out[first + j]
                 row[_STATUS], row[_STEP] = 1.0, step
-                row[_U0], row[_DU0], row[_U1], row[_DU1] = u[j], du[j], un, dn
-                continue
-            u[j], du[j] = un, dn
-            k1[j, 0], k1[j, 1] = dn, _force(form, coef[i], un, dn)
+                row[_U0], row[_DU0], row[_U1], row[_DU1] = u[j], du[j], un[j], dn[j]
+        if left == count:
+            break
+        u[:] = un
+        du[:] = dn
+        _rates(form, cf, u, du, q1)
     for j in range(count):
         if active[j]:
             i = first + j
-            _finish(track[j], out[i], n_steps, dt)
-            out[i, _V1END] = du[j] * body[i, 3] + state0[i, 3]
-            out[i, _V2END] = du[j] * (-body[i, 4]) + state0[i, 3]
+            _finish(tr[j], out[i], n_steps, dt)
+            out[i, _V1END] = du[j] * w1[j] + vc[j]
+            out[i, _V2END] = du[j] * (-w2[j]) + vc[j]
 
 
 @numba.njit(**_JIT)

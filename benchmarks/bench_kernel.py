@@ -1,0 +1,109 @@
+"""Impulse metrics of 1,000 random designs: the compiled kernel against the batched numpy RK4.
+
+The alternative is today's path, one batched :func:`biqs.impulse_response`
+(RK4 over all designs at once, histories stored, metrics from them).  The
+kernel (:func:`biqs.design.kernels.stream_impulse`) integrates the same model
+with the same RK4 and streams the same metrics.  Both run in the same process,
+best of three each: the kernel on one numba thread, then on all of them, so the
+two ratios come from one run.  The JIT compile time is measured apart, in a
+fresh process with an empty cache directory, and so is the time to load the
+compiled code from that cache (what every later run pays).
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numba
+import numpy as np
+
+import biqs
+from biqs.design.kernels import stream_impulse
+
+T_END = 10.0
+DT = 0.005
+IMPULSE = 0.6
+REPEATS = 3
+
+
+def random_designs(count: int, seed: int = 1) -> list[biqs.Params]:
+    """Seven parameters over the ranges of the paper's studies (Figs. 22-29)."""
+    rng = np.random.default_rng(seed)
+    return [biqs.Params(
+        m1=rng.uniform(2, 4), m2=rng.uniform(50, 200), k=rng.uniform(1200, 2000),
+        n=int(rng.integers(2, 5)), theta0=rng.uniform(math.pi / 6, math.pi / 3),
+        l=rng.uniform(0.2, 0.4), c=rng.uniform(0.2, 0.4), Cd=0.1) for _ in range(count)]
+
+
+def _best(call, repeats: int = REPEATS) -> tuple[float, object]:
+    best, result = math.inf, None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = call()
+        best = min(best, time.perf_counter() - start)
+    return best, result
+
+
+def _compile_seconds(cache_dir: str) -> float:
+    """Seconds :func:`biqs.design.kernels.compile_kernel` takes in a new process."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
+    code = "from biqs.design.kernels import compile_kernel; print(compile_kernel())"
+    out = subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True,
+                         text=True)
+    return float(out.stdout.split()[-1])
+
+
+def run(count: int = 1000) -> dict:
+    with tempfile.TemporaryDirectory() as cache:
+        compile_s = _compile_seconds(cache)          # empty cache: numba compiles
+        cache_load_s = _compile_seconds(cache)       # the same, from the cache just written
+    model = biqs.BIQS(random_designs(count))
+    n_steps = int(math.ceil(T_END / DT - 1e-9))
+    y0 = np.zeros((4, count))
+    y0[2] = IMPULSE / model.m1
+    stream_impulse(model, y0, 1, DT)                 # compiled code loaded before timing
+
+    t_numpy, ref = _best(lambda: biqs.impulse_response(model, IMPULSE, T_END, DT,
+                                                       progress=False).metrics)
+    threads = numba.get_num_threads()
+    try:
+        numba.set_num_threads(1)
+        t_one, ours = _best(lambda: stream_impulse(model, y0, n_steps, DT))
+    finally:
+        numba.set_num_threads(threads)
+    t_all, _ = _best(lambda: stream_impulse(model, y0, n_steps, DT))
+
+    differences = {name: float(np.max(np.abs(getattr(ours, name) - getattr(ref, name))
+                                      / np.abs(getattr(ref, name))))
+                   for name in ("max_abs_y1", "max_abs_y2", "max_abs_v1", "max_abs_v2",
+                                "max_abs_a1", "max_abs_a2", "decay_time")}
+    return {
+        "benchmark": "impulse metrics: compiled kernel vs batched numpy RK4",
+        "designs": count,
+        "t_end": T_END,
+        "dt": DT,
+        "impulse": IMPULSE,
+        "numpy_batched_s": t_numpy,
+        "numpy_ms_per_design": 1e3 * t_numpy / count,
+        "kernel_one_thread_s": t_one,
+        "kernel_one_thread_ms_per_design": 1e3 * t_one / count,
+        "kernel_all_threads_s": t_all,
+        "threads": threads,
+        "speed_ratio_one_thread": t_numpy / t_one,
+        "speed_ratio_all_threads": t_numpy / t_all,
+        "jit_compile_s": compile_s,
+        "jit_cache_load_s": cache_load_s,
+        "max_relative_difference": differences,
+        "worst_metric_difference": max(differences.values()),
+    }
+
+
+if __name__ == "__main__":
+    import json
+
+    print(json.dumps(run(int(sys.argv[1]) if len(sys.argv) > 1 else 1000), indent=2))
