@@ -5,7 +5,8 @@ The alternative is today's path, one batched :func:`biqs.impulse_response`
 kernel (:func:`biqs.design.kernels.stream_impulse`) integrates the same model
 with the same RK4 and streams the same metrics.  Both run in the same process,
 best of three each: the kernel on one numba thread, then on all of them, so the
-two ratios come from one run.  The JIT compile time is measured apart, in a
+two ratios come from one run; the three are timed in turn, round after round,
+so that a change of the machine's load touches them alike.  The JIT compile time is measured apart, in a
 fresh process with an empty cache directory, and so is the time to load the
 compiled code from that cache (what every later run pays).
 """
@@ -28,7 +29,7 @@ from biqs.design.kernels import stream_impulse
 T_END = 10.0
 DT = 0.005
 IMPULSE = 0.6
-REPEATS = 3
+REPEATS = 5
 
 
 def random_designs(count: int, seed: int = 1) -> list[biqs.Params]:
@@ -40,13 +41,21 @@ def random_designs(count: int, seed: int = 1) -> list[biqs.Params]:
         l=rng.uniform(0.2, 0.4), c=rng.uniform(0.2, 0.4), Cd=0.1) for _ in range(count)]
 
 
-def _best(call, repeats: int = REPEATS) -> tuple[float, object]:
-    best, result = math.inf, None
-    for _ in range(repeats):
-        start = time.perf_counter()
-        result = call()
-        best = min(best, time.perf_counter() - start)
-    return best, result
+def _best_in_turn(calls: dict[str, object], repeats: int = REPEATS) -> tuple[dict, dict]:
+    """Best time and last result of each ``(threads, call)`` in ``calls``, timed in turn."""
+    best = {name: math.inf for name in calls}
+    results = {}
+    threads = numba.get_num_threads()
+    try:
+        for _ in range(repeats):
+            for name, (n_threads, call) in calls.items():
+                numba.set_num_threads(n_threads)
+                start = time.perf_counter()
+                results[name] = call()
+                best[name] = min(best[name], time.perf_counter() - start)
+    finally:
+        numba.set_num_threads(threads)
+    return best, results
 
 
 def _compile_seconds(cache_dir: str) -> float:
@@ -68,15 +77,14 @@ def run(count: int = 1000) -> dict:
     y0[2] = IMPULSE / model.m1
     stream_impulse(model, y0, 1, DT)                 # compiled code loaded before timing
 
-    t_numpy, ref = _best(lambda: biqs.impulse_response(model, IMPULSE, T_END, DT,
-                                                       progress=False).metrics)
     threads = numba.get_num_threads()
-    try:
-        numba.set_num_threads(1)
-        t_one, ours = _best(lambda: stream_impulse(model, y0, n_steps, DT))
-    finally:
-        numba.set_num_threads(threads)
-    t_all, _ = _best(lambda: stream_impulse(model, y0, n_steps, DT))
+    times, results = _best_in_turn({
+        "numpy": (threads, lambda: biqs.impulse_response(model, IMPULSE, T_END, DT,
+                                                         progress=False).metrics),
+        "one": (1, lambda: stream_impulse(model, y0, n_steps, DT)),
+        "all": (threads, lambda: stream_impulse(model, y0, n_steps, DT))})
+    t_numpy, t_one, t_all = times["numpy"], times["one"], times["all"]
+    ref, ours = results["numpy"], results["all"]
 
     differences = {name: float(np.max(np.abs(getattr(ours, name) - getattr(ref, name))
                                       / np.abs(getattr(ref, name))))

@@ -17,10 +17,11 @@ sys.path.insert(0, str(Path(__file__).parent))
 
 import bench_frf  # noqa: E402
 import bench_impulse  # noqa: E402
+import bench_kernel  # noqa: E402
 import bench_reproduce  # noqa: E402
 import readme_table  # noqa: E402
 
-BENCHMARKS = {"impulse": bench_impulse.run, "frf": bench_frf.run,
+BENCHMARKS = {"impulse": bench_impulse.run, "kernel": bench_kernel.run, "frf": bench_frf.run,
               "reproduce": bench_reproduce.run}
 
 

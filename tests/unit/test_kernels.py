@@ -26,12 +26,12 @@ samples = arrays(np.float64, st.integers(1, 60),
 def test_streamed_extremes_and_decay_time_equal_those_of_the_whole_history(u, dt):
     """The running maximum and last exceedance give the history's decay time exactly,
     also when the maximum comes late (the threshold then rises after exceedances)."""
-    track = np.empty(13)
+    track = np.empty((13, 1))
     kernels._start(track)
     for k, x in enumerate(u):
-        kernels._observe(track, k, dt, x, 0.0, x, -x, 2 * x, 0.0, 0.5)
+        kernels._observe(track, 0, k, dt, x, 0.0, x, -x, 2 * x, 0.0, 0.5)
     out = np.full(kernels._NOUT, np.nan)
-    kernels._finish(track, out, u.size - 1, dt)
+    kernels._finish(track, 0, out, u.size - 1, dt)
     t = np.arange(u.size) * dt
     assert out[kernels._DECAY] == _decay_time(t, np.abs(u), DECAY_FRACTION)
     assert out[kernels._UTOP] == u.max() and out[kernels._UBOTTOM] == u.min()
@@ -42,12 +42,12 @@ def test_streamed_extremes_and_decay_time_equal_those_of_the_whole_history(u, dt
 def test_late_maximum_moves_the_last_exceedance():
     # 0.01 exceeds 2 % of the running maximum 0.1 at first, not of the final maximum 1.0
     u = np.array([0.0, 0.1, 0.01, 0.005, 1.0, 0.5, 0.03, 0.01, 0.0])
-    track = np.empty(13)
+    track = np.empty((13, 1))
     kernels._start(track)
     for k, x in enumerate(u):
-        kernels._observe(track, k, 0.1, x, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        kernels._observe(track, 0, k, 0.1, x, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     out = np.full(kernels._NOUT, np.nan)
-    kernels._finish(track, out, u.size - 1, 0.1)
+    kernels._finish(track, 0, out, u.size - 1, 0.1)
     # last above 0.02: sample 6 (0.03); next 0.01: 0.6 + 0.1 * (0.03 - 0.02) / (0.03 - 0.01)
     assert out[kernels._DECAY] == pytest.approx(0.65, rel=1e-14)
 

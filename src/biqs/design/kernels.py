@@ -112,48 +112,53 @@ def _full_rates(form, c, body, y1, y2, v1, v2):
 
 
 @numba.njit(inline="always", **_JIT)
-def _observe(track, k, dt, x1, x2, v1, v2, a1, a2, drift):
-    """Fold sample ``k`` (raw ``y1, y2, y1', y2', y1'', y2''``) into the running extremes.
+def _observe(tr, j, k, dt, x1, x2, v1, v2, a1, a2, drift):
+    """Fold sample ``k`` of lane ``j`` (raw ``y1, y2, y1', y2', y1'', y2''``) into its extremes.
 
-    ``track`` holds ``max|y1 - v_d t|, max|y2 - v_d t|, max|v1|, max|v2|,
-    max|a1|, max|a2|, max u, min u`` and the decay state ``M, index, |u| there,
-    |u| after it, whether the next sample is awaited``.
+    ``tr[:, j]`` holds ``max|y1 - v_d t|, max|y2 - v_d t|, max|v1|, max|v2|,
+    max|a1|, max|a2|, max u, min u`` and the decay state: the running maximum
+    ``M`` of ``|u|``, the index of the last sample above ``0.02 M``, ``|u|``
+    there and at the sample after it, and whether that sample is still awaited.
+    Written with selects, not branches, so that a loop over lanes vectorizes.
     """
     t = k * dt
-    track[0] = max(track[0], abs(x1 - t * drift))
-    track[1] = max(track[1], abs(x2 - t * drift))
-    track[2] = max(track[2], abs(v1))
-    track[3] = max(track[3], abs(v2))
-    track[4] = max(track[4], abs(a1))
-    track[5] = max(track[5], abs(a2))
+    e = abs(x1 - t * drift)
+    tr[0, j] = e if e > tr[0, j] else tr[0, j]
+    e = abs(x2 - t * drift)
+    tr[1, j] = e if e > tr[1, j] else tr[1, j]
+    e = abs(v1)
+    tr[2, j] = e if e > tr[2, j] else tr[2, j]
+    e = abs(v2)
+    tr[3, j] = e if e > tr[3, j] else tr[3, j]
+    e = abs(a1)
+    tr[4, j] = e if e > tr[4, j] else tr[4, j]
+    e = abs(a2)
+    tr[5, j] = e if e > tr[5, j] else tr[5, j]
     u = x1 - x2
-    track[6] = max(track[6], u)
-    track[7] = min(track[7], u)
+    tr[6, j] = u if u > tr[6, j] else tr[6, j]
+    tr[7, j] = u if u < tr[7, j] else tr[7, j]
     a = abs(u)
-    if track[12] > 0.0:             # the sample after the last exceedance
-        track[11] = a
-        track[12] = 0.0
-    if a > track[8]:
-        track[8] = a
-    if a > DECAY_FRACTION * track[8]:
-        track[9] = k
-        track[10] = a
-        track[11] = a
-        track[12] = 1.0
+    peak = a if a > tr[8, j] else tr[8, j]
+    tr[8, j] = peak
+    above = a > DECAY_FRACTION * peak
+    tr[9, j] = k if above else tr[9, j]
+    tr[10, j] = a if above else tr[10, j]
+    tr[11, j] = a if above or tr[12, j] > 0.0 else tr[11, j]
+    tr[12, j] = 1.0 if above else 0.0
 
 
 @numba.njit(**_JIT)
-def _finish(track, out, n_steps, dt):
-    """Metrics of one design from its running extremes (``out`` one row of the result)."""
+def _finish(tr, j, out, n_steps, dt):
+    """Metrics of lane ``j`` from its running extremes (``out`` one row of the result)."""
     for i in range(6):
-        out[i] = track[i]
-    out[_UTOP] = track[6]
-    out[_UBOTTOM] = track[7]
-    peak = track[8]
+        out[i] = tr[i, j]
+    out[_UTOP] = tr[6, j]
+    out[_UBOTTOM] = tr[7, j]
+    peak = tr[8, j]
     threshold = DECAY_FRACTION * peak
-    last = int(track[9])
+    last = int(tr[9, j])
     nxt = min(last + 1, n_steps)
-    s0, s1 = track[10], track[11]
+    s0, s1 = tr[10, j], tr[11, j]
     w = 0.0
     if nxt > last and math.isfinite(s1) and s0 != s1:
         w = min(max((s0 - threshold) / (s0 - s1), 0.0), 1.0)
@@ -162,10 +167,11 @@ def _finish(track, out, n_steps, dt):
 
 
 @numba.njit(**_JIT)
-def _start(track):
-    track[:] = 0.0
-    track[6] = -np.inf
-    track[7] = np.inf
+def _start(tr):
+    """Empty extremes for every lane of ``tr`` (13, lanes)."""
+    tr[:, :] = 0.0
+    tr[6, :] = -np.inf
+    tr[7, :] = np.inf
 
 
 @numba.njit(inline="always", **_JIT)
@@ -236,7 +242,8 @@ def _block_relative(form, coef, state0, body, bounds, n_steps, dt, first, count,
     un, dn = np.empty(LANES), np.empty(LANES)
     w1, w2, yc0, vc = np.empty(LANES), np.empty(LANES), np.empty(LANES), np.empty(LANES)
     lo, hi = np.empty(LANES), np.empty(LANES)
-    tr = np.empty((LANES, 13))
+    tr = np.empty((13, LANES))
+    _start(tr)
     active = np.zeros(LANES, dtype=np.bool_)
     for j in range(LANES):
         i = first + (j if j < count else 0)
@@ -245,7 +252,6 @@ def _block_relative(form, coef, state0, body, bounds, n_steps, dt, first, count,
         u[j], du[j] = state0[i, 0], state0[i, 1]
         w1[j], w2[j], yc0[j], vc[j] = body[i, 3], body[i, 4], state0[i, 2], state0[i, 3]
         lo[j], hi[j] = bounds[i, 0], bounds[i, 1]
-        _start(tr[j])
         active[j] = j < count
     _rates(form, cf, u, du, q1)
     left = 0
@@ -253,7 +259,7 @@ def _block_relative(form, coef, state0, body, bounds, n_steps, dt, first, count,
         t = step * dt
         for j in range(LANES):
             yc = yc0[j] + vc[j] * t
-            _observe(tr[j], step, dt, u[j] * w1[j] + yc, u[j] * (-w2[j]) + yc,
+            _observe(tr, j, step, dt, u[j] * w1[j] + yc, u[j] * (-w2[j]) + yc,
                      du[j] * w1[j] + vc[j], du[j] * (-w2[j]) + vc[j], q1[j] * w1[j] + 0.0,
                      q1[j] * (-w2[j]) + 0.0, vc[j])
         if step == n_steps:
@@ -279,7 +285,7 @@ def _block_relative(form, coef, state0, body, bounds, n_steps, dt, first, count,
     for j in range(count):
         if active[j]:
             i = first + j
-            _finish(tr[j], out[i], n_steps, dt)
+            _finish(tr, j, out[i], n_steps, dt)
             out[i, _V1END] = du[j] * w1[j] + vc[j]
             out[i, _V2END] = du[j] * (-w2[j]) + vc[j]
 
@@ -297,13 +303,13 @@ def _block_full(form, coef, state0, body, bounds, n_steps, dt, first, count, out
     zn = np.empty((LANES, 4))
     zj = np.empty((LANES, 4))
     k = np.empty((LANES, 4))
-    track = np.empty((LANES, 13))
+    tr = np.empty((13, LANES))
+    _start(tr)
     active = np.zeros(LANES, dtype=np.bool_)
     for j in range(count):
         i = first + j
         for m in range(4):
             z[j, m] = state0[i, m]
-        _start(track[j])
         active[j] = True
     rate = np.empty((LANES, 2))        # (y1'', y2'') at the current state
     for j in range(count):
@@ -315,7 +321,7 @@ def _block_full(form, coef, state0, body, bounds, n_steps, dt, first, count, out
         for j in range(count):
             if active[j]:
                 running = True
-                _observe(track[j], step, dt, z[j, 0], z[j, 1], z[j, 2], z[j, 3], rate[j, 0],
+                _observe(tr, j, step, dt, z[j, 0], z[j, 1], z[j, 2], z[j, 3], rate[j, 0],
                          rate[j, 1], 0.0)
         if step == n_steps or not running:
             break
@@ -355,7 +361,7 @@ def _block_full(form, coef, state0, body, bounds, n_steps, dt, first, count, out
     for j in range(count):
         if active[j]:
             i = first + j
-            _finish(track[j], out[i], n_steps, dt)
+            _finish(tr, j, out[i], n_steps, dt)
             out[i, _V1END], out[i, _V2END] = z[j, 2], z[j, 3]
 
 
