@@ -2,7 +2,7 @@
 
 The alternative is today's path, one batched :func:`biqs.impulse_response`
 (RK4 over all designs at once, histories stored, metrics from them).  The
-kernel (:func:`biqs.design.kernels.stream_impulse`) integrates the same model
+kernel (:func:`biqs.design.stream.stream_impulse`) integrates the same model
 with the same RK4 and streams the same metrics.  Both run in the same process,
 best of three each: the kernel on one numba thread, then on all of them, so the
 two ratios come from one run; the three are timed in turn, round after round,
@@ -24,7 +24,7 @@ import numba
 import numpy as np
 
 import biqs
-from biqs.design.kernels import stream_impulse
+from biqs.design.stream import stream_impulse
 
 T_END = 10.0
 DT = 0.005

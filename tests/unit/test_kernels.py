@@ -11,7 +11,7 @@ from hypothesis.extra.numpy import arrays
 
 import biqs
 from biqs.analysis.impulse import DECAY_FRACTION, _decay_time
-from biqs.design import impulse_metrics, kernels
+from biqs.design import impulse_metrics, kernels, stream
 from biqs.design.metrics import STATUS_LINKAGE_LIMIT, STATUS_OK
 
 # the module (the package's name impulse_metrics is the function)
@@ -125,4 +125,4 @@ def test_the_kernel_refuses_a_model_it_does_not_know():
 
     model = PolynomialIsolator(2.0, 100.0, damping=[0.1], elastic=[0.0, 100.0])
     with pytest.raises(biqs.ParameterError, match="the BIQS and the SMD, not PolynomialIsolator"):
-        kernels.stream_impulse(model, np.zeros(4), 10, 0.01)
+        stream.stream_impulse(model, np.zeros(4), 10, 0.01)

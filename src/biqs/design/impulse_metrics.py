@@ -217,7 +217,7 @@ def _numba_metrics(params: list[Params | None], todo: list[int], values: dict[st
                    status: np.ndarray, message: np.ndarray, *, isolator: str, form: str,
                    impulse: float, on: str, t_end: float, dt: float) -> None:
     """The compiled kernel on the designs ``todo`` (in place), metrics as the reference's."""
-    from .kernels import stream_impulse
+    from .stream import stream_impulse
 
     n_steps = _steps(float(t_end), float(dt))
     model = _model([params[i] for i in todo], isolator, form)

@@ -1,6 +1,6 @@
 """A compiled RK4 over designs that streams the impulse metrics (numba).
 
-:func:`stream_impulse` integrates the free response of ``B`` designs after an
+:func:`impulse_kernel` integrates the free response of ``B`` designs after an
 impulse (Eq. 17) with the paper's classical RK4 (Section 3, Eq. 18) and keeps,
 per design, only the running extremes that the metrics of Section 4.6 need —
 no time history is stored.  It repeats, operation by operation, what the
@@ -29,32 +29,30 @@ history would give.  The sample after it is kept for the interpolation.
 
 After every step ``u`` is checked against the linkage's open range
 ``u_min < u < u_max`` (as :func:`~biqs.solvers.rk.explicit_rk` does); a design
-that leaves it stops there with :data:`~biqs.design.metrics.STATUS_LINKAGE_LIMIT`
-and the states at both ends of that step, the others go on.  Designs run in
-parallel (``numba.prange``) on numba's threads (``numba.set_num_threads`` or
-``NUMBA_NUM_THREADS``); each thread advances a block of :data:`LANES`
-designs together, whose independent operations fill the processor's
-pipelines.  Compiled code is cached on disk (``cache=True``).
+that leaves it is marked (it gets
+:data:`~biqs.design.metrics.STATUS_LINKAGE_LIMIT`) with ``u`` and ``u'`` at
+both ends of that step, from which the caller builds the numpy path's message;
+the others go on.  Designs run in parallel (``numba.prange``) on numba's
+threads (``numba.set_num_threads`` or ``NUMBA_NUM_THREADS``); each thread
+advances a block of :data:`LANES` designs together, stage by stage, in loops
+without branches that the compiler turns into vector instructions.  Compiled
+code is cached on disk (``cache=True``): only the first run compiles.
+:func:`biqs.design.stream.stream_impulse` is the entry point from models.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import time
 
 import numba
 import numpy as np
 
 from ..analysis.impulse import DECAY_FRACTION
-from ..errors import ParameterError
-from ..models.base import Isolator
-from ..models.biqs import BIQS
-from ..models.smd import SMD
-from ..models.equations import CentreOfMass
 from ..solvers.rk import RK4
 
-__all__ = ["StreamedImpulse", "stream_impulse", "compile_kernel", "LANES", "FORM_EXACT",
-           "FORM_POLYNOMIAL"]
+__all__ = ["impulse_kernel", "compile_kernel", "LANES", "FORM_EXACT", "FORM_POLYNOMIAL",
+           "COLUMNS", "N_COEFFICIENTS"]
 
 #: Designs advanced together by one thread.
 LANES = 32
@@ -62,53 +60,23 @@ LANES = 32
 FORM_EXACT = 0
 FORM_POLYNOMIAL = 1
 
-# columns of the kernel's per-design output
+#: The columns of the kernel's output, one row per design (see :func:`impulse_kernel`).
+COLUMNS = ("max_abs_y1", "max_abs_y2", "max_abs_v1", "max_abs_v2", "max_abs_a1", "max_abs_a2",
+           "u_top", "u_bottom", "decay_time", "v1_end", "v2_end",
+           "left_range", "leave_step", "u0", "du0", "u1", "du1")
 _Y1, _Y2, _V1, _V2, _A1, _A2, _UTOP, _UBOTTOM, _DECAY, _V1END, _V2END = range(11)
 _STATUS, _STEP, _U0, _DU0, _U1, _DU1 = range(11, 17)
-_NOUT = 17
-# columns of the force coefficients: exact (s0, 1/2n, l**2, cD, l cos(theta0), 2k/n, Cd), or
-# polynomial (D: d0..d3, G: e0..e4, scale)
-_NCOEF = 10
+_NOUT = len(COLUMNS)
+#: Columns of the force coefficients: exact ``(s0, 1/2n, l**2, cD, l cos(theta0), 2k/n, Cd)``,
+#: or polynomial ``(d0..d3, e0..e4, scale)`` of ``scale (D(u) u' + G(u))``.
+N_COEFFICIENTS = 10
+_NCOEF = N_COEFFICIENTS
 
 _JIT = dict(cache=True, error_model="numpy", nogil=True)
 # the RK4 tableau as plain floats (compile-time constants of the kernel)
 _RK_A2, _RK_A3 = RK4.a[1][0], RK4.a[3][2]            # a[2][1] = a[1][0], as RK4 requires
 _RK_B0, _RK_B1, _RK_B2, _RK_B3 = RK4.b
 assert RK4.a[2] == (0.0, _RK_A2) and RK4.a[3][:2] == (0.0, 0.0)
-
-
-@numba.njit(inline="always", **_JIT)
-def _force(form, c, u, du):
-    """The internal force ``Q(u, u')`` (scaled by ``c``), in the numpy path's operation order."""
-    if form == FORM_EXACT:
-        # BIQS.force_kernel: K2 s x / r + (cD / r**2 + Cd) u', every constant pre-scaled
-        d = u * c[1]
-        s = c[0] - d
-        w = c[2] - s * s
-        den = math.sqrt(w) * c[4] + w
-        return ((d * s) * (s + c[0]) / den) * c[5] + (c[3] / w + c[6]) * du
-    # Horner's rule as biqs.models.biqs._horner, then scale * (D u' + G)
-    damping = ((c[3] * u + c[2]) * u + c[1]) * u + c[0]
-    elastic = (((c[8] * u + c[7]) * u + c[6]) * u + c[5]) * u + c[4]
-    return c[9] * (damping * du + elastic)
-
-
-@numba.njit(inline="always", **_JIT)
-def _exact_force_full(c, u, du):
-    """``BIQS.force``: ``D(u) u' + G(u)`` of the exact form, as the full-state path evaluates it."""
-    s = c[0] - u * c[1]
-    r = math.sqrt(c[2] - s * s)
-    elastic = c[5] * s * ((u * c[1]) * (c[0] + s) / (r + c[4])) / r
-    return (c[3] / (c[2] - s * s) + c[6]) * du + elastic
-
-
-@numba.njit(inline="always", **_JIT)
-def _full_rates(form, c, body, y1, y2, v1, v2):
-    """``(y1'', y2'')`` of Eqs. (13)-(14) without external force (``body = m1, m2, kb``)."""
-    u = y1 - y2
-    du = v1 - v2
-    q = _exact_force_full(c, u, du) if form == FORM_EXACT else _force(form, c, u, du)
-    return (0.0 - q) / body[0], (q - body[2] * y2) / body[1]
 
 
 @numba.njit(inline="always", **_JIT)
@@ -176,7 +144,12 @@ def _start(tr):
 
 @numba.njit(inline="always", **_JIT)
 def _exact(cf, j, u, du):
-    """The exact force of lane ``j`` (coefficient rows of ``cf``), as :func:`_force` computes it."""
+    """The exact force of lane ``j``, in the order of :meth:`biqs.BIQS.force_kernel`.
+
+    ``Q = K2 s x / r + (cD / r**2 + Cd) u'`` with the columns ``cf[:, j] = (s0,
+    1/2n, l**2, cD, l cos(theta0), K2 = 2k/n, Cd)``, ``cD``, ``K2`` and ``Cd``
+    pre-scaled (by ``-1 / m_eq`` in the relative coordinates).
+    """
     d = u * cf[1, j]
     s = cf[0, j] - d
     w = cf[2, j] - s * s
@@ -185,8 +158,21 @@ def _exact(cf, j, u, du):
 
 
 @numba.njit(inline="always", **_JIT)
+def _exact_full(cf, j, u, du):
+    """The exact force of lane ``j``, in the order of :meth:`biqs.BIQS.force` (unscaled)."""
+    s = cf[0, j] - u * cf[1, j]
+    r = math.sqrt(cf[2, j] - s * s)
+    elastic = cf[5, j] * s * ((u * cf[1, j]) * (cf[0, j] + s) / (r + cf[4, j])) / r
+    return (cf[3, j] / (cf[2, j] - s * s) + cf[6, j]) * du + elastic
+
+
+@numba.njit(inline="always", **_JIT)
 def _polynomial(cf, j, u, du):
-    """The polynomial force of lane ``j``, as :func:`_force` computes it."""
+    """``scale (D(u) u' + G(u))`` of lane ``j`` by Horner's rule (``biqs.models.biqs._horner``).
+
+    ``cf[:, j] = (d0..d3, e0..e4, scale)``; unused high coefficients are 0,
+    which leaves every finite value unchanged.
+    """
     damping = ((cf[3, j] * u + cf[2, j]) * u + cf[1, j]) * u + cf[0, j]
     elastic = (((cf[8, j] * u + cf[7, j]) * u + cf[6, j]) * u + cf[5, j]) * u + cf[4, j]
     return cf[9, j] * (damping * du + elastic)
@@ -212,14 +198,52 @@ def _stage(form, cf, u, du, ku, kd, h, out_d, out_q):
 
 
 @numba.njit(**_JIT)
-def _rates(form, cf, u, du, out_q):
-    """The rate ``-Q(u, u') / m_eq`` of every lane at its state."""
-    if form == FORM_EXACT:
-        for j in range(u.size):
-            out_q[j] = _exact(cf, j, u[j], du[j])
-    else:
-        for j in range(u.size):
-            out_q[j] = _polynomial(cf, j, u[j], du[j])
+def _full_stage(form, cf, mk, z, k, h, out):
+    """The rate of Eq. (18) at ``k h + z`` on every lane (``z, k, out``: (4, lanes)).
+
+    ``mk`` rows ``m1, m2, kb``; ``y1'' = (0 - Q) / m1``, ``y2'' = (Q - kb y2) / m2``
+    as :func:`~biqs.models.equations.accelerations` without external force.
+    """
+    for j in range(z.shape[1]):
+        y1, y2 = k[0, j] * h + z[0, j], k[1, j] * h + z[1, j]
+        v1, v2 = k[2, j] * h + z[2, j], k[3, j] * h + z[3, j]
+        u, du = y1 - y2, v1 - v2
+        q = _exact_full(cf, j, u, du) if form == FORM_EXACT else _polynomial(cf, j, u, du)
+        out[0, j], out[1, j] = v1, v2
+        out[2, j], out[3, j] = (0.0 - q) / mk[0, j], (q - mk[2, j] * y2) / mk[1, j]
+
+
+@numba.njit(**_JIT)
+def _left(active, step, u0, du0, u1, du1, lo, hi, first, out):
+    """Mark the active lanes whose new ``u1`` left ``lo < u < hi``; how many did."""
+    count = 0
+    for j in range(u1.size):
+        if active[j] and not (u1[j] > lo[j] and u1[j] < hi[j]):
+            active[j] = False
+            count += 1
+            row = out[first + j]
+            row[_STATUS], row[_STEP] = 1.0, step
+            row[_U0], row[_DU0], row[_U1], row[_DU1] = u0[j], du0[j], u1[j], du1[j]
+    return count
+
+
+@numba.njit(**_JIT)
+def _lanes(coef, bounds, first, count):
+    """The block's coefficients (columns per lane), bounds and active lanes.
+
+    A lane past ``count`` repeats the block's first design (its numbers are
+    computed and never used), so that every loop runs over all lanes.
+    """
+    cf = np.empty((_NCOEF, LANES))
+    lo, hi = np.empty(LANES), np.empty(LANES)
+    active = np.zeros(LANES, dtype=np.bool_)
+    for j in range(LANES):
+        i = first + (j if j < count else 0)
+        for m in range(_NCOEF):
+            cf[m, j] = coef[i, m]
+        lo[j], hi[j] = bounds[i, 0], bounds[i, 1]
+        active[j] = j < count
+    return cf, lo, hi, active
 
 
 @numba.njit(**_JIT)
@@ -228,36 +252,29 @@ def _block_relative(form, coef, state0, body, bounds, n_steps, dt, first, count,
 
     ``state0`` rows ``(u, u', y_c, y_c')`` at ``t = 0+``; ``body`` rows
     ``(m1, m2, kb, m2 / M, m1 / M)``; ``coef`` scaled by ``-1 / m_eq``.  Each
-    stage runs over all :data:`LANES` lanes in a loop without branches (a lane
-    past ``count`` repeats the block's first design, and a design that left
-    the range goes on computing unused numbers), so that the compiler
-    vectorizes it; the rare exits are looked at in a loop of their own.
+    stage runs over all :data:`LANES` lanes in a loop without branches (a
+    design that left the range goes on computing unused numbers), so that the
+    compiler vectorizes it; the rare exits are looked at in a loop of their own.
     """
     a2, a3 = _RK_A2 * dt, _RK_A3 * dt
     b0, b1, b2, b3 = _RK_B0 * dt, _RK_B1 * dt, _RK_B2 * dt, _RK_B3 * dt
-    cf = np.empty((_NCOEF, LANES))
+    cf, lo, hi, active = _lanes(coef, bounds, first, count)
     u, du, q1 = np.empty(LANES), np.empty(LANES), np.empty(LANES)
     d2, d3, d4 = np.empty(LANES), np.empty(LANES), np.empty(LANES)
     q2, q3, q4 = np.empty(LANES), np.empty(LANES), np.empty(LANES)
     un, dn = np.empty(LANES), np.empty(LANES)
     w1, w2, yc0, vc = np.empty(LANES), np.empty(LANES), np.empty(LANES), np.empty(LANES)
-    lo, hi = np.empty(LANES), np.empty(LANES)
-    tr = np.empty((13, LANES))
-    _start(tr)
-    active = np.zeros(LANES, dtype=np.bool_)
     for j in range(LANES):
         i = first + (j if j < count else 0)
-        for m in range(_NCOEF):
-            cf[m, j] = coef[i, m]
-        u[j], du[j] = state0[i, 0], state0[i, 1]
-        w1[j], w2[j], yc0[j], vc[j] = body[i, 3], body[i, 4], state0[i, 2], state0[i, 3]
-        lo[j], hi[j] = bounds[i, 0], bounds[i, 1]
-        active[j] = j < count
-    _rates(form, cf, u, du, q1)
+        u[j], du[j], yc0[j], vc[j] = state0[i, 0], state0[i, 1], state0[i, 2], state0[i, 3]
+        w1[j], w2[j] = body[i, 3], body[i, 4]
+    tr = np.empty((13, LANES))
+    _start(tr)
+    _stage(form, cf, u, du, u, du, 0.0, d2, q1)     # the rate at the initial state
     left = 0
     for step in range(n_steps + 1):
         t = step * dt
-        for j in range(LANES):
+        for j in range(LANES):       # the sample: y_i = y_c +- (m_other / M) u (CentreOfMass.join)
             yc = yc0[j] + vc[j] * t
             _observe(tr, j, step, dt, u[j] * w1[j] + yc, u[j] * (-w2[j]) + yc,
                      du[j] * w1[j] + vc[j], du[j] * (-w2[j]) + vc[j], q1[j] * w1[j] + 0.0,
@@ -270,18 +287,12 @@ def _block_relative(form, coef, state0, body, bounds, n_steps, dt, first, count,
         for j in range(LANES):       # the weighted sum, in explicit_rk's order
             un[j] = (((u[j] + du[j] * b0) + d2[j] * b1) + d3[j] * b2) + d4[j] * b3
             dn[j] = (((du[j] + q1[j] * b0) + q2[j] * b1) + q3[j] * b2) + q4[j] * b3
-        for j in range(LANES):
-            if active[j] and not (un[j] > lo[j] and un[j] < hi[j]):
-                active[j] = False
-                left += 1
-                row = out[first + j]
-                row[_STATUS], row[_STEP] = 1.0, step
-                row[_U0], row[_DU0], row[_U1], row[_DU1] = u[j], du[j], un[j], dn[j]
+        left += _left(active, step, u, du, un, dn, lo, hi, first, out)
         if left == count:
             break
         u[:] = un
         du[:] = dn
-        _rates(form, cf, u, du, q1)
+        _stage(form, cf, u, du, u, du, 0.0, d2, q1)
     for j in range(count):
         if active[j]:
             i = first + j
@@ -295,79 +306,83 @@ def _block_full(form, coef, state0, body, bounds, n_steps, dt, first, count, out
     """RK4 of ``[y1, y2, y1', y2']`` (Eq. 18) for designs ``first .. first + count - 1``.
 
     ``state0`` rows ``(y1, y2, y1', y2')`` at ``t = 0+``; ``body`` rows
-    ``(m1, m2, kb, ., .)``; ``coef`` unscaled.
+    ``(m1, m2, kb, ., .)``; ``coef`` unscaled.  Lanes as in :func:`_block_relative`.
     """
     a2, a3 = _RK_A2 * dt, _RK_A3 * dt
-    b = np.array([_RK_B0 * dt, _RK_B1 * dt, _RK_B2 * dt, _RK_B3 * dt])
-    z = np.empty((LANES, 4))
-    zn = np.empty((LANES, 4))
-    zj = np.empty((LANES, 4))
-    k = np.empty((LANES, 4))
+    b0, b1, b2, b3 = _RK_B0 * dt, _RK_B1 * dt, _RK_B2 * dt, _RK_B3 * dt
+    cf, lo, hi, active = _lanes(coef, bounds, first, count)
+    z, zn = np.empty((4, LANES)), np.empty((4, LANES))
+    k1, k2, k3, k4 = (np.empty((4, LANES)), np.empty((4, LANES)), np.empty((4, LANES)),
+                      np.empty((4, LANES)))
+    mk = np.empty((3, LANES))
+    rel = np.empty((4, LANES))          # u, u' at both ends of the step
+    for j in range(LANES):
+        i = first + (j if j < count else 0)
+        for m in range(4):
+            z[m, j] = state0[i, m]
+        for m in range(3):
+            mk[m, j] = body[i, m]
     tr = np.empty((13, LANES))
     _start(tr)
-    active = np.zeros(LANES, dtype=np.bool_)
-    for j in range(count):
-        i = first + j
-        for m in range(4):
-            z[j, m] = state0[i, m]
-        active[j] = True
-    rate = np.empty((LANES, 2))        # (y1'', y2'') at the current state
-    for j in range(count):
-        i = first + j
-        rate[j, 0], rate[j, 1] = _full_rates(form, coef[i], body[i], z[j, 0], z[j, 1], z[j, 2],
-                                             z[j, 3])
+    _full_stage(form, cf, mk, z, z, 0.0, k1)       # the rate at the initial state
+    left = 0
     for step in range(n_steps + 1):
-        running = False
-        for j in range(count):
-            if active[j]:
-                running = True
-                _observe(tr, j, step, dt, z[j, 0], z[j, 1], z[j, 2], z[j, 3], rate[j, 0],
-                         rate[j, 1], 0.0)
-        if step == n_steps or not running:
+        for j in range(LANES):
+            _observe(tr, j, step, dt, z[0, j], z[1, j], z[2, j], z[3, j], k1[2, j], k1[3, j],
+                     0.0)
+        if step == n_steps:
             break
-        for j in range(count):       # stage 1: the rate at the state
-            if active[j]:
-                k[j, 0], k[j, 1], k[j, 2], k[j, 3] = z[j, 2], z[j, 3], rate[j, 0], rate[j, 1]
-                for m in range(4):
-                    zn[j, m] = z[j, m] + k[j, m] * b[0]
-        for stage in range(1, 4):
-            h = a3 if stage == 3 else a2
-            for j in range(count):
-                if active[j]:
-                    i = first + j
-                    for m in range(4):
-                        zj[j, m] = k[j, m] * h + z[j, m]
-                    r1, r2 = _full_rates(form, coef[i], body[i], zj[j, 0], zj[j, 1], zj[j, 2],
-                                         zj[j, 3])
-                    k[j, 0], k[j, 1], k[j, 2], k[j, 3] = zj[j, 2], zj[j, 3], r1, r2
-                    for m in range(4):
-                        zn[j, m] = zn[j, m] + k[j, m] * b[stage]
-        for j in range(count):
-            if not active[j]:
-                continue
-            i = first + j
-            un = zn[j, 0] - zn[j, 1]
-            if not (un > bounds[i, 0] and un < bounds[i, 1]):
-                active[j] = False
-                row = out[i]
-                row[_STATUS], row[_STEP] = 1.0, step
-                row[_U0], row[_DU0] = z[j, 0] - z[j, 1], z[j, 2] - z[j, 3]
-                row[_U1], row[_DU1] = un, zn[j, 2] - zn[j, 3]
-                continue
-            for m in range(4):
-                z[j, m] = zn[j, m]
-            rate[j, 0], rate[j, 1] = _full_rates(form, coef[i], body[i], z[j, 0], z[j, 1],
-                                                 z[j, 2], z[j, 3])
+        _full_stage(form, cf, mk, z, k1, a2, k2)
+        _full_stage(form, cf, mk, z, k2, a2, k3)
+        _full_stage(form, cf, mk, z, k3, a3, k4)
+        for m in range(4):
+            for j in range(LANES):
+                zn[m, j] = (((z[m, j] + k1[m, j] * b0) + k2[m, j] * b1) + k3[m, j] * b2) + \
+                    k4[m, j] * b3
+        for j in range(LANES):
+            rel[0, j], rel[1, j] = z[0, j] - z[1, j], z[2, j] - z[3, j]
+            rel[2, j], rel[3, j] = zn[0, j] - zn[1, j], zn[2, j] - zn[3, j]
+        left += _left(active, step, rel[0], rel[1], rel[2], rel[3], lo, hi, first, out)
+        if left == count:
+            break
+        z[:, :] = zn
+        _full_stage(form, cf, mk, z, z, 0.0, k1)
     for j in range(count):
         if active[j]:
             i = first + j
             _finish(tr, j, out[i], n_steps, dt)
-            out[i, _V1END], out[i, _V2END] = z[j, 2], z[j, 3]
+            out[i, _V1END], out[i, _V2END] = z[2, j], z[3, j]
 
 
 @numba.njit(parallel=True, **_JIT)
-def _kernel(form, full, coef, state0, body, bounds, n_steps, dt, out):
-    """Every block of :data:`LANES` designs, in parallel over numba's threads."""
+def impulse_kernel(form, full, coef, state0, body, bounds, n_steps, dt, out):
+    """The free response of ``B`` designs by RK4, streamed into ``out`` (compiled, parallel).
+
+    Parameters
+    ----------
+    form : int
+        :data:`FORM_EXACT` or :data:`FORM_POLYNOMIAL`.
+    full : bool
+        Integrate ``[y1, y2, y1', y2']`` (for ``kb > 0``), or ``[u, u']`` with
+        the centre of mass moving freely (``kb = 0``).
+    coef : ndarray, shape (B, N_COEFFICIENTS)
+        Force coefficients (see :data:`N_COEFFICIENTS`); scaled by ``-1 / m_eq``
+        when ``full`` is false.
+    state0 : ndarray, shape (B, 4)
+        ``(y1, y2, y1', y2')`` at ``t = 0+`` (full), or ``(u, u', y_c, y_c')``.
+    body : ndarray, shape (B, 5)
+        ``(m1, m2, kb, m2 / M, m1 / M)``.
+    bounds : ndarray, shape (B, 2)
+        ``(u_min, u_max)``.
+    n_steps : int
+    dt : float
+    out : ndarray, shape (B, len(COLUMNS))
+        Filled with NaN and a 0 status column by the caller; rows of the
+        :data:`COLUMNS`.
+
+    Blocks of :data:`LANES` designs run in parallel (``numba.prange``) on
+    numba's threads.
+    """
     size = state0.shape[0]
     blocks = (size + LANES - 1) // LANES
     for block in numba.prange(blocks):
@@ -379,148 +394,14 @@ def _kernel(form, full, coef, state0, body, bounds, n_steps, dt, out):
             _block_relative(form, coef, state0, body, bounds, n_steps, dt, first, count, out)
 
 
-@dataclass(frozen=True)
-class StreamedImpulse:
-    """What the kernel keeps of ``B`` free responses (every array has shape ``(B,)``).
-
-    Attributes
-    ----------
-    max_abs_y1, max_abs_y2 : ndarray
-        ``max |y_i - v t|`` with ``v = y_c'(0)`` the centre-of-mass velocity
-        (``kb = 0``) or ``v = 0`` (``kb > 0``), m.
-    max_abs_v1, max_abs_v2, max_abs_a1, max_abs_a2 : ndarray
-        ``max |y_i'|`` (m/s) and ``max |y_i''|`` (m/s**2).
-    u_top, u_bottom : ndarray
-        ``max u`` and ``min u`` of ``u = y1 - y2``, m.
-    decay_time : ndarray
-        Last time ``|u| > 0.02 max |u|``, interpolated (0 at rest), s.
-    v1_end, v2_end : ndarray
-        ``y1'`` and ``y2'`` at the last step, m/s.
-    left_range : ndarray of bool
-        The design left ``u_min < u < u_max``; its other entries are then NaN
-        except the four below.
-    leave_step : ndarray of int
-        The step ``k`` (from ``t = k dt`` to ``(k + 1) dt``) at whose end it
-        left (-1 if it did not).
-    u0, du0, u1, du1 : ndarray
-        ``u`` and ``u'`` at both ends of that step (NaN if it did not leave).
-    """
-
-    max_abs_y1: np.ndarray
-    max_abs_y2: np.ndarray
-    max_abs_v1: np.ndarray
-    max_abs_v2: np.ndarray
-    max_abs_a1: np.ndarray
-    max_abs_a2: np.ndarray
-    u_top: np.ndarray
-    u_bottom: np.ndarray
-    decay_time: np.ndarray
-    v1_end: np.ndarray
-    v2_end: np.ndarray
-    left_range: np.ndarray
-    leave_step: np.ndarray
-    u0: np.ndarray
-    du0: np.ndarray
-    u1: np.ndarray
-    du1: np.ndarray
-
-
-def _per_design(value, size: int) -> np.ndarray:
-    return np.ascontiguousarray(np.broadcast_to(np.asarray(value, dtype=float), (size,)))
-
-
-def _force_coefficients(model: Isolator, size: int, scale: np.ndarray) -> tuple[int, np.ndarray]:
-    """The kernel's force code and coefficients ``(B, 10)``, ``Q`` multiplied by ``scale``.
-
-    The constants are the model's own arrays, so the kernel multiplies the
-    very numbers the numpy path does.
-    """
-    coef = np.zeros((size, _NCOEF))
-    if isinstance(model, BIQS) and model.form == "exact":
-        s0, h, l2, cD, _, _, _, lc, K2 = model._exact_constants()   # the numpy path's constants
-        for col, value in enumerate((s0, h, l2, scale * cD, lc, scale * K2, scale * model.Cd)):
-            coef[:, col] = _per_design(value, size)
-        return FORM_EXACT, coef
-    if isinstance(model, BIQS):        # Taylor forms, Eqs. (19)-(20) and (24)
-        damping = model.gammas if model.form == "taylor" else model.gammas[:1]
-        elastic = (0.0,) + tuple(model.alphas)
-    elif isinstance(model, SMD):        # D = Cd, G = k u (Eqs. 25-26)
-        damping, elastic = (model.Cd,), (0.0, model.k)
-    else:
-        raise ParameterError(f"the compiled kernel integrates the BIQS and the SMD, not "
-                             f"{type(model).__name__}; use backend='numpy'", field="model",
-                             value=type(model).__name__, limit=("BIQS", "SMD"))
-    for col, value in enumerate(damping):
-        coef[:, col] = _per_design(value, size)
-    for col, value in enumerate(elastic):
-        coef[:, 4 + col] = _per_design(value, size)
-    coef[:, 9] = _per_design(scale, size)
-    return FORM_POLYNOMIAL, coef
-
-
 def compile_kernel() -> float:
-    """Compile (or load from the cache) the kernel for both state forms; the seconds it took."""
-    import time
+    """Compile :func:`impulse_kernel` (or load it from numba's cache); the seconds it took.
 
-    start = time.perf_counter()
-    for full in (False, True):
-        out = np.full((1, _NOUT), np.nan)
-        _kernel(FORM_EXACT, full, np.zeros((1, _NCOEF)), np.zeros((1, 4)), np.ones((1, 5)),
-                np.array([[-1.0, 1.0]]), 1, 0.1, out)
-    return time.perf_counter() - start
-
-
-def stream_impulse(model: Isolator, y0: np.ndarray, n_steps: int, dt: float) -> StreamedImpulse:
-    """The free response (no external force) of ``B`` designs by compiled RK4, streamed.
-
-    Parameters
-    ----------
-    model : BIQS or SMD
-        A batch of ``B`` designs (any BIQS form, or the SMD).
-    y0 : ndarray, shape (4, B) or (4,)
-        ``[y1, y2, y1', y2']`` at ``t = 0+`` (after the impulses, Eq. 17).
-    n_steps : int
-        Fixed RK4 steps; samples at ``t = k dt``, ``k = 0 .. n_steps``.
-    dt : float
-        Step, s.
-
-    Returns
-    -------
-    StreamedImpulse
+    One compilation serves every form and both state forms (they are run-time
+    arguments).
     """
-    size = model.batch_size
-    y0 = np.ascontiguousarray(np.broadcast_to(np.asarray(y0, dtype=float).reshape(4, -1),
-                                              (4, size)))
-    m1, m2, kb = (_per_design(x, size) for x in (model.m1, model.m2, model.kb))
-    lo, hi = _per_design(model.u_min, size), _per_design(model.u_max, size)
-    out = np.full((size, _NOUT), np.nan)
-    out[:, _STATUS] = 0.0
-    full = kb > 0
-    split = CentreOfMass(m1, m2)
-    w1, w2 = split.weights
-    body = np.stack([m1, m2, kb, w1, w2], axis=1)
-    bounds = np.stack([lo, hi], axis=1)
-    for use_full in (False, True):
-        pick = np.flatnonzero(full == use_full)
-        if pick.size == 0:
-            continue
-        if use_full:
-            form, coef = _force_coefficients(model, size, np.ones(size))
-            state0 = y0.T
-        else:
-            form, coef = _force_coefficients(model, size, -1.0 / split.reduced_mass)
-            state0 = np.stack(split.split(y0), axis=1)
-        part = np.full((pick.size, _NOUT), np.nan)
-        part[:, _STATUS] = 0.0
-        _kernel(form, use_full, np.ascontiguousarray(coef[pick]),
-                np.ascontiguousarray(state0[pick]), np.ascontiguousarray(body[pick]),
-                np.ascontiguousarray(bounds[pick]), int(n_steps), float(dt), part)
-        out[pick] = part
-    left = out[:, _STATUS] > 0
-    return StreamedImpulse(
-        max_abs_y1=out[:, _Y1], max_abs_y2=out[:, _Y2], max_abs_v1=out[:, _V1],
-        max_abs_v2=out[:, _V2], max_abs_a1=out[:, _A1], max_abs_a2=out[:, _A2],
-        u_top=out[:, _UTOP], u_bottom=out[:, _UBOTTOM], decay_time=out[:, _DECAY],
-        v1_end=out[:, _V1END], v2_end=out[:, _V2END], left_range=left,
-        leave_step=np.where(left, out[:, _STEP], -1).astype(np.int64),
-        u0=out[:, _U0], du0=out[:, _DU0], u1=out[:, _U1], du1=out[:, _DU1])
+    start = time.perf_counter()
+    out = np.full((1, _NOUT), np.nan)
+    impulse_kernel(FORM_EXACT, False, np.zeros((1, _NCOEF)), np.zeros((1, 4)), np.ones((1, 5)),
+                   np.array([[-1.0, 1.0]]), 1, 0.1, out)
+    return time.perf_counter() - start
