@@ -116,6 +116,10 @@ def test_bad_steps_are_refused_alike(backend):
         impulse_metrics(designs, dt=0.2, t_end=0.1, backend=backend)
     with pytest.raises(biqs.ParameterError, match="dt") as e:
         impulse_metrics(designs, dt=-0.1, backend=backend)
+    with pytest.raises(biqs.ParameterError, match="t_end must be finite"):
+        impulse_metrics(designs, t_end=float("nan"), backend=backend)
+    with pytest.raises(biqs.ParameterError, match="impulse must be finite"):
+        impulse_metrics(designs, impulse=float("inf"), backend=backend)
     with pytest.raises(biqs.ParameterError, match="backend must be one of"):
         impulse_metrics(designs, backend="cuda")
 

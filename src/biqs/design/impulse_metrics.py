@@ -27,7 +27,7 @@ from typing import Mapping
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import check_positive, plain
+from .._validation import as_real_array, check_positive, plain
 from ..analysis.impulse import STANDARD_GRAVITY, impulse_response
 from ..errors import GeometryLimitError, ParameterError
 from ..models import BIQS, SMD
@@ -204,9 +204,9 @@ def _numpy_metrics(params: list[Params | None], todo: list[int], values: dict[st
 
 
 def _steps(t_end: float, dt: float) -> int:
-    """Number of fixed steps, as :func:`biqs.solvers.integrate` counts them."""
-    check_positive("t_end", t_end)
-    check_positive("dt", dt)
+    """Number of fixed steps, as :func:`biqs.solvers.integrate` counts (and checks) them."""
+    t_end = check_positive("t_end", float(as_real_array("t_end", t_end, max_ndim=0)))
+    dt = check_positive("dt", float(as_real_array("dt", dt, max_ndim=0)))
     if dt > t_end:
         raise ParameterError(f"dt = {plain(dt)} must not exceed t_end = {plain(t_end)}",
                              field="dt", value=dt, limit=t_end)
@@ -219,7 +219,8 @@ def _numba_metrics(params: list[Params | None], todo: list[int], values: dict[st
     """The compiled kernel on the designs ``todo`` (in place), metrics as the reference's."""
     from .stream import stream_impulse
 
-    n_steps = _steps(float(t_end), float(dt))
+    n_steps = _steps(t_end, dt)
+    impulse = float(as_real_array("impulse", impulse, max_ndim=0))
     model = _model([params[i] for i in todo], isolator, form)
     check_step_size(model, float(dt))
     m1, m2 = np.asarray(model.m1, dtype=float), np.asarray(model.m2, dtype=float)
