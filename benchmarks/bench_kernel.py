@@ -42,20 +42,24 @@ def random_designs(count: int, seed: int = 1) -> list[biqs.Params]:
 
 
 def _best_in_turn(calls: dict[str, object], repeats: int = REPEATS) -> tuple[dict, dict]:
-    """Best time and last result of each ``(threads, call)`` in ``calls``, timed in turn."""
+    """Best wall time, the CPU time of that run, and the last result of each
+    ``(threads, call)`` in ``calls``, timed in turn."""
     best = {name: math.inf for name in calls}
+    cpu = {name: math.inf for name in calls}
     results = {}
     threads = numba.get_num_threads()
     try:
         for _ in range(repeats):
             for name, (n_threads, call) in calls.items():
                 numba.set_num_threads(n_threads)
-                start = time.perf_counter()
+                start, start_cpu = time.perf_counter(), time.process_time()
                 results[name] = call()
-                best[name] = min(best[name], time.perf_counter() - start)
+                wall = time.perf_counter() - start
+                if wall < best[name]:
+                    best[name], cpu[name] = wall, time.process_time() - start_cpu
     finally:
         numba.set_num_threads(threads)
-    return best, results
+    return best, cpu, results
 
 
 def _compile_seconds(cache_dir: str) -> float:
@@ -68,6 +72,7 @@ def _compile_seconds(cache_dir: str) -> float:
 
 
 def run(count: int = 1000) -> dict:
+    """Time the three (same run) and the JIT; compare the metrics."""
     with tempfile.TemporaryDirectory() as cache:
         compile_s = _compile_seconds(cache)          # empty cache: numba compiles
         cache_load_s = _compile_seconds(cache)       # the same, from the cache just written
@@ -78,7 +83,7 @@ def run(count: int = 1000) -> dict:
     stream_impulse(model, y0, 1, DT)                 # compiled code loaded before timing
 
     threads = numba.get_num_threads()
-    times, results = _best_in_turn({
+    times, cpu, results = _best_in_turn({
         "numpy": (threads, lambda: biqs.impulse_response(model, IMPULSE, T_END, DT,
                                                          progress=False).metrics),
         "one": (1, lambda: stream_impulse(model, y0, n_steps, DT)),
@@ -102,6 +107,8 @@ def run(count: int = 1000) -> dict:
         "kernel_one_thread_ms_per_design": 1e3 * t_one / count,
         "kernel_all_threads_s": t_all,
         "threads": threads,
+        # CPU seconds per wall second of the best all-threads run: ~threads when every core works
+        "kernel_all_threads_cores_busy": cpu["all"] / t_all,
         "speed_ratio_one_thread": t_numpy / t_one,
         "speed_ratio_all_threads": t_numpy / t_all,
         "jit_compile_s": compile_s,
