@@ -143,6 +143,19 @@ def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
         Every metric of :data:`~biqs.design.metrics.IMPULSE_METRICS`, a status
         and a message per design.
 
+    Notes
+    -----
+    The backends agree to 1e-12 relative (tests/validation/test_kernel_agreement.py;
+    typically 1e-16 to 1e-13, bit for bit when ``kb > 0``).  The kernel takes
+    each design in its own coordinates: relative and centre of mass when
+    ``kb = 0``, ``[y1, y2, y1', y2']`` when ``kb > 0``.  The numpy path takes
+    the full coordinates for every design of a batch in which any ``kb > 0``;
+    for its ``kb = 0`` designs it then loses digits in ``y_i - v_d t`` (``v_d t``
+    far larger than the vibration) and differs from itself run on those
+    designs alone by about 2e-12, the kernel by the same.  The kernel removes
+    the drift with ``y_c'(0)``, the numpy path with the end momentum over
+    ``M``: the same velocity up to rounding.
+
     Raises
     ------
     ParameterError
