@@ -57,10 +57,10 @@ def test_a_maximum_at_the_end_of_the_range_is_a_boundary_maximum(smd_curve):
 def test_biqs_maxima_agree_with_independent_solves():
     """Against Brent on single-frequency solves (each its own HB solve from the linear guess)."""
     iso = biqs.BIQS(REF)
-    f = frequency_response(iso, np.linspace(0.3, 30, 1000), 2.0, stability=False)
+    f = frequency_response(iso, np.linspace(0.3, 30, 1000), 2.0, harmonics=1, stability=False)
 
     def at(w, q):
-        g = frequency_response(iso, [w], 2.0, stability=False)
+        g = frequency_response(iso, [w], 2.0, harmonics=1, stability=False)
         return float(getattr(g, q)[0])
 
     tops = {"amplitude_y1": f.peaks("amplitude_y1", omega_min=2.0)[0],    # max: at omega = 0.3
@@ -128,10 +128,14 @@ def test_method_is_a_deprecated_alias_of_strategy():
 
 
 def test_progress_bar_counts_points(capsys):
-    frequency_response(biqs.BIQS(REF), np.linspace(1, 20, 50), 2.0, stability=False,
-                       progress=True)
+    frequency_response(biqs.BIQS(REF), np.linspace(1, 20, 50), 2.0, harmonics=1,
+                       stability=False, progress=True)
     err = capsys.readouterr().err
     assert "50/50" in err
+    # harmonics="auto" counts the points of every order it solves (no total known)
+    frequency_response(biqs.BIQS(REF), np.linspace(1, 20, 50), 2.0, stability=False,
+                       progress=True)
+    assert "50/50" not in capsys.readouterr().err
     frequency_response(biqs.BIQS(REF), np.linspace(1, 20, 50), 2.0, stability=False,
                        progress=False)
     assert capsys.readouterr().err == ""

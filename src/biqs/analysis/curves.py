@@ -30,7 +30,7 @@ from scipy.optimize import minimize_scalar
 from ..errors import ParameterError
 from ..solvers.continuation import Fold, ScaledCurve, correct
 from ..solvers.harmonic_balance import HarmonicBalance, half_peak_to_peak
-from ..solvers.stability import floquet_multipliers, is_stable
+from ..solvers.stability import is_stable, multipliers
 
 __all__ = ["Peak", "CurveRefiner", "Extremum", "refine_extremum", "QUANTITIES",
            "REFINE_TOLERANCE", "JUMP_FRACTION", "curve_scaling", "local_maxima", "peaks",
@@ -217,19 +217,22 @@ class CurveRefiner:
     along_path : bool
         True for a continuation path (probes normal to the chords), False for a
         sweep (probes at fixed frequency).
-    stability : bool
-        Compute the Floquet stability of each refined maximum.
+    stability : {"hill", "floquet"} or None
+        How the Floquet stability of each refined maximum is computed
+        (:func:`~biqs.solvers.stability.multipliers`); None: not at all
+        (True means ``"hill"``, False None).
     """
 
     def __init__(self, hb: HarmonicBalance, omega: np.ndarray, coefficients: np.ndarray, *,
-                 along_path: bool, stability: bool) -> None:
+                 along_path: bool, stability: str | bool | None) -> None:
         self.hb = hb
         self.omega = np.asarray(omega, dtype=float)
         self.curve = ScaledCurve(hb.curve_equations, *curve_scaling(hb, self.omega[0],
                                                                     self.omega[-1]))
         self.Z = np.array([self.curve.z(x, w) for x, w in zip(coefficients, self.omega)])
         self.along_path = along_path
-        self.stability = stability
+        self.stability = (("hill" if stability else None) if isinstance(stability, bool)
+                          else stability)
 
     def value(self, quantity: str, x: np.ndarray) -> float:
         """``quantity`` of the periodic response with coefficients ``x`` (n,)."""
@@ -270,9 +273,9 @@ class CurveRefiner:
                        refined=True)
 
     def _stable(self, x: np.ndarray, omega: float) -> bool | None:
-        if not self.stability:
+        if self.stability is None:
             return None
-        return bool(is_stable(floquet_multipliers(self.hb, x[None], np.array([omega])))[0])
+        return bool(is_stable(multipliers(self.hb, x[None], np.array([omega]), self.stability))[0])
 
 
 def local_maxima(values: np.ndarray) -> np.ndarray:

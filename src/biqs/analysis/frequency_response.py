@@ -9,10 +9,13 @@ through folds (:mod:`biqs.solvers.continuation`).  The
 :class:`FrequencyResponse` holds amplitudes (half peak-to-peak), first-harmonic
 magnitudes, mean offsets, the displacement transmissibility
 ``T_d = A_y2 / A_y1`` (Section 4.4.4), the HB coefficients, the residual and
-the Floquet stability of every point, and owns its summaries: peaks and maxima
+the Floquet stability of every point (Hill's method by default,
+:mod:`biqs.solvers.stability`), its bifurcations located and typed
+(:mod:`biqs.solvers.bifurcations`), and owns its summaries: peaks and maxima
 refined between the points (:mod:`.curves`), the text and JSON the CLI prints,
 CSV columns, and the comparison with long RK4 runs (:mod:`.steady_state`,
-Fig. 8).  :func:`steady_state_amplitudes`, :class:`SteadyState` and
+Fig. 8).  ``harmonics="auto"`` (the default) picks the converged order per curve
+(:mod:`.harmonic_order`).  :func:`steady_state_amplitudes`, :class:`SteadyState` and
 :func:`peaks` are re-exported here.
 """
 
@@ -28,13 +31,16 @@ from numpy.typing import ArrayLike
 from .._validation import as_positive_array, as_real, check_positive, check_positive_integer
 from ..errors import ParameterError
 from ..models.base import Isolator
+from ..solvers.bifurcations import Bifurcation
 from ..solvers.continuation import Fold, continue_curve
 from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.nonlinear import SOLVERS
 from ..solvers.progress import Progress
-from ..solvers.stability import floquet_multipliers, is_stable
+from ..solvers.stability import STABILITY_METHODS, is_stable, multipliers
+from .bifurcation_search import curve_bifurcations
 from .curves import (QUANTITIES, CurveRefiner, Peak, curve_scaling, local_maxima, peaks,
                      response_quantities)
+from .harmonic_order import AUTO_TOLERANCE, OrderSelection, select_order
 from .steady_state import SteadyState, SteadyStateComparison, steady_state_amplitudes
 from .sweep import solve_by_force_homotopy, solve_failure, solve_points, sweep
 
@@ -67,9 +73,14 @@ class FrequencyResponse:
     residual_norm : ``max |R| / A`` per point
     stable : Floquet stability per point (None when not computed)
     max_multiplier : largest Floquet multiplier modulus per point
-    folds : turning points (continuation), refined along the path
+    folds : turning points (continuation), refined by the extended system
     iterations : solver iterations per point
+    harmonics : the HB order used (chosen by ``harmonics="auto"`` or given)
     strategy : ``"sweep"`` or ``"continuation"``
+    bifurcations : folds, period doublings and Neimark-Sacker bifurcations located on
+        the curve (:class:`~biqs.solvers.bifurcations.Bifurcation`), in path order
+    stability_method : ``"hill"``, ``"floquet"`` or None (how ``stable`` was computed)
+    order_selection : what ``harmonics="auto"`` tried (None for an explicit order)
     """
 
     omega: np.ndarray
@@ -93,6 +104,9 @@ class FrequencyResponse:
     solver: str
     message: str
     model: Isolator = field(repr=False, compare=False)
+    bifurcations: tuple[Bifurcation, ...] = ()
+    stability_method: str | None = None
+    order_selection: OrderSelection | None = None
     _refined: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
@@ -107,7 +121,7 @@ class FrequencyResponse:
             hb = HarmonicBalance(self.model, self.harmonics, self.force_amplitude, self.samples)
             self._refined["refiner"] = CurveRefiner(
                 hb, self.omega, self.coefficients, along_path=self.strategy == "continuation",
-                stability=self.stable is not None)
+                stability=self.stability_method)
         return self._refined["refiner"]
 
     def _values(self, quantity: str) -> np.ndarray:
@@ -172,9 +186,12 @@ class FrequencyResponse:
         Keys: ``peaks_y1``, ``peaks_y2`` (lists of ``{"omega", "amplitude",
         "refined", "stable"}``), ``max_transmissibility`` and ``maxima`` (one
         per quantity: ``{"omega", "value", "refined", "boundary", "stable"}``),
-        ``folds`` (``{"omega", "kind", "refined"}``), ``unstable_points``,
-        ``max_residual``, ``points``, ``harmonics``, ``samples``, ``strategy``,
-        ``solver``, ``message``.
+        ``folds`` (``{"omega", "kind", "refined"}``), ``bifurcations``
+        (:meth:`Bifurcation.as_dict <biqs.solvers.bifurcations.Bifurcation.as_dict>`),
+        ``unstable_points``, ``stability`` (the method), ``max_residual``, ``points``,
+        ``harmonics``, ``samples``, ``order_selection`` (None or
+        :meth:`OrderSelection.as_dict <biqs.analysis.harmonic_order.OrderSelection.as_dict>`),
+        ``strategy``, ``solver``, ``message``.
         """
         def peak_list(quantity: str) -> list[dict]:
             return [{"omega": p.omega, "amplitude": p.value, "refined": p.refined,
@@ -186,9 +203,12 @@ class FrequencyResponse:
             "max_transmissibility": maxima["transmissibility"], "maxima": maxima,
             "folds": [{"omega": fd.omega, "kind": fd.kind, "refined": fd.refined}
                       for fd in self.folds],
+            "bifurcations": [bf.as_dict() for bf in self.bifurcations],
             "unstable_points": int(np.sum(~self.stable)) if self.stable is not None else None,
-            "max_residual": float(np.max(self.residual_norm)),
+            "stability": self.stability_method, "max_residual": float(np.max(self.residual_norm)),
             "points": int(self.omega.size), "harmonics": self.harmonics, "samples": self.samples,
+            "order_selection": (None if self.order_selection is None
+                                else self.order_selection.as_dict()),
             "strategy": self.strategy, "solver": self.solver, "message": self.message,
         }
 
@@ -203,6 +223,13 @@ class FrequencyResponse:
         lines = [f"{label.upper() + ': ' if label else ''}{s['points']} points, "
                  f"HB{s['harmonics']} ({s['strategy']}), max residual {s['max_residual']:.2e}, "
                  f"{s['message']}"]
+        chosen = self.order_selection
+        if chosen is not None:
+            last = [t for t in chosen.trials if t.against == "harmonics"][-1]
+            lines.append(f"  order chosen (harmonics='auto'): N = {chosen.harmonics}, amplitudes "
+                         f"change by {last.change:.2g} with N + 2 "
+                         f"({'<=' if chosen.converged else '>'} {chosen.tolerance:g}), "
+                         f"{chosen.samples} AFT samples")
         for pk in s["peaks_y1"]:
             lines.append(f"  peak of A_y1: {pk['amplitude']:.6g} at omega = {pk['omega']:.6g} "
                          f"({tag(pk['refined'])})")
@@ -210,8 +237,13 @@ class FrequencyResponse:
         lines.append(f"  max T_d: {mt['value']:.6g} at omega = {mt['omega']:.6g} "
                      f"({tag(mt['refined'], mt['boundary'])})")
         for fd in s["folds"]:
-            lines.append(f"  fold ({fd['kind']}) at omega = {fd['omega']:.6g} "
+            lines.append(f"  fold ({fd['kind']}) at omega = {fd['omega']:.10g} "
                          f"({tag(fd['refined'])})")
+        for bf in self.bifurcations:
+            if bf.kind != "fold":
+                mu = bf.critical_multiplier
+                lines.append(f"  {bf.kind} at omega = {bf.omega:.10g}, A_y1 = "
+                             f"{bf.amplitude_y1:.6g} (multiplier {mu.real:.6g}{mu.imag:+.6g}j)")
         return lines
 
     def compare_steady_state(self, points: int, **options) -> SteadyStateComparison:
@@ -261,9 +293,11 @@ class FrequencyResponse:
 
 
 def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float = 2.0,
-                       harmonics: int = 1, strategy: str = "sweep", solver: str = "newton", *,
-                       samples: int | None = None, tol: float = 1e-10, stability: bool = True,
-                       ds: float = 0.02, ds_max: float = 0.2, max_points: int = 20000,
+                       harmonics: int | str = "auto", strategy: str = "sweep",
+                       solver: str = "newton", *, samples: int | None = None, tol: float = 1e-10,
+                       stability: str | bool | None = "hill", ds: float = 0.02,
+                       ds_max: float = 0.2, max_points: int = 20000,
+                       harmonics_tolerance: float = AUTO_TOLERANCE,
                        progress: bool | None = None, method: str | None = None
                        ) -> FrequencyResponse:
     """Periodic response of an isolator to ``F = A cos(w t)`` by harmonic balance.
@@ -278,8 +312,12 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         ``omega[-1]`` (exactly: the last point lies on ``omega[-1]``).
     force_amplitude : float
         ``A``.
-    harmonics : int
-        HB order ``N >= 1``.
+    harmonics : int or "auto"
+        HB order ``N >= 1`` (the paper's method is ``N = 1``), or ``"auto"``
+        (default): the smallest order whose amplitudes change by less than
+        ``harmonics_tolerance`` (relative, max over the curve) when two harmonics are
+        added, and for a non-polynomial model AFT samples refined likewise
+        (:func:`~biqs.analysis.harmonic_order.select_order`).
     strategy : {"sweep", "continuation"}
         How the frequencies are visited (module docstring).
     solver : {"newton", "oia"}
@@ -289,10 +327,16 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         AFT samples per period.
     tol : float
         Residual tolerance, relative to ``A``.
-    stability : bool
-        Compute Floquet multipliers.
+    stability : {"hill", "floquet"} or None
+        How the Floquet multipliers are computed: Hill's method from the HB
+        Jacobian (default) or the RK4 monodromy matrix (the reference,
+        :mod:`biqs.solvers.stability`); None skips them (and the period
+        doublings and Neimark-Sacker bifurcations).  True means ``"hill"``,
+        False None.
     ds, ds_max, max_points
         Continuation: first and largest arclength step, most path points.
+    harmonics_tolerance : float
+        The convergence tolerance of ``harmonics="auto"``.
     progress : bool or None
         A tqdm bar on stderr counting the points solved: True always, False
         never, None (default) only when stderr is a terminal and the work is
@@ -311,13 +355,22 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
     omega = as_positive_array("omega", omega)
     A = as_real("force_amplitude", force_amplitude)
     if A == 0.0:
-        raise ParameterError("force_amplitude must be non-zero")
-    N = check_positive_integer("harmonics", harmonics)
+        raise ParameterError("force_amplitude must be non-zero", field="force_amplitude", value=A)
+    auto = isinstance(harmonics, str)
+    if auto and harmonics != "auto":
+        raise ParameterError(f"harmonics must be a positive integer or 'auto', got {harmonics!r}",
+                             field="harmonics", value=harmonics)
+    N = 1 if auto else check_positive_integer("harmonics", harmonics)
     if strategy not in STRATEGIES:
         raise ParameterError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}")
     if solver not in SOLVERS:
         raise ParameterError(f"solver must be one of {', '.join(SOLVERS)}, got {solver!r}")
     check_positive("tol", tol)
+    check_positive("harmonics_tolerance", harmonics_tolerance)
+    stability = ("hill" if stability else None) if isinstance(stability, bool) else stability
+    if stability is not None and stability not in STABILITY_METHODS:
+        raise ParameterError(f"stability must be one of {', '.join(STABILITY_METHODS)} or None, "
+                             f"got {stability!r}", field="stability", value=stability)
     hb = HarmonicBalance(model, N, A, samples)
     batch = omega.size if strategy == "sweep" else 1
     need = batch * (8.0 * 4 * hb.size**2 + 8.0 * 8 * hb.basis.samples)
@@ -327,31 +380,35 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
             f"Jacobians, more than the limit of {MAX_WORKSPACE_BYTES / 1e9:g} GB; use fewer "
             "frequencies per call or a lower order")
     points = omega.size if strategy == "sweep" else TYPICAL_PATH_POINTS
-    bar = Progress(progress, omega.size if strategy == "sweep" else None,
-                   points * hb.size**2 * hb.basis.samples / JACOBIAN_WORK_PER_SECOND,
-                   desc="frequency response", unit="point")
+    bar = Progress(progress, omega.size if strategy == "sweep" and not auto else None,
+                   points * hb.size**2 * hb.basis.samples / JACOBIAN_WORK_PER_SECOND
+                   * (10 if auto else 1), desc="frequency response", unit="point")
     solved: Callable | None = (lambda n=1, *_: bar.advance(n)) if bar.enabled else None
-    folds: tuple[Fold, ...] = ()
-    message = "ok"
-    with bar:
+
+    def solve(hb_: HarmonicBalance) -> tuple:
         if strategy == "sweep":
-            X, iters = sweep(hb, omega, solver, tol, on_points=solved)
-            hb.check_orbit(X, omega)
-            w = omega
+            X_, iters_ = sweep(hb_, omega, solver, tol, on_points=solved)
+            hb_.check_orbit(X_, omega)
+            return X_, omega, iters_, (), "ok"
+        return _continuation(hb_, omega, tol, ds, ds_max, max_points,
+                             (lambda _w: bar.advance(1)) if bar.enabled else None)
+
+    selection = None
+    with bar:
+        if auto:
+            hb, (X, w, iters, folds, message), selection = select_order(
+                model, A, solve, strategy == "continuation", tol, harmonics_tolerance, samples)
         else:
-            X, w, iters, folds, message = _continuation(hb, omega, tol, ds, ds_max, max_points,
-                                                        (lambda _w: bar.advance(1))
-                                                        if bar.enabled else None)
-            refiner = CurveRefiner(hb, w, X, along_path=True, stability=False)
-            folds = tuple(refiner.fold(fd) for fd in folds)
+            X, w, iters, folds, message = solve(hb)
     R = hb.evaluate(X, w, jacobian=False).residual
     residual = np.max(np.abs(R), axis=1) / abs(A)
     a, b = hb.split(X)
-    stable = mult = None
-    if stability:
-        mu = floquet_multipliers(hb, X, w)
+    mu = stable = mult = None
+    if stability is not None:
+        mu = multipliers(hb, X, w, stability)
         mult = np.max(np.abs(mu), axis=1)
         stable = is_stable(mu)
+    folds, bifurcations = curve_bifurcations(hb, X, w, mu, folds, strategy == "continuation", stability)
     q = response_quantities(hb, X)
     return FrequencyResponse(
         omega=w, amplitude_y1=q["amplitude_y1"], amplitude_y2=q["amplitude_y2"],
@@ -359,9 +416,10 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         mean_y1=a[:, 0].copy(), mean_y2=b[:, 0].copy(), transmissibility=q["transmissibility"],
         coefficients=X,
         residual_norm=residual, stable=stable, max_multiplier=mult, folds=folds,
-        iterations=np.asarray(iters), harmonics=N, samples=hb.basis.samples, force_amplitude=A,
-        strategy=strategy, solver=solver if strategy == "sweep" else "newton", message=message,
-        model=model)
+        iterations=np.asarray(iters), harmonics=hb.harmonics, samples=hb.basis.samples,
+        force_amplitude=A, strategy=strategy, solver=solver if strategy == "sweep" else "newton",
+        message=message, model=model, bifurcations=bifurcations, stability_method=stability,
+        order_selection=selection)
 
 
 def _continuation(hb: HarmonicBalance, omega: np.ndarray, tol: float, ds: float, ds_max: float,

@@ -1,32 +1,157 @@
-"""Stability of periodic solutions from Floquet multipliers.
+"""Stability of periodic solutions: Floquet multipliers by Hill's method or by RK4.
 
-The variational equations of the isolator, ``x' = A(t) x`` with ``A`` the
-Jacobian of Eq. (18) along the orbit (:mod:`biqs.models.equations`), are
-integrated over one period along each harmonic-balance orbit (batched RK4 over
-all orbits, with the :data:`~biqs.solvers.rk.RK4` tableau).  With
-``kb = 0`` the rigid-body pair (a double multiplier at 1: translation and
+Two computations of the same multipliers ``mu`` of an HB orbit (paper
+Section 3.2), one per :data:`STABILITY_METHODS` entry:
+
+* ``"hill"`` (:func:`hill_multipliers`, the default): a perturbation
+  ``p(t) e^{lambda t}`` with ``p`` periodic, expanded on the HB's harmonics,
+  turns the variational equation of Eq. (18) into the quadratic eigenproblem
+  ``(L0 + lambda L1 + lambda**2 L2) q = 0`` (Hill's method, Lazarus & Thomas
+  2010), where ``L0`` is the HB Jacobian ``dR/dx``,
+  ``L1 = 2 w M D1 + C`` (``C`` the AFT projection of ``dQ/du'``) and ``L2 = M``.
+  Of its ``2 d (2N+1)`` eigenvalues, ``d`` are the Floquet exponents, one per
+  family ``lambda + i k w`` (the truncated Hill matrix holds ``2N+1`` copies of
+  each, the central ones accurate): the smallest ``|Im lambda|`` (the
+  imaginary-part criterion), one member per family.  ``mu = exp(lambda T)``.
+* ``"floquet"`` (:func:`floquet_multipliers`, the reference): the monodromy matrix
+  from the variational equations ``x' = A(t) x`` (``A`` the Jacobian of Eq. (18)
+  along the orbit, :mod:`biqs.models.equations`) integrated over one period
+  (batched RK4 over all orbits, with the :data:`~biqs.solvers.rk.RK4` tableau).
+
+With ``kb = 0`` the rigid-body pair (a double multiplier at 1: translation and
 drift of the centre of mass) is excluded by working on the relative motion
-``m_eq du'' + Q_u du + Q_u' du' = 0``; with ``kb > 0`` the full four-state
-system is used.  An orbit is stable when every multiplier lies inside the
-unit circle.
+``m_eq du'' + Q_u du + Q_u' du' = 0`` (``d = 2``); with ``kb > 0`` the full
+system is used (``d = 4``).  An orbit is stable when every multiplier lies
+inside the unit circle (:func:`is_stable`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ParameterError
 from ..models.equations import CentreOfMass, tangent_matrix
 from .harmonic_balance import HarmonicBalance, HarmonicBasis
 from .rk import RK4
 
-__all__ = ["floquet_multipliers", "is_stable"]
+__all__ = ["floquet_multipliers", "hill_exponents", "hill_multipliers", "multipliers",
+           "is_stable", "STABILITY_METHODS"]
+
+#: The ways of computing the multipliers (None: not at all).
+STABILITY_METHODS = ("hill", "floquet")
+
+
+def _linearisation(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray):
+    """``(Ku, Cu)`` (K, s, s): AFT projections of ``dQ/du`` and ``dQ/du'`` along the orbits."""
+    basis = hb.basis
+    a, b = hb.split(x)
+    cu = a - b
+    u = cu @ basis.synthesis.T
+    du = omega[:, None] * (cu @ basis.synthesis_derivative.T)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        _, q_u, q_v = hb.model.force_derivatives(u, du)
+    E, P = basis.synthesis, basis.projection
+    return (P * q_u[:, None, :]) @ E, (P * q_v[:, None, :]) @ E
+
+
+def _hill_matrices(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray):
+    """``(L0, L1, m)``: the Hill problem ``(L0 + lambda L1 + lambda**2 diag(m)) q = 0``.
+
+    Shapes (K, d', d') and (d',): ``d' = 2N+1`` (relative motion, ``kb = 0``)
+    or ``2 (2N+1)``.
+    """
+    basis = hb.basis
+    s = basis.size
+    D1, D2 = basis.derivative, basis.derivative2
+    Ku, Cu = _linearisation(hb, x, omega)
+    w = omega[:, None, None]
+    stiff = Ku + w * (Cu @ D1)
+    if hb.free:
+        meq = hb.m1 * hb.m2 / (hb.m1 + hb.m2)
+        L0 = meq * w**2 * D2 + stiff
+        L1 = 2 * meq * w * D1 + Cu
+        return L0, L1, np.full(s, meq)
+    K = x.shape[0]
+    L0 = np.empty((K, 2 * s, 2 * s))
+    L1 = np.empty_like(L0)
+    for i, mi in enumerate((hb.m1, hb.m2)):
+        sl = slice(i * s, (i + 1) * s)
+        L0[:, sl, sl] = mi * w**2 * D2 + stiff
+        L1[:, sl, sl] = 2 * mi * w * D1 + Cu
+    L0[:, :s, s:] = L0[:, s:, :s] = -stiff
+    L1[:, :s, s:] = L1[:, s:, :s] = -Cu
+    L0[:, s:, s:] += hb.kb * np.eye(s)
+    return L0, L1, np.concatenate([np.full(s, hb.m1), np.full(s, hb.m2)])
+
+
+#: Two Hill eigenvalues belong to one family ``lambda + i k w`` when their real parts and
+#: ``Im / w`` modulo 1 agree to this (relative to ``max(|lambda|, w)`` and to 1).
+SAME_FAMILY = 1e-7
+
+
+def _select(lam: np.ndarray, omega: np.ndarray, d: int) -> np.ndarray:
+    """The ``d`` Floquet exponents (K, d) among the Hill eigenvalues ``lam`` (K, m).
+
+    Candidates in order of ``|Im lambda|`` (the family member in the strip
+    ``|Im| <= w / 2``); a candidate of a family already chosen (``lambda`` and
+    ``lambda + i w`` when a real multiplier is negative) is passed over.
+    """
+    K, m = lam.shape
+    order = np.argsort(np.abs(lam.imag), axis=1, kind="stable")
+    cand = np.take_along_axis(lam, order, axis=1)
+    chosen = np.zeros((K, d), dtype=complex)
+    count = np.zeros(K, dtype=int)
+    rows = np.arange(K)
+    w = omega[:, None]
+    for j in range(m):
+        c = cand[:, j]
+        scale = np.maximum(np.abs(c), omega)
+        turns = (c[:, None].imag - chosen.imag) / w
+        same = ((np.abs(c[:, None].real - chosen.real) <= SAME_FAMILY * scale[:, None])
+                & (np.abs(turns - np.round(turns)) <= SAME_FAMILY)
+                & (np.abs(np.round(turns)) >= 1) & (np.arange(d)[None, :] < count[:, None]))
+        take = (count < d) & ~np.any(same, axis=1)
+        chosen[rows[take], count[take]] = c[take]
+        count += take
+    return chosen
+
+
+def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """Floquet exponents ``lambda`` (K, d) of the HB orbits ``x`` (K, n) at ``omega`` (K,).
+
+    ``d = 2`` for ``kb = 0`` (relative motion), 4 otherwise; sorted by real part,
+    largest first.  See the module docstring for the selection.
+    """
+    x = np.atleast_2d(np.asarray(x, dtype=float))
+    omega = np.broadcast_to(np.asarray(omega, dtype=float), x.shape[:1])
+    L0, L1, m = _hill_matrices(hb, x, omega)
+    K, dq = L0.shape[0], L0.shape[1]
+    companion = np.zeros((K, 2 * dq, 2 * dq))
+    companion[:, :dq, dq:] = np.eye(dq)
+    companion[:, dq:, :dq] = -L0 / m[:, None]
+    companion[:, dq:, dq:] = -L1 / m[:, None]
+    with np.errstate(invalid="ignore", over="ignore"):
+        lam = np.linalg.eigvals(companion)
+    chosen = _select(lam, omega, 2 if hb.free else 4)
+    order = np.argsort(-chosen.real, axis=1, kind="stable")
+    return np.take_along_axis(chosen, order, axis=1)
+
+
+def hill_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """Floquet multipliers ``exp(lambda T)`` (K, d) by Hill's method (:func:`hill_exponents`)."""
+    omega = np.atleast_1d(np.asarray(omega, dtype=float))
+    lam = hill_exponents(hb, x, omega)
+    T = 2 * np.pi / np.broadcast_to(omega, lam.shape[:1])
+    with np.errstate(over="ignore", invalid="ignore"):
+        return np.exp(lam * T[:, None])
 
 
 def floquet_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
                         steps: int | None = None) -> np.ndarray:
-    """Floquet multipliers of the HB orbits ``x`` (K, n) at ``omega`` (K,).
+    """Floquet multipliers of the HB orbits ``x`` (K, n) at ``omega`` (K,) by RK4.
 
-    Returns an array (K, 2) for ``kb = 0`` (relative motion) or (K, 4).
+    ``steps`` RK4 steps per period (default ``256 + 64 N``).  Returns an
+    array (K, 2) for ``kb = 0`` (relative motion) or (K, 4).
     """
     x = np.atleast_2d(x)
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
@@ -67,6 +192,17 @@ def floquet_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
             stages.append(matrices[round(2 * c)] @ arg)
         Phi = Phi + h * sum(b * k for b, k in zip(RK4.b, stages))
     return np.linalg.eigvals(Phi)
+
+
+def multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
+                method: str = "hill") -> np.ndarray:
+    """Floquet multipliers (K, d) of the HB orbits by ``method`` (:data:`STABILITY_METHODS`)."""
+    if method == "hill":
+        return hill_multipliers(hb, x, omega)
+    if method == "floquet":
+        return floquet_multipliers(hb, x, omega)
+    raise ParameterError(f"stability must be one of {', '.join(STABILITY_METHODS)} or None, "
+                         f"got {method!r}", field="stability", value=method)
 
 
 def is_stable(multipliers: np.ndarray, tol: float = 1e-6) -> np.ndarray:

@@ -1,0 +1,172 @@
+"""Bifurcations located and typed (issue 11): folds by the extended system, period doubling.
+
+Independent truths: the HB1 frequency-amplitude equation of a Duffing isolator
+(its folds in closed algebraic form), warm-started sweeps that jump at the
+folds, the RK4 Floquet reference, and long RK4 runs that settle on a period-2
+orbit past a period doubling and on a period-1 orbit before it.
+"""
+
+import numpy as np
+import pytest
+from scipy.optimize import fsolve
+
+import biqs
+from biqs.analysis.frequency_response import frequency_response
+from biqs.models.forcing import Harmonic
+from biqs.models.polynomial import PolynomialIsolator
+from biqs.solvers.bifurcations import (Bifurcation, crossing_functions, crossing_multiplier,
+                                       refine_fold)
+from biqs.solvers.continuation import ScaledCurve
+from biqs.solvers.harmonic_balance import HarmonicBalance
+from biqs.solvers.integrate import integrate
+from biqs.solvers.stability import floquet_multipliers
+from biqs.analysis.curves import CurveRefiner, curve_scaling
+
+SOFT = biqs.Params(c=0.02, Cd=0.0)      # folds at F = 0.5
+# the Helmholtz oscillator u'' + 0.1 u' + u - u^2 = F cos(w t) (m2 >> m1: the relative motion
+# of the pair), whose period-1 orbit period-doubles near w = 0.8 at F = 0.08 (Thompson 1989)
+HELMHOLTZ = PolynomialIsolator(1.0, 1000.0, damping=(0.1,), elastic=(0.0, 1.0, -1.0))
+
+
+@pytest.fixture(scope="module")
+def soft_path():
+    return frequency_response(biqs.BIQS(SOFT), [8.0, 5.0], 0.5, harmonics=5,
+                              strategy="continuation")
+
+
+@pytest.fixture(scope="module")
+def helmholtz_path():
+    return frequency_response(HELMHOLTZ, [1.2, 0.5], 0.08, harmonics=9, strategy="continuation")
+
+
+def test_folds_are_bifurcations_refined_by_the_extended_system(soft_path):
+    f = soft_path
+    folds = [b for b in f.bifurcations if b.kind == "fold"]
+    assert [b.side for b in folds] == ["left", "right"] == [fd.kind for fd in f.folds]
+    hb = HarmonicBalance(f.model, 5, 0.5)
+    curve = ScaledCurve(hb.curve_equations, *curve_scaling(hb, 8.0, 5.0))
+    for b, fd in zip(folds, f.folds):
+        assert isinstance(b, Bifurcation) and b.refined and fd.refined
+        assert fd.omega == b.omega
+        # R = 0 and dR/dx singular there; the critical multiplier is +1
+        R, J = curve.equations(curve.z(b.x, b.omega))
+        assert np.max(np.abs(R)) < 1e-10
+        sv = np.linalg.svd(J[:, :-1], compute_uv=False)
+        assert sv[-1] / sv[0] < 1e-9
+        assert abs(b.critical_multiplier - 1.0) < 1e-8
+        # the extended system from a rough start (the nearest path point) lands there too
+        z, ok = refine_fold(curve, curve.z(f.coefficients[fd.index], f.omega[fd.index]))
+        assert ok and float(curve.omega(z)) == pytest.approx(b.omega, rel=1e-10)
+        # and it is the extremum of omega along the path (Brent on path probes)
+        brent = CurveRefiner(hb, f.omega, f.coefficients, along_path=True, stability=None)
+        assert brent.fold(fd).omega == pytest.approx(b.omega, rel=1e-8)
+
+
+def test_refined_folds_bracket_the_jumps_of_up_and_down_sweeps(soft_path):
+    left, right = sorted(b.omega for b in soft_path.bifurcations if b.kind == "fold")
+    grid = np.linspace(6.0, 7.0, 1001)                  # 1e-3 apart
+    up = frequency_response(biqs.BIQS(SOFT), grid, 0.5, harmonics=5, stability=None)
+    down = frequency_response(biqs.BIQS(SOFT), grid[::-1], 0.5, harmonics=5, stability=None)
+    for f, fold in ((up, right), (down, left)):
+        jump = int(np.argmax(np.abs(np.diff(f.amplitude_y1))))
+        lo, hi = sorted(f.omega[jump:jump + 2])
+        assert lo < fold < hi
+
+
+def test_duffing_hb1_folds_match_the_frequency_amplitude_equation():
+    """HB1 of m_eq u'' + c u' + k u + k3 u^3 = (m2/M) F cos: the folds of its closed form."""
+    m1, m2, c, k, k3, F = 2.0, 100.0, 0.4, 1200.0, 1e4, 4.0
+    iso = PolynomialIsolator(m1, m2, damping=(c,), elastic=(0.0, k, 0.0, k3))
+    f = frequency_response(iso, [20.0, 45.0], F, harmonics=1, strategy="continuation")
+    meq, force = m1 * m2 / (m1 + m2), m2 * F / (m1 + m2)
+
+    def equations(v):          # G(w, s) = 0 and dG/ds = 0 with s = U^2
+        w, s = v
+        d = k - meq * w**2 + 0.75 * k3 * s
+        return [(d**2 + (c * w) ** 2) * s - force**2, d**2 + (c * w) ** 2 + 1.5 * k3 * s * d]
+
+    folds = [b for b in f.bifurcations if b.kind == "fold"]
+    assert len(folds) == 2
+    for b in folds:
+        U = float(np.hypot(*(b.x[1:3] - b.x[4:6])))
+        w, s = fsolve(equations, [b.omega, U**2], xtol=1e-14)
+        assert b.omega == pytest.approx(w, rel=1e-8)
+        assert U == pytest.approx(np.sqrt(s), rel=1e-7)
+
+
+def test_stability_changes_exactly_at_the_located_bifurcations(soft_path, helmholtz_path):
+    for f, kind in ((soft_path, "fold"), (helmholtz_path, "period-doubling")):
+        changes = np.flatnonzero(f.stable[1:] != f.stable[:-1])
+        located = [b for b in f.bifurcations if b.kind == kind]
+        assert len(located) == len(changes) > 0
+        assert [b.index for b in located] == list(changes)
+        for b in located:
+            lo, hi = sorted(f.omega[b.index:b.index + 2])
+            if kind == "fold":        # the extremum of omega, beyond both neighbours
+                assert b.omega <= lo if b.side == "left" else b.omega >= hi
+            else:
+                assert lo <= b.omega <= hi
+            assert abs(abs(b.critical_multiplier) - 1.0) < 1e-9
+
+
+def test_a_period_doubling_is_located_typed_and_confirmed_by_rk4(helmholtz_path):
+    f = helmholtz_path
+    pds = [b for b in f.bifurcations if b.kind == "period-doubling"]
+    assert len(pds) == 1
+    pd = pds[0]
+    assert pd.refined and 0.79 < pd.omega < 0.81
+    assert abs(pd.critical_multiplier + 1.0) < 1e-9
+    hb = HarmonicBalance(HELMHOLTZ, 9, 0.08)
+    rk4 = floquet_multipliers(hb, pd.x[None], np.array([pd.omega]), steps=4000)[0]
+    assert np.min(np.abs(rk4 + 1.0)) < 1e-6
+    # long RK4 runs from the orbit: period 1 on the stable side, period 2 past the PD
+    n = pd.x.size // 2
+    a, b = pd.x[:n], pd.x[n:]
+    i = np.arange(1, 10)
+    for dw, period in ((+0.005, 1), (-0.005, 2)):
+        w = pd.omega + dw
+        y0 = [a[0] + a[1::2].sum() + 1e-3, b[0] + b[1::2].sum(),
+              w * np.sum(i * a[2::2]), w * np.sum(i * b[2::2])]
+        T, S = 2 * np.pi / w, 400
+        r = integrate(HELMHOLTZ, 400 * T, T / S, forcing=Harmonic(0.08, w), y0=y0)
+        u = np.ravel(r.y1 - r.y2)[::-S][:6]             # stroboscopic, every period
+        assert np.ptp(u[::2]) < 1e-6                    # u(t + 2T) = u(t)
+        assert (np.ptp(u) < 1e-6) == (period == 1)      # u(t + T) = u(t) only before the PD
+        if period == 2:
+            assert np.ptp(u) > 0.1
+
+
+def test_crossing_functions_change_sign_only_through_their_bifurcation():
+    inside = np.array([[0.5 + 0.5j, 0.5 - 0.5j, -0.3, 0.2]])
+    pd = np.array([[0.5 + 0.5j, 0.5 - 0.5j, -1.2, 0.2]])
+    ns = np.array([[0.9 + 0.9j, 0.9 - 0.9j, -0.3, 0.2]])
+    fold = np.array([[0.5 + 0.5j, 0.5 - 0.5j, -0.3, 1.3]])
+    base = crossing_functions(inside)[0]
+    assert np.sign(crossing_functions(pd)[0, 0]) != np.sign(base[0])
+    assert np.sign(crossing_functions(pd)[0, 1]) == np.sign(base[1])
+    assert np.sign(crossing_functions(ns)[0, 1]) != np.sign(base[1])
+    assert np.sign(crossing_functions(ns)[0, 0]) == np.sign(base[0])
+    assert np.all(np.sign(crossing_functions(fold)[0]) == np.sign(base))
+    assert crossing_multiplier(ns[0], "neimark-sacker") == 0.9 + 0.9j
+    assert crossing_multiplier(pd[0], "period-doubling") == -1.2
+
+
+def test_bifurcations_are_in_the_summary_and_json(soft_path, helmholtz_path):
+    import json
+
+    s = json.loads(json.dumps(helmholtz_path.summary()))
+    assert [b["kind"] for b in s["bifurcations"]] == ["period-doubling"]
+    assert s["bifurcations"][0]["multipliers"][0][0] == pytest.approx(-1.0, abs=1e-8)
+    assert s["stability"] == "hill"
+    assert any(line.strip().startswith("period-doubling at omega = 0.79")
+               for line in helmholtz_path.summary_lines())
+    assert [b["side"] for b in soft_path.summary()["bifurcations"]] == ["left", "right"]
+
+
+def test_hill_and_floquet_give_the_same_bifurcations(helmholtz_path):
+    g = frequency_response(HELMHOLTZ, [1.2, 0.5], 0.08, harmonics=9, strategy="continuation",
+                           stability="floquet")
+    assert g.stability_method == "floquet"
+    assert [b.kind for b in g.bifurcations] == [b.kind for b in helmholtz_path.bifurcations]
+    for b, h in zip(g.bifurcations, helmholtz_path.bifurcations):
+        assert b.omega == pytest.approx(h.omega, rel=1e-6)

@@ -1,0 +1,71 @@
+"""Hill's method against the RK4 Floquet reference (issue 11): the same multipliers."""
+
+import numpy as np
+import pytest
+
+import biqs
+from biqs.analysis.frequency_response import frequency_response
+from biqs.errors import ParameterError
+from biqs.models.polynomial import PolynomialIsolator
+from biqs.solvers.harmonic_balance import HarmonicBalance
+from biqs.solvers.stability import (floquet_multipliers, hill_exponents, hill_multipliers,
+                                    is_stable, multipliers)
+
+SOFT = biqs.Params(c=0.02, Cd=0.0)      # folds at F = 0.5 (6.38 and 6.72 rad/s)
+
+
+def _matched_distance(mu_a, mu_b):
+    """Per point, the largest distance from a multiplier of ``mu_a`` to the nearest of ``mu_b``."""
+    return np.max(np.min(np.abs(mu_a[:, :, None] - mu_b[:, None, :]), axis=2), axis=1)
+
+
+@pytest.mark.parametrize("kb", [0.0, 300.0])
+def test_hill_agrees_with_rk4_floquet_along_a_path_with_folds(kb):
+    model = biqs.BIQS(SOFT.replace(kb=kb))
+    f = frequency_response(model, [8.0, 5.0], 0.5, harmonics=9, strategy="continuation",
+                           stability=None)
+    assert len(f.folds) == 2
+    hb = HarmonicBalance(model, 9, 0.5)
+    hill = hill_multipliers(hb, f.coefficients, f.omega)
+    rk4 = floquet_multipliers(hb, f.coefficients, f.omega, steps=3000)
+    assert hill.shape == rk4.shape == (f.omega.size, 2 if kb == 0 else 4)
+    assert np.max(_matched_distance(hill, rk4)) < 1e-6
+    assert np.max(_matched_distance(rk4, hill)) < 1e-6
+    # the branch between the folds is unstable, the rest stable: both methods say so
+    assert np.array_equal(is_stable(hill), is_stable(rk4))
+    assert 0 < np.sum(~is_stable(hill)) < f.omega.size
+
+
+def test_hill_converges_with_the_order():
+    """Low orders disagree with RK4 (the truncated perturbation), high orders agree."""
+    model = biqs.BIQS(SOFT)
+    errors = []
+    for N in (3, 5, 7, 9):
+        f = frequency_response(model, [8.0, 5.0], 0.5, harmonics=N, strategy="continuation",
+                               stability=None)
+        hb = HarmonicBalance(model, N, 0.5)
+        errors.append(np.max(_matched_distance(hill_multipliers(hb, f.coefficients, f.omega),
+                                               floquet_multipliers(hb, f.coefficients, f.omega,
+                                                                   steps=3000))))
+    assert all(b < 0.2 * a for a, b in zip(errors, errors[1:]))
+
+
+def test_linear_oscillator_exponents_are_the_closed_form():
+    """A linear isolator: the exponents are the roots of m_eq s^2 + c s + k = 0."""
+    m1, m2, c, k = 2.0, 100.0, 0.3, 1200.0
+    model = PolynomialIsolator(m1, m2, damping=(c,), elastic=(0.0, k))
+    hb = HarmonicBalance(model, 4, 1.0)
+    omega = np.array([3.0, 7.0, 20.0])
+    lam = hill_exponents(hb, hb.linear_guess(omega), omega)
+    meq = m1 * m2 / (m1 + m2)
+    roots = np.roots([meq, c, k])
+    # each exponent is a root up to the family shift i k w
+    T = 2 * np.pi / omega
+    expected = np.exp(roots[None, :] * T[:, None])
+    assert np.max(_matched_distance(np.exp(lam * T[:, None]), expected)) < 1e-12
+
+
+def test_multipliers_refuses_an_unknown_method():
+    hb = HarmonicBalance(biqs.BIQS(SOFT), 1, 0.5)
+    with pytest.raises(ParameterError, match="stability"):
+        multipliers(hb, hb.linear_guess([6.0]), np.array([6.0]), method="monodromy")
