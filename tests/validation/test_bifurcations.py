@@ -170,3 +170,20 @@ def test_hill_and_floquet_give_the_same_bifurcations(helmholtz_path):
     assert [b.kind for b in g.bifurcations] == [b.kind for b in helmholtz_path.bifurcations]
     for b, h in zip(g.bifurcations, helmholtz_path.bifurcations):
         assert b.omega == pytest.approx(h.omega, rel=1e-6)
+
+
+def test_bifurcations_are_drawn_on_frequency_response_plots(helmholtz_path, soft_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from biqs import plotting
+
+    axes = plotting.frequency_response_panels([soft_path, helmholtz_path])
+    for ax in axes:
+        marks = [ln for ln in ax.get_lines() if ln.get_marker() in ("o", "s")]
+        assert len(marks) == 3                           # two folds and one period doubling
+    legend = [t.get_text() for t in axes[0].get_legend().get_texts()]
+    assert legend.count("fold") == 1 and legend.count("period-doubling") == 1
+    pd = helmholtz_path.bifurcations[0]
+    square = [ln for ln in axes[0].get_lines() if ln.get_marker() == "s"][0]
+    assert square.get_xdata()[0] == pd.omega and square.get_ydata()[0] == pd.amplitude_y1

@@ -18,7 +18,7 @@ from .options import build_params, make_model, model_options, output_options, pa
 from .output import prepare_output, prepare_table_and_figure, write_columns, write_figure
 from .progress import progress_option
 
-__all__ = ["frf", "omega_grid"]
+__all__ = ["frf", "omega_grid", "harmonics_order"]
 
 
 def omega_grid(text: str) -> np.ndarray:
@@ -36,6 +36,16 @@ def omega_grid(text: str) -> np.ndarray:
     except ValueError:
         raise CliError(f"--omega must be START:STOP:COUNT or a comma-separated list, "
                        f"got {text!r}") from None
+
+
+def harmonics_order(text: str) -> int | str:
+    """``--harmonics``: ``"auto"`` or a positive integer (checked by the library)."""
+    if text.strip().lower() == "auto":
+        return "auto"
+    try:
+        return int(text)
+    except ValueError:
+        raise CliError(f"--harmonics must be a positive integer or 'auto', got {text!r}") from None
 
 
 def _rk4_check(curve: FrequencyResponse, points: int,
@@ -62,7 +72,13 @@ def _rk4_check(curve: FrequencyResponse, points: int,
                    "curve from the first to the last (it sets its own points).")
 @click.option("--force", "force", type=float, default=2.0, show_default=True,
               help="Force amplitude A of F = A cos(omega t).")
-@click.option("--harmonics", type=int, default=1, show_default=True, help="HB order N.")
+@click.option("--harmonics", "harmonics_text", default="auto", show_default=True,
+              help="HB order N (1 is the paper's method), or 'auto': the smallest order whose "
+                   "amplitudes change by less than 1e-6 when two harmonics are added.")
+@click.option("--stability", type=click.Choice(["hill", "floquet", "none"]), default="hill",
+              show_default=True,
+              help="Floquet multipliers by Hill's method, by RK4 (the reference), or none "
+                   "(then no period doublings or Neimark-Sacker bifurcations are looked for).")
 @click.option("--strategy", type=click.Choice(["sweep", "continuation"]), default=None,
               help="How the curve is followed: a sweep of the given frequencies (jumping at "
                    "folds) or pseudo-arclength continuation through them.  [default: sweep]")
@@ -78,7 +94,8 @@ def _rk4_check(curve: FrequencyResponse, points: int,
 @progress_option
 @handle_errors
 def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
-        force: float, harmonics: int, strategy: str | None, old_method: str | None, solver: str,
+        force: float, harmonics_text: str, stability: str, strategy: str | None,
+        old_method: str | None, solver: str,
         compare_smd: bool, rk4_points: int, as_json: bool, csv_path: str | None,
         plot_path: str | None, overwrite: bool, progress: bool | None, **flags: Any) -> None:
     """Frequency response to F = A cos(ω t) by harmonic balance (Sections 3.2, 4.1-4.5)."""
@@ -109,13 +126,16 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
                        "there is nothing to compare (drop one of them)")
     if rk4_points < 0:
         raise CliError(f"--rk4-points must be >= 0, got {rk4_points}")
+    harmonics = harmonics_order(harmonics_text)
+    method = None if stability == "none" else stability
     model = make_model(p, isolator, form)
     curves = {isolator: frequency_response(model, omega, force, harmonics, strategy=strategy,
-                                           solver=solver, progress=progress)}
+                                           solver=solver, stability=method, progress=progress)}
     if compare_smd:
         # on the same points as the BIQS (the continuation path, if that was asked for)
         curves["smd"] = frequency_response(SMD.equivalent(p), curves[isolator].omega, force,
-                                           harmonics, strategy="sweep", progress=progress)
+                                           harmonics, strategy="sweep", stability=method,
+                                           progress=progress)
     check = _rk4_check(curves[isolator], rk4_points, progress) if rk4_points else None
     if rk4_out and check is not None:
         write_columns(rk4_out, check.as_columns())
@@ -131,7 +151,7 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
         with plotting.style():
             axes = plotting.frequency_response_panels(
                 list(curves.values()), labels=[n.upper() for n in curves],
-                title=f"F = {force:g} cos(ω t), HB{harmonics} ({strategy})")
+                title=f"F = {force:g} cos(ω t), HB{curves[isolator].harmonics} ({strategy})")
             if check is not None:
                 plotting.steady_state_markers(axes, check.steady)
             write_figure(axes[0].figure, plot_out)

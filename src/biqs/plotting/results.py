@@ -15,7 +15,11 @@ import numpy as np
 from ..analysis.impulse import IMPULSE_PANELS, ImpulseResponse
 from .draw import new_figure, response_curve
 
-__all__ = ["impulse_panels", "frequency_response_panels", "steady_state_markers"]
+__all__ = ["impulse_panels", "frequency_response_panels", "steady_state_markers",
+           "bifurcation_markers", "BIFURCATION_MARKERS"]
+
+#: The marker of each kind of bifurcation on a frequency-response plot.
+BIFURCATION_MARKERS = {"fold": "o", "period-doubling": "s", "neimark-sacker": "D"}
 
 
 def impulse_panels(results: ImpulseResponse | Sequence[ImpulseResponse],
@@ -60,7 +64,8 @@ def frequency_response_panels(responses, labels: Sequence[str] | None = None,
     """Amplitudes of ``y1``, ``y2`` and ``T_d`` against ω (unstable stretches dashed).
 
     ``responses`` is one :class:`~biqs.analysis.frequency_response.FrequencyResponse`
-    or a sequence of them; returns the three Axes, shape (3,).
+    or a sequence of them; their bifurcations are marked (:func:`bifurcation_markers`).
+    Returns the three Axes, shape (3,).
     """
     if not isinstance(responses, (list, tuple)):
         responses = [responses]
@@ -73,15 +78,32 @@ def frequency_response_panels(responses, labels: Sequence[str] | None = None,
         label = labels[i] if labels else None
         for ax, values in zip(axes, (f.amplitude_y1, f.amplitude_y2, f.transmissibility)):
             response_curve(ax, f.omega, values, f.stable, label, zorder=3.0 - 0.1 * i)
+    kinds = {b.kind for f in responses for b in getattr(f, "bifurcations", ())}
+    for f in responses:
+        bifurcation_markers(axes, f)
     for ax, ylabel, tag in zip(axes, (r"$A_{y_1}$ (m)", r"$A_{y_2}$ (m)", r"$T_d = A_{y_2}/A_{y_1}$"),
                                ("(a)", "(b)", "(c)")):
         ax.set_xlabel(r"$\omega$ (rad/s)")
         ax.set_ylabel(ylabel)
         ax.set_yscale("log")
         ax.set_title(tag, loc="left")
-    if labels:
+    if labels or kinds:
         axes[0].legend()
     return np.asarray(axes)
+
+
+def bifurcation_markers(axes: Sequence, response) -> None:
+    """Mark the bifurcations of ``response`` on the three panels of
+    :func:`frequency_response_panels` (one marker per kind, :data:`BIFURCATION_MARKERS`,
+    labelled once per kind on the first panel)."""
+    labelled = {line.get_label() for line in axes[0].get_lines()}
+    for b in response.bifurcations:
+        values = (b.amplitude_y1, b.amplitude_y2, b.amplitude_y2 / b.amplitude_y1)
+        for k, (ax, v) in enumerate(zip(axes, values)):
+            label = b.kind if k == 0 and b.kind not in labelled else None
+            ax.plot([b.omega], [v], BIFURCATION_MARKERS[b.kind], color="k", markersize=4,
+                    markerfacecolor="none", label=label, zorder=4.0)
+        labelled.add(b.kind)
 
 
 def steady_state_markers(axes: Sequence, steady) -> None:
