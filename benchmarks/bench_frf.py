@@ -4,8 +4,11 @@ The alternative is what a researcher writes from Section 3.2: the HB1
 residual of the Taylor form (Eqs. 19-20) by sampling one period, the gauge
 ``m1 a0 + m2 b0 = 0``, and one ``scipy.optimize.fsolve`` call per frequency
 with a numerical Jacobian, warm-started from the previous frequency.  The
-benchmark also reports Newton against the OIA and the cost of continuation
-per point, and, where installed, the public HB packages ``mousai``.
+benchmark also reports Newton against the OIA, the cost of continuation
+per point, the cost of stability (Hill's method and the RK4 Floquet reference,
+each against the same sweep without stability, measured in the same run, at
+HB1 and HB5), how far Hill's multipliers are from RK4's along a path with
+folds at a converged order, and, where installed, the public HB packages ``mousai``.
 """
 
 from __future__ import annotations
@@ -103,6 +106,43 @@ def optional_packages() -> dict:
     return found
 
 
+def best_time(call, repeats: int) -> float:
+    """The shortest of ``repeats`` wall-clock times of ``call()`` (seconds)."""
+    best = np.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        call()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def stability_costs(iso, harmonics: int) -> dict:
+    """Sweep times without stability, with Hill's method and with RK4 Floquet, and the ratios."""
+    def curve(stability):
+        return lambda: frequency_response(iso, OMEGA, FORCE, harmonics=harmonics,
+                                          stability=stability)
+    none, hill = best_time(curve(None), 5), best_time(curve("hill"), 5)
+    floquet = best_time(curve("floquet"), 2)
+    return {f"hb{harmonics}_sweep_s": none, f"hb{harmonics}_sweep_with_hill_s": hill,
+            f"hb{harmonics}_sweep_with_floquet_s": floquet,
+            f"hb{harmonics}_hill_cost_ratio": hill / none,
+            f"hb{harmonics}_floquet_cost_ratio": floquet / none}
+
+
+def hill_against_floquet(harmonics: int = 9) -> float:
+    """Largest distance between Hill's and RK4's multipliers along a path with two folds."""
+    from biqs.solvers.harmonic_balance import HarmonicBalance
+    from biqs.solvers.stability import floquet_multipliers, hill_multipliers
+
+    model = biqs.BIQS(biqs.Params(c=0.02, Cd=0.0))
+    f = frequency_response(model, [8.0, 5.0], 0.5, harmonics=harmonics, strategy="continuation",
+                           stability=None)
+    hb = HarmonicBalance(model, harmonics, 0.5)
+    hill = hill_multipliers(hb, f.coefficients, f.omega)
+    rk4 = floquet_multipliers(hb, f.coefficients, f.omega, steps=3000)
+    return float(np.max(np.min(np.abs(hill[:, :, None] - rk4[:, None, :]), axis=2)))
+
+
 def run() -> dict:
     p = biqs.Params()
     iso = biqs.BIQS(p, form="taylor")
@@ -111,7 +151,7 @@ def run() -> dict:
     best = np.inf
     for _ in range(5):                       # best of 5 for the short run, best of 2 for fsolve
         start = time.perf_counter()
-        ours = frequency_response(iso, OMEGA, FORCE, harmonics=1, stability=False)
+        ours = frequency_response(iso, OMEGA, FORCE, harmonics=1, stability=None)
         best = min(best, time.perf_counter() - start)
     timings["biqs_newton_sweep_s"] = best
 
@@ -123,20 +163,22 @@ def run() -> dict:
     timings["fsolve_per_frequency_s"] = best
 
     start = time.perf_counter()
-    oia = frequency_response(iso, OMEGA, FORCE, harmonics=1, solver="oia", stability=False)
+    oia = frequency_response(iso, OMEGA, FORCE, harmonics=1, solver="oia", stability=None)
     timings["biqs_oia_sweep_s"] = time.perf_counter() - start
 
     start = time.perf_counter()
-    with_stability = frequency_response(iso, OMEGA, FORCE, harmonics=1)
+    with_stability = frequency_response(iso, OMEGA, FORCE, harmonics=1, stability="floquet")
     timings["biqs_newton_sweep_with_floquet_s"] = time.perf_counter() - start
+    stability = {**stability_costs(iso, 1), **stability_costs(iso, 5),
+                 "hill_vs_floquet_max_multiplier_difference_hb9": hill_against_floquet(9)}
 
     start = time.perf_counter()
-    exact = frequency_response(biqs.BIQS(p), OMEGA, FORCE, harmonics=1, stability=False)
+    exact = frequency_response(biqs.BIQS(p), OMEGA, FORCE, harmonics=1, stability=None)
     timings["biqs_exact_form_sweep_s"] = time.perf_counter() - start
 
     start = time.perf_counter()
     cont = frequency_response(iso, [OMEGA[0], OMEGA[-1]], FORCE, harmonics=1,
-                              strategy="continuation", stability=False)
+                              strategy="continuation", stability=None)
     t_cont = time.perf_counter() - start
 
     rel = np.max(np.abs(ours.amplitude_y1 - theirs) / theirs)
@@ -161,6 +203,7 @@ def run() -> dict:
         "continuation_points": int(cont.omega.size),
         "continuation_ms_per_point": 1e3 * t_cont / cont.omega.size,
         "unstable_points": int(np.sum(~with_stability.stable)),
+        "stability": stability,
         "optional_packages": optional_packages(),
         "mousai_hb1": mousai,
         "exact_vs_taylor_max_relative_difference": float(
