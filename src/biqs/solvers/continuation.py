@@ -13,7 +13,8 @@
 
 A fold (turning point in ``w``) shows as a sign change of the tangent's ``w``
 component between two points; it is located there by linear interpolation of
-that component (:mod:`biqs.analysis.curves` refines it along the path).
+that component, and refined by Newton on the extended system of
+:func:`biqs.solvers.bifurcations.refine_fold` (``R = 0`` and ``dR/dx`` singular).
 """
 
 from __future__ import annotations
