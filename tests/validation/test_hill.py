@@ -69,3 +69,18 @@ def test_multipliers_refuses_an_unknown_method():
     hb = HarmonicBalance(biqs.BIQS(SOFT), 1, 0.5)
     with pytest.raises(ParameterError, match="stability"):
         multipliers(hb, hb.linear_guess([6.0]), np.array([6.0]), method="monodromy")
+
+
+def test_hill_agrees_with_rk4_floquet_through_a_period_doubling():
+    """The Helmholtz oscillator past its period doubling: both multipliers real and negative,
+    one family each (Hill's matrix holds two members of each with |Im| = w / 2)."""
+    model = PolynomialIsolator(1.0, 1000.0, damping=(0.1,), elastic=(0.0, 1.0, -1.0))
+    f = frequency_response(model, [1.2, 0.5], 0.08, harmonics=13, strategy="continuation",
+                           stability=None)
+    hb = HarmonicBalance(model, 13, 0.08)
+    hill = hill_multipliers(hb, f.coefficients, f.omega)
+    rk4 = floquet_multipliers(hb, f.coefficients, f.omega, steps=3000)
+    negative = np.all((np.abs(rk4.imag) < 1e-12) & (rk4.real < 0), axis=1)
+    assert np.sum(negative) > 5 and np.any(np.min(rk4.real, axis=1) < -1)
+    assert np.max(_matched_distance(hill, rk4)) < 1e-6
+    assert np.max(_matched_distance(rk4, hill)) < 1e-6
