@@ -2,8 +2,9 @@
 
 Independent truths: the HB1 frequency-amplitude equation of a Duffing isolator
 (its folds in closed algebraic form), warm-started sweeps that jump at the
-folds, the RK4 Floquet reference, and long RK4 runs that settle on a period-2
-orbit past a period doubling and on a period-1 orbit before it.
+folds, the RK4 Floquet reference (also at a Neimark-Sacker bifurcation of two
+modes tuned 1:3), and long RK4 runs that settle on a period-2 orbit past a
+period doubling and on a period-1 orbit before it.
 """
 
 import numpy as np
@@ -26,6 +27,9 @@ SOFT = biqs.Params(c=0.02, Cd=0.0)      # folds at F = 0.5
 # the Helmholtz oscillator u'' + 0.1 u' + u - u^2 = F cos(w t) (m2 >> m1: the relative motion
 # of the pair), whose period-1 orbit period-doubles near w = 0.8 at F = 0.08 (Thompson 1989)
 HELMHOLTZ = PolynomialIsolator(1.0, 1000.0, damping=(0.1,), elastic=(0.0, 1.0, -1.0))
+# two lightly damped modes tuned 1:3 (kb = 6.5: 0.922 and 2.765 rad/s) with a cubic coupling:
+# near the first mode's resonance a complex pair leaves the unit circle (Neimark-Sacker)
+TWO_MODES = PolynomialIsolator(1.0, 1.0, damping=(0.01,), elastic=(0.0, 1.0, 0.0, 1.0), kb=6.5)
 
 
 @pytest.fixture(scope="module")
@@ -37,6 +41,11 @@ def soft_path():
 @pytest.fixture(scope="module")
 def helmholtz_path():
     return frequency_response(HELMHOLTZ, [1.2, 0.5], 0.08, harmonics=9, strategy="continuation")
+
+
+@pytest.fixture(scope="module")
+def two_modes_path():
+    return frequency_response(TWO_MODES, [0.85, 1.05], 0.05, harmonics=9, strategy="continuation")
 
 
 def test_folds_are_bifurcations_refined_by_the_extended_system(soft_path):
@@ -94,15 +103,17 @@ def test_duffing_hb1_folds_match_the_frequency_amplitude_equation():
         assert U == pytest.approx(np.sqrt(s), rel=1e-7)
 
 
-def test_stability_changes_exactly_at_the_located_bifurcations(soft_path, helmholtz_path):
-    for f, kind in ((soft_path, "fold"), (helmholtz_path, "period-doubling")):
+def test_stability_changes_exactly_at_the_located_bifurcations(soft_path, helmholtz_path,
+                                                               two_modes_path):
+    for f, kind in ((soft_path, "fold"), (helmholtz_path, "period-doubling"),
+                    (two_modes_path, None)):
         changes = np.flatnonzero(f.stable[1:] != f.stable[:-1])
-        located = [b for b in f.bifurcations if b.kind == kind]
+        located = [b for b in f.bifurcations if b.kind == kind or kind is None]
         assert len(located) == len(changes) > 0
         assert [b.index for b in located] == list(changes)
         for b in located:
             lo, hi = sorted(f.omega[b.index:b.index + 2])
-            if kind == "fold":        # the extremum of omega, beyond both neighbours
+            if b.kind == "fold":      # the extremum of omega, beyond both neighbours
                 assert b.omega <= lo if b.side == "left" else b.omega >= hi
             else:
                 assert lo <= b.omega <= hi
@@ -134,6 +145,21 @@ def test_a_period_doubling_is_located_typed_and_confirmed_by_rk4(helmholtz_path)
         assert (np.ptp(u) < 1e-6) == (period == 1)      # u(t + T) = u(t) only before the PD
         if period == 2:
             assert np.ptp(u) > 0.1
+
+
+def test_a_neimark_sacker_bifurcation_is_located_and_confirmed_by_rk4(two_modes_path):
+    f = two_modes_path
+    assert sorted(b.kind for b in f.bifurcations) == ["fold"] * 2 + ["neimark-sacker"] * 2
+    hb = HarmonicBalance(TWO_MODES, 9, 0.05)
+    for b in (b for b in f.bifurcations if b.kind == "neimark-sacker"):
+        assert b.refined and len(b.multipliers) == 4
+        mu = b.critical_multiplier
+        assert abs(abs(mu) - 1.0) < 1e-9 and abs(mu.imag) > 0.1
+        rk4 = floquet_multipliers(hb, b.x[None], np.array([b.omega]), steps=3000)[0]
+        pair = rk4[np.argsort(-np.abs(rk4))[:2]]
+        assert np.all(np.abs(np.abs(pair) - 1.0) < 1e-6)
+        assert np.allclose(pair, [mu, mu.conjugate()], atol=1e-6) or \
+            np.allclose(pair, [mu.conjugate(), mu], atol=1e-6)
 
 
 def test_crossing_functions_change_sign_only_through_their_bifurcation():
