@@ -213,3 +213,11 @@ def test_bifurcations_are_drawn_on_frequency_response_plots(helmholtz_path, soft
     pd = helmholtz_path.bifurcations[0]
     square = [ln for ln in axes[0].get_lines() if ln.get_marker() == "s"][0]
     assert square.get_xdata()[0] == pd.omega and square.get_ydata()[0] == pd.amplitude_y1
+
+
+def test_a_sweep_locates_the_period_doubling_of_the_path(helmholtz_path):
+    f = frequency_response(HELMHOLTZ, np.linspace(1.2, 0.7, 51), 0.08, harmonics=9)
+    (pd,) = f.bifurcations
+    assert pd.kind == "period-doubling" and pd.refined
+    assert pd.omega == pytest.approx(helmholtz_path.bifurcations[0].omega, rel=1e-10)
+    assert f.omega[pd.index] > pd.omega > f.omega[pd.index + 1]
