@@ -96,7 +96,8 @@ def test_help_and_version(capsys):
 def test_frf_json_csv_plot(tmp_path, capsys):
     csv_path, png = tmp_path / "frf.csv", tmp_path / "frf.png"
     code, out, err = run(["frf", "--omega", "0.3:30:300", "--force", "2", "--compare-smd",
-                          "--json", "--csv", str(csv_path), "--plot", str(png)], capsys)
+                          "--harmonics", "1", "--json", "--csv", str(csv_path), "--plot",
+                          str(png)], capsys)
     assert code == 0, err
     data = json.loads(out)
     peak = data["curves"]["biqs"]["peaks_y1"][0]
@@ -163,13 +164,14 @@ def test_warning_as_error_is_one_line(capsys):
 def test_frf_reports_refined_maxima(capsys):
     """Defect 5: the printed max T_d is refined between the grid points (16.85 / 16.89)."""
     code, out, err = run(["frf", "--omega", "0.3:30:1000", "--force", "2", "--compare-smd",
-                          "--json"], capsys)
+                          "--harmonics", "1", "--json"], capsys)
     assert code == 0, err
     curves = json.loads(out)["curves"]
     assert curves["biqs"]["max_transmissibility"]["refined"] is True
     assert curves["biqs"]["max_transmissibility"]["value"] == pytest.approx(16.854, abs=2e-3)
     assert curves["smd"]["max_transmissibility"]["value"] == pytest.approx(16.891, abs=2e-3)
-    code, text, _ = run(["frf", "--omega", "0.3:30:1000", "--force", "2"], capsys)
+    code, text, _ = run(["frf", "--omega", "0.3:30:1000", "--force", "2", "--harmonics", "1"],
+                        capsys)
     assert "max T_d: 16.85" in text and "(refined" in text
 
 

@@ -24,7 +24,7 @@ def test_impulse_progress_bar_on_stderr(capsys):
 
 
 def test_frf_progress_bar_on_stderr(capsys):
-    code, out, err = run(["frf", "--omega", "1:10:20", "--progress"], capsys)
+    code, out, err = run(["frf", "--omega", "1:10:20", "--harmonics", "1", "--progress"], capsys)
     assert code == 0 and "peak of A_y1" in out and "20/20" in err
 
 
