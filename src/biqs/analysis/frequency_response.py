@@ -32,17 +32,18 @@ from .._validation import as_positive_array, as_real, check_positive, check_posi
 from ..errors import ParameterError
 from ..models.base import Isolator
 from ..solvers.bifurcations import Bifurcation
-from ..solvers.continuation import Fold, continue_curve
+from ..solvers.continuation import Fold
 from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.nonlinear import SOLVERS
 from ..solvers.progress import Progress
 from ..solvers.stability import STABILITY_METHODS, is_stable, multipliers
 from .bifurcation_search import curve_bifurcations
-from .curves import (QUANTITIES, CurveRefiner, Peak, curve_scaling, local_maxima, peaks,
+from .curves import (QUANTITIES, CurveRefiner, Peak, local_maxima, peaks,
                      response_quantities)
 from .harmonic_order import AUTO_TOLERANCE, OrderSelection, select_order
 from .steady_state import SteadyState, SteadyStateComparison, steady_state_amplitudes
-from .sweep import solve_by_force_homotopy, solve_failure, solve_points, sweep
+from .path_strategy import follow_path
+from .sweep import sweep
 
 __all__ = ["FrequencyResponse", "frequency_response", "STRATEGIES", "Peak",
            "SteadyStateComparison",
@@ -390,7 +391,7 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
             X_, iters_ = sweep(hb_, omega, solver, tol, on_points=solved)
             hb_.check_orbit(X_, omega)
             return X_, omega, iters_, (), "ok"
-        return _continuation(hb_, omega, tol, ds, ds_max, max_points,
+        return follow_path(hb_, omega, tol, ds, ds_max, max_points,
                              (lambda _w: bar.advance(1)) if bar.enabled else None)
 
     selection = None
@@ -408,7 +409,8 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         mu = multipliers(hb, X, w, stability)
         mult = np.max(np.abs(mu), axis=1)
         stable = is_stable(mu)
-    folds, bifurcations = curve_bifurcations(hb, X, w, mu, folds, strategy == "continuation", stability)
+    folds, bifurcations = curve_bifurcations(hb, X, w, mu, folds, strategy == "continuation",
+                                             stability)
     q = response_quantities(hb, X)
     return FrequencyResponse(
         omega=w, amplitude_y1=q["amplitude_y1"], amplitude_y2=q["amplitude_y2"],
@@ -421,21 +423,3 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         message=message, model=model, bifurcations=bifurcations, stability_method=stability,
         order_selection=selection)
 
-
-def _continuation(hb: HarmonicBalance, omega: np.ndarray, tol: float, ds: float, ds_max: float,
-                  max_points: int, on_point: Callable[[float], None] | None):
-    """The continuation strategy: the first point solved, then the path to ``omega[-1]``."""
-    if omega.size < 2:
-        raise ParameterError("continuation needs omega[0] and omega[-1] (two values at least)")
-    start = solve_points(hb, omega[:1], hb.linear_guess(omega[:1]), "newton", tol)
-    if not start.success[0]:
-        start = solve_by_force_homotopy(hb, omega[:1], "newton", tol)
-    if not start.success[0]:
-        raise solve_failure(hb, float(omega[0]), start.x[0], start, "newton")
-    hb.check_orbit(start.x, omega[:1])
-    xs, ws, fs = curve_scaling(hb, float(omega[0]), float(omega[-1]))
-    path = continue_curve(hb.curve_equations, start.x[0], float(omega[0]), float(omega[-1]),
-                          x_scale=xs, w_scale=ws, f_scale=fs, tol=tol, ds=ds, ds_max=ds_max,
-                          max_points=max_points, on_point=on_point,
-                          check=lambda x, w_: hb.check_orbit(x[None], np.array([w_])))
-    return path.x, path.omega, path.iterations, path.folds, path.message

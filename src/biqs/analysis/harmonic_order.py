@@ -29,7 +29,8 @@ from ..solvers.harmonic_balance import HarmonicBalance, default_samples, half_pe
 from ..solvers.nonlinear import newton
 
 __all__ = ["OrderTrial", "OrderSelection", "select_order", "amplitude_change", "pad_coefficients",
-           "AUTO_TOLERANCE", "MAX_AUTO_HARMONICS", "COMPARISON_RESIDUAL", "MAX_AUTO_SAMPLES_DOUBLINGS"]
+           "AUTO_TOLERANCE", "MAX_AUTO_HARMONICS", "COMPARISON_RESIDUAL",
+           "MAX_AUTO_SAMPLES_DOUBLINGS"]
 
 #: The relative change of the amplitudes (max over the curve) that counts as converged.
 AUTO_TOLERANCE = 1e-6
@@ -174,8 +175,8 @@ def select_order(model, force_amplitude: float, solve: Callable[[HarmonicBalance
     while True:
         hb = HarmonicBalance(model, N, force_amplitude, samples)
         curve = solve(hb)
-        finer = HarmonicBalance(model, N + 2, force_amplitude,
-                                None if samples is None else max(samples, default_samples(model, N + 2)))
+        finer_samples = None if samples is None else max(samples, default_samples(model, N + 2))
+        finer = HarmonicBalance(model, N + 2, force_amplitude, finer_samples)
         change = amplitude_change(hb, curve[0], curve[1], finer, along_path, tol)
         trials.append(OrderTrial(N, hb.basis.samples, change, "harmonics"))
         if change <= tolerance:

@@ -231,7 +231,8 @@ def find_bifurcations(hb: HarmonicBalance, curve: ScaledCurve, Z: np.ndarray, mu
         m = (multipliers_of(x[None], np.array([w]))[0] if multipliers_of is not None
              else np.array([], dtype=complex))
         a, b_ = hb.split(x)
-        return Bifurcation(kind=kind, omega=w, amplitude_y1=float(half_peak_to_peak(a, hb.harmonics)),
+        return Bifurcation(kind=kind, omega=w,
+                           amplitude_y1=float(half_peak_to_peak(a, hb.harmonics)),
                            amplitude_y2=float(half_peak_to_peak(b_, hb.harmonics)),
                            multipliers=tuple(complex(v) for v in m), index=int(index),
                            refined=refined, x=x, side=side)
