@@ -14,6 +14,7 @@ from . import errors
 from .analysis.frequency_response import (FrequencyResponse, frequency_response,
                                           steady_state_amplitudes)
 from .analysis.impulse import ImpulseMetrics, ImpulseResponse, impulse_response
+from .design.space import DesignSpace
 from .errors import ConvergenceError, GeometryLimitError, ParameterError
 from .models import BIQS, SMD, Constant, Harmonic, natural_frequencies
 from .params import Params
@@ -24,5 +25,5 @@ __all__ = [
     "Params", "BIQS", "SMD", "Harmonic", "Constant", "natural_frequencies",
     "impulse_response", "ImpulseResponse", "ImpulseMetrics",
     "frequency_response", "FrequencyResponse", "steady_state_amplitudes",
-    "ParameterError", "GeometryLimitError", "ConvergenceError", "errors",
+    "ParameterError", "GeometryLimitError", "ConvergenceError", "errors", "DesignSpace",
 ]

@@ -5,10 +5,21 @@
 * :mod:`biqs.design.impulse_metrics` — impulse metrics and stroke of many designs.
 * :mod:`biqs.design.periodic_metrics` — natural frequency, resonance peaks and
   transmissibility of many designs.
+* :mod:`biqs.design.space` — :class:`DesignSpace`: which designs, chunk by chunk.
+* :mod:`biqs.design.config` — :class:`StudyConfig` and its TOML file.
+* :mod:`biqs.design.study` — :func:`run_study`: the engine (serial or Dask).
+* :mod:`biqs.design.store` — the study's zarr store, :func:`open_study`,
+  :func:`export_netcdf`.
 """
 
 from .impulse_metrics import impulse_metrics
 from .metrics import METRICS, STATUS, MetricBatch
 from .periodic_metrics import periodic_metrics
+from .space import DesignSpace
+from .config import FrequencySettings, ImpulseSettings, StudyConfig, load_config, parse_config
+from .store import export_netcdf, open_study
+from .study import StudySummary, run_study
 
-__all__ = ["impulse_metrics", "periodic_metrics", "MetricBatch", "METRICS", "STATUS"]
+__all__ = ["impulse_metrics", "periodic_metrics", "MetricBatch", "METRICS", "STATUS",
+           "DesignSpace", "StudyConfig", "ImpulseSettings", "FrequencySettings", "load_config",
+           "parse_config", "run_study", "StudySummary", "open_study", "export_netcdf"]
