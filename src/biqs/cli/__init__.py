@@ -1,4 +1,4 @@
-"""The ``biqs`` command line: ``biqs info | impulse | frf | reproduce``.
+"""The ``biqs`` command line: ``biqs info | impulse | frf | reproduce | study``.
 
 The commands only parse, call the library and print.  Bad input — an unknown
 flag, an unknown config key, a value out of range, a geometry that breaks, a
@@ -13,7 +13,7 @@ Layout: :mod:`~biqs.cli.options` (shared options, config loading),
 :mod:`~biqs.cli.output` (writing files), :mod:`~biqs.cli.messages` (errors,
 warnings, number formatting), :mod:`~biqs.cli.progress` (progress bars) and one
 module per command (:mod:`~biqs.cli.info`, :mod:`~biqs.cli.impulse`,
-:mod:`~biqs.cli.frf`, :mod:`~biqs.cli.reproduce`).
+:mod:`~biqs.cli.frf`, :mod:`~biqs.cli.reproduce`, :mod:`~biqs.cli.study`).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ import click
 
 from .. import __version__
 from ..errors import BiqsError
-from . import frf, impulse, info, reproduce
+from . import frf, impulse, info, reproduce, study
 from .messages import CliError, one_line, warnings_as_lines
 from .options import PARAM_KEYS, build_params
 
@@ -39,7 +39,7 @@ def cli(ctx: click.Context) -> None:
     ctx.with_resource(warnings_as_lines())
 
 
-for _command in (info.info, impulse.impulse, frf.frf, reproduce.reproduce):
+for _command in (info.info, impulse.impulse, frf.frf, reproduce.reproduce, study.study):
     cli.add_command(_command)
 
 

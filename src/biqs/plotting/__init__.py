@@ -6,7 +6,7 @@
   :func:`save` (the only modules that import matplotlib, with ``results``).
 * :mod:`biqs.plotting.results` — :func:`impulse_panels`,
   :func:`frequency_response_panels`, :func:`steady_state_markers` for result
-  objects.
+  objects, :func:`design_density` for the designs of a study.
 
 The drawing names are imported on first use, so ``from biqs.plotting import
 FigureSpec`` (as :mod:`biqs.paper` does to compute figures) does not import
@@ -21,12 +21,12 @@ from .spec import Curve, FigureSpec, Panel
 
 __all__ = ["Curve", "Panel", "FigureSpec", "style", "new_figure", "save", "render",
            "draw_panel", "response_curve", "impulse_panels", "frequency_response_panels",
-           "steady_state_markers"]
+           "steady_state_markers", "design_density"]
 
 _DRAWING = {"style": "draw", "new_figure": "draw", "save": "draw", "render": "draw",
             "draw_panel": "draw", "response_curve": "draw",
             "impulse_panels": "results", "frequency_response_panels": "results",
-            "steady_state_markers": "results"}
+            "steady_state_markers": "results", "design_density": "results"}
 
 
 def __getattr__(name: str):

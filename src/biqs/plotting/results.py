@@ -15,7 +15,11 @@ import numpy as np
 from ..analysis.impulse import IMPULSE_PANELS, ImpulseResponse
 from .draw import new_figure, response_curve
 
-__all__ = ["impulse_panels", "frequency_response_panels", "steady_state_markers"]
+__all__ = ["impulse_panels", "frequency_response_panels", "steady_state_markers",
+           "design_density"]
+
+#: Above this many points, :func:`design_density` bins them (hexagons) instead of marking each.
+DENSITY_POINTS = 20_000
 
 
 def impulse_panels(results: ImpulseResponse | Sequence[ImpulseResponse],
@@ -93,3 +97,34 @@ def steady_state_markers(axes: Sequence, steady) -> None:
     for ax, values in zip(axes, (steady.amplitude_y1, steady.amplitude_y2)):
         ax.plot(steady.omega, values, "o", color="k", markersize=3, label="RK4 steady state")
     axes[0].legend()
+
+
+def design_density(x: np.ndarray, y: np.ndarray, color: np.ndarray | None = None,
+                   labels: tuple[str, str, str | None] = ("x", "y", None), axes=None,
+                   title: str | None = None):
+    """One point per design, readable for a million: ``y`` against ``x``, shapes (B,).
+
+    Up to :data:`DENSITY_POINTS` designs are small markers (coloured by
+    ``color`` when given); beyond, hexagonal bins coloured by the number of
+    designs (log scale) or by the mean of ``color`` in the bin.  Returns the Axes.
+    """
+    if axes is None:
+        fig, grid = new_figure(1, 1, (6.0, 4.5))
+        axes = grid[0, 0]
+        if title:
+            fig.suptitle(title)
+    xlabel, ylabel, clabel = labels
+    if x.size > DENSITY_POINTS:
+        art = axes.hexbin(x, y, C=color, gridsize=120, mincnt=1, cmap="viridis",
+                          bins="log" if color is None else None,
+                          reduce_C_function=np.mean)
+        clabel = f"mean {clabel}" if color is not None else "designs per bin"
+    else:
+        art = axes.scatter(x, y, c=color, s=12 if x.size < 2000 else 3, linewidths=0,
+                           cmap="viridis",
+                           rasterized=True)
+    if color is not None or x.size > DENSITY_POINTS:
+        axes.figure.colorbar(art, ax=axes, label=clabel)
+    axes.set_xlabel(xlabel)
+    axes.set_ylabel(ylabel)
+    return axes
