@@ -62,20 +62,24 @@ def _domain_text(name: str) -> str:
     return text + (f" {'<=' if high_in else '<'} {high:g}" if math.isfinite(high) else "")
 
 
-def _check_value(name: str, value: Any, what: str) -> float:
-    """``value`` as a float inside the domain of ``name`` (``n``: an integer)."""
+def _check_value(name: str, value: Any, what: str, where: str = "") -> float:
+    """``value`` as a float inside the domain of ``name`` (``n``: an integer).
+
+    Messages read ``{what} of {name}{where}``, e.g. "the range of k".
+    """
+    what = f"{what} of {name}{where}"
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \
             or not math.isfinite(float(value)):
-        raise ParameterError(f"{what} of {name} must be a finite number, got {plain(value)}",
+        raise ParameterError(f"{what} must be a finite number, got {plain(value)}",
                              field=name, value=value)
     out = float(value)
     low, high, low_in, high_in = _DOMAIN[name]
     if out < low or (out == low and not low_in) or out > high or (out == high and not high_in):
-        raise ParameterError(f"{what} of {name} leaves its valid domain {_domain_text(name)}: "
+        raise ParameterError(f"{what} leaves its valid domain {_domain_text(name)}: "
                              f"got {out:g}", field=name, value=out,
                              limit=low if out <= low else high)
     if name == "n" and not out.is_integer():
-        raise ParameterError(f"{what} of n must be a whole number, got {out:g}", field="n",
+        raise ParameterError(f"{what} must be a whole number, got {out:g}", field="n",
                              value=out)
     return out
 
@@ -230,7 +234,7 @@ class DesignSpace:
         for j, name in enumerate(header):
             column = data[:, j]
             for i in (int(np.argmin(column)), int(np.argmax(column))):
-                _check_value(name, column[i], f"row {i + 1} of the table {path}")
+                _check_value(name, column[i], "the value", f" in row {i + 1} of the table {path}")
             if name == "n" and not np.all(column == np.round(column)):
                 raise ParameterError(f"the column n of the table {path} must be whole numbers",
                                      field="n")

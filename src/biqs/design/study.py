@@ -44,9 +44,9 @@ __all__ = ["run_study", "compute_chunk", "default_chunk_size", "study_metrics", 
 #: flight per process, a study stays well under 1 GB.
 CHUNK_MEMORY = 160 * 2**20
 #: Bytes per design and time step of the reference (numpy) impulse path, which
-#: keeps the time histories of the chunk: 24 float arrays of shape (T, B),
-#: measured with tracemalloc (about 19 of them at once, rounded up).
-HISTORY_BYTES = 24 * 8
+#: keeps the time histories of the chunk: 16 float arrays of shape (T, B)
+#: (its peak, measured with tracemalloc, is 11.2 of them; tested).
+HISTORY_BYTES = 16 * 8
 #: Largest chunk (designs); the periodic metrics go in chunks of PERIODIC_CHUNK.
 MAX_CHUNK, PERIODIC_CHUNK = 8192, 64
 #: Rough cost of the periodic metrics of one design (s, for the progress bar only).
