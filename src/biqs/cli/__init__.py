@@ -41,6 +41,7 @@ def cli(ctx: click.Context) -> None:
 
 for _command in (info.info, impulse.impulse, frf.frf, reproduce.reproduce, study.study):
     cli.add_command(_command)
+del _command        # the one click group of this module is ``cli`` (docs find it by type)
 
 
 def main(argv: list[str] | None = None) -> int:
