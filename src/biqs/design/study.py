@@ -223,7 +223,7 @@ def _client(workers: int, scheduler: Any):
         return None, (), "serial"
     from dask.distributed import Client, LocalCluster
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+                           dashboard_address=None, silence_logs=logging.CRITICAL)
     client = Client(cluster)
     return client, (client, cluster), f"local cluster ({workers} workers)"
 
