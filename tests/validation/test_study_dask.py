@@ -79,9 +79,9 @@ def test_a_killed_worker_loses_and_doubles_nothing(serial, client, tmp_path, mon
     out, writes, killed = tmp_path / "k.zarr", [], {}
     real_write = study_module.write_chunk
 
-    def counted(group, start, stop, designs, values):
+    def counted(arrays, start, stop, designs, values):
         writes.append(start)
-        real_write(group, start, stop, designs, values)
+        real_write(arrays, start, stop, designs, values)
 
     def killer():
         while done_chunks(out) < 3:

@@ -26,7 +26,7 @@ from ..errors import ParameterError
 from .metrics import PARAMETERS, STATUS, Metric
 
 __all__ = ["STATUS_PENDING", "COORDINATES", "create_store", "write_chunk", "pending_chunks",
-           "open_study", "study_attrs", "export_netcdf", "remove_store"]
+           "open_study", "study_attrs", "export_netcdf", "remove_store", "store_arrays"]
 
 #: Status of a design not computed yet (only in an unfinished store).
 STATUS_PENDING = -1
@@ -42,10 +42,18 @@ assert tuple(COORDINATES)[:len(PARAMETERS)] == PARAMETERS
 
 def create_store(path: Path, n: int, chunk: int, metrics: tuple[Metric, ...],
                  attrs: Mapping[str, Any]) -> None:
-    """Lay out an empty study of ``n`` designs in chunks of ``chunk`` (``path`` must not exist)."""
+    """Lay out an empty study of ``n`` designs in chunks of ``chunk`` (``path`` must not exist).
+
+    The store is made beside ``path`` and renamed onto it when complete, so that
+    a study killed while its store is being made leaves no store at all.
+    """
     import dask.array as da
     import xarray as xr
     import zarr
+
+    final, path = path, path.with_name(f".{path.name}.biqs-tmp")
+    if path.exists():
+        shutil.rmtree(path)          # left by a run killed while making its store
 
     coords = {name: ("design", da.zeros(n, dtype=np.int64 if name == "n" else float,
                                         chunks=chunk), {"units": u, "long_name": ln})
@@ -64,27 +72,36 @@ def create_store(path: Path, n: int, chunk: int, metrics: tuple[Metric, ...],
                                    "long_name": "why the design failed ('' if it did not)",
                                    "coordinates": " ".join(COORDINATES)})
     zarr.consolidate_metadata(path)
+    path.rename(final)
 
 
-def write_chunk(group, start: int, stop: int, designs: Mapping[str, np.ndarray],
-                values: Mapping[str, np.ndarray]) -> None:
+def write_chunk(arrays: Mapping[str, Any], start: int, stop: int,
+                designs: Mapping[str, np.ndarray], values: Mapping[str, np.ndarray]) -> None:
     """Write the rows ``start:stop`` of a study: its designs, metrics, messages, status last.
 
-    ``group`` is the store's open zarr group; ``values`` has one array (B,) per
-    metric, ``status`` and ``status_message``.
+    ``arrays`` are the store's zarr arrays by name (:func:`store_arrays`, opened
+    once); ``values`` has one array (B,) per metric, ``status`` and ``status_message``.
     """
     for name in COORDINATES:
-        group[name][start:stop] = designs[name]
+        arrays[name][start:stop] = designs[name]
     for name, array in values.items():
         if name not in ("status", "status_message"):
-            group[name][start:stop] = array
-    group["status_message"][start:stop] = np.asarray(values["status_message"], dtype=object)
-    group["status"][start:stop] = values["status"]
+            arrays[name][start:stop] = array
+    arrays["status_message"][start:stop] = np.asarray(values["status_message"], dtype=object)
+    arrays["status"][start:stop] = values["status"]
 
 
-def pending_chunks(group, chunk: int) -> list[tuple[int, int]]:
+def store_arrays(path: str | Path) -> dict[str, Any]:
+    """The zarr arrays of a study's store by name, open for writing."""
+    import zarr
+
+    group = zarr.open_group(str(path), mode="r+", zarr_format=2)
+    return {name: group[name] for name in group.array_keys()}
+
+
+def pending_chunks(arrays: Mapping[str, Any], chunk: int) -> list[tuple[int, int]]:
     """``(start, stop)`` of each chunk with a design not computed yet."""
-    status = group["status"]
+    status = arrays["status"][:]
     n = status.shape[0]
     out = []
     for start in range(0, n, chunk):

@@ -35,7 +35,8 @@ from .config import StudyConfig
 from .impulse_metrics import impulse_metrics
 from .metrics import (IMPULSE_METRICS, PARAMETERS, PERIODIC_METRICS, STATUS, STATUS_OK, Metric)
 from .periodic_metrics import periodic_metrics
-from .store import STATUS_PENDING, create_store, pending_chunks, remove_store, write_chunk
+from .store import (STATUS_PENDING, create_store, pending_chunks, remove_store, store_arrays,
+                    write_chunk)
 
 __all__ = ["run_study", "compute_chunk", "default_chunk_size", "study_metrics", "StudySummary",
            "CHUNK_MEMORY", "STATUS_PENDING"]
@@ -316,11 +317,9 @@ def run_study(config: StudyConfig, out: str | Path, *, workers: int = 1, schedul
     if out.suffix == ".nc":
         raise ParameterError(f"{out}: a study is written to a zarr store (.zarr); export it to "
                              "netCDF afterwards", field="out", value=str(out))
-    import zarr
-
     size = _prepare(config, out, resume, overwrite, chunk_size, workers)
-    group = zarr.open_group(str(out), mode="r+", zarr_format=2)
-    todo = pending_chunks(group, size)
+    arrays = store_arrays(out)
+    todo = pending_chunks(arrays, size)
     n = config.space.n
     left = sum(stop - start for start, stop in todo)
     seconds = left * PERIODIC_DESIGN_SECONDS if config.frequency else 0.0
@@ -334,12 +333,12 @@ def run_study(config: StudyConfig, out: str | Path, *, workers: int = 1, schedul
             bar.advance(n - left)
             for start, stop, designs, values in _results(client, _settings(config),
                                                          config.space, todo):
-                write_chunk(group, start, stop, designs, values)
+                write_chunk(arrays, start, stop, designs, values)
                 bar.advance(stop - start)
     finally:
         for item in close:
             item.close()
-    status = group["status"][:]
+    status = arrays["status"][:]
     counts = {name: int(np.sum(status == code)) for code, name in STATUS.items()}
     counts["pending"] = int(np.sum(status == STATUS_PENDING))
     return StudySummary(path=out, designs=n, chunk_size=size, chunks=math.ceil(n / size),
