@@ -21,6 +21,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 from biqs.design import DesignSpace, ImpulseSettings, StudyConfig, impulse_metrics, run_study
 from biqs.design.metrics import PARAMETERS
 from biqs.design.study import default_chunk_size
@@ -56,9 +58,7 @@ def child(count: int, out: str, workers: int) -> dict:
         summary = run_study(config(count), out, scheduler=client, progress=False,
                             chunk_size=default_chunk_size(config(count), workers))
         seconds = time.perf_counter() - start
-        workers_mb = sorted(v / 1024 for v in client.run(
-            lambda: __import__("resource").getrusage(
-                __import__("resource").RUSAGE_SELF).ru_maxrss).values())
+        workers_mb = sorted(client.run(maxrss_mb).values())     # sent by value (cloudpickle)
     return {"designs": count, "workers": workers, "seconds": seconds,
             "ms_per_design": 1e3 * seconds / count, "chunk_size": summary.chunk_size,
             "chunks": summary.chunks, "counts": summary.counts,
@@ -66,20 +66,26 @@ def child(count: int, out: str, workers: int) -> dict:
             "worker_peak_rss_mb": workers_mb}
 
 
-def overhead(count: int = OVERHEAD_DESIGNS) -> dict:
-    """Serial study against direct impulse_metrics calls on the same chunks (after a first, tiny study has paid for the imports)."""
+def overhead(count: int = OVERHEAD_DESIGNS, repeats: int = 2) -> dict:
+    """Serial study against direct impulse_metrics calls on the same chunks.
+
+    A first, tiny study pays for the imports; then the two are timed in turns
+    (best of ``repeats`` each), so that neither pays alone for first-touch memory.
+    """
     c = config(count)
     size = default_chunk_size(c)
+    study_s = direct_s = np.inf
     with tempfile.TemporaryDirectory() as folder:
-        run_study(config(4), Path(folder) / "warm.zarr", progress=False)   # imports, first store
-        start = time.perf_counter()
-        summary = run_study(c, Path(folder) / "o.zarr", progress=False)
-        study_s = time.perf_counter() - start
-    start = time.perf_counter()
-    for a, b in c.space.chunks(size):
-        designs = c.space.designs(a, b)
-        impulse_metrics({k: designs[k] for k in PARAMETERS}, **c.impulse.kwargs())
-    direct_s = time.perf_counter() - start
+        run_study(config(4), Path(folder) / "warm.zarr", progress=False)
+        for i in range(repeats):
+            start = time.perf_counter()
+            for a, b in c.space.chunks(size):
+                designs = c.space.designs(a, b)
+                impulse_metrics({k: designs[k] for k in PARAMETERS}, **c.impulse.kwargs())
+            direct_s = min(direct_s, time.perf_counter() - start)
+            start = time.perf_counter()
+            summary = run_study(c, Path(folder) / f"o{i}.zarr", progress=False)
+            study_s = min(study_s, time.perf_counter() - start)
     return {"designs": count, "chunk_size": size, "chunks": summary.chunks,
             "study_serial_s": study_s, "direct_impulse_metrics_s": direct_s,
             "overhead_fraction": study_s / direct_s - 1.0,

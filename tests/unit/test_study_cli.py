@@ -101,3 +101,13 @@ def test_bad_config_key_is_one_line_naming_the_file(tmp_path, capsys):
                           str(tmp_path / "b.zarr")], capsys)
     assert code == 2 and "unknown key impulse2" in err and "b.toml" in err
     assert not (tmp_path / "b.zarr").exists()
+
+
+def test_progress_bar_counts_designs(tmp_path, capsys):
+    (tmp_path / "s.toml").write_text(CONFIG)
+    code, out, err = run(["study", "run", str(tmp_path / "s.toml"), "--out",
+                          str(tmp_path / "p.zarr"), "--chunk-size", "8", "--progress"], capsys)
+    assert code == 0 and "16/16" in err and "design/s" in err
+    code, out, err = run(["study", "run", str(tmp_path / "s.toml"), "--out",
+                          str(tmp_path / "q.zarr"), "--no-progress"], capsys)
+    assert code == 0 and err == ""

@@ -104,8 +104,9 @@ def test_a_killed_worker_loses_and_doubles_nothing(serial, client, tmp_path, mon
 def test_a_study_killed_by_a_signal_resumes_to_the_clean_result(serial, tmp_path):
     (tmp_path / "s.toml").write_text(TOML)
     out = tmp_path / "r.zarr"
-    proc = subprocess.Popen([sys.executable, "-m", "biqs", "study", "run", str(tmp_path / "s.toml"),
-                             "--out", str(out), "--chunk-size", str(CHUNK), "--no-progress"],
+    proc = subprocess.Popen([sys.executable, "-m", "biqs", "study", "run",
+                             str(tmp_path / "s.toml"), "--out", str(out), "--chunk-size",
+                             str(CHUNK), "--no-progress"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     try:
         while done_chunks(out) < 2 and proc.poll() is None:
@@ -118,3 +119,13 @@ def test_a_study_killed_by_a_signal_resumes_to_the_clean_result(serial, tmp_path
     summary = run_study(config(), out, resume=True)
     assert summary.computed * CHUNK >= left and summary.counts["pending"] == 0
     xr.testing.assert_identical(open_study(out).load(), serial)
+
+
+def test_a_scheduler_address_runs_on_that_cluster(client, tmp_path):
+    small = config(samples=18)
+    run_study(small, tmp_path / "serial.zarr", chunk_size=CHUNK)
+    summary = run_study(small, tmp_path / "address.zarr", scheduler=client.scheduler.address,
+                        chunk_size=CHUNK)
+    assert summary.engine == f"dask scheduler {client.scheduler.address}"
+    xr.testing.assert_identical(open_study(tmp_path / "address.zarr").load(),
+                                open_study(tmp_path / "serial.zarr").load())

@@ -37,7 +37,8 @@ def _netcdf_output(path: str | None, overwrite: bool):
 
 @study.command("run")
 @click.argument("config", type=click.Path(dir_okay=False))
-@click.option("--out", "out", required=True, type=click.Path(), help="The zarr store (STUDY.zarr).")
+@click.option("--out", "out", required=True, type=click.Path(),
+              help="The zarr store (STUDY.zarr).")
 @click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True,
               help="Local worker processes (a Dask LocalCluster); 1: in this process.")
 @click.option("--scheduler", default=None, help="An existing Dask cluster, tcp://HOST:PORT.")

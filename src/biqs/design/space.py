@@ -188,9 +188,10 @@ class DesignSpace:
                                  field=name, value=value)
         low, high = (_check_value(name, v, "the range") for v in value)
         if not low < high:
-            raise ParameterError(f"the range of {name} is {'empty' if low == high else 'reversed'}:"
-                                 f" [{low:g}, {high:g}] (need low < high; a single value goes in "
-                                 f"fixed)", field=name, value=(low, high), limit=low)
+            kind = "empty" if low == high else "reversed"
+            raise ParameterError(f"the range of {name} is {kind}: [{low:g}, {high:g}] (need low < "
+                                 f"high; a single value goes in fixed)", field=name,
+                                 value=(low, high), limit=low)
         return low, high
 
     @staticmethod
