@@ -39,8 +39,9 @@ def _netcdf_output(path: str | None, overwrite: bool):
 @click.argument("config", type=click.Path(dir_okay=False))
 @click.option("--out", "out", required=True, type=click.Path(),
               help="The zarr store (STUDY.zarr).")
-@click.option("--workers", type=click.IntRange(min=1), default=1, show_default=True,
-              help="Local worker processes (a Dask LocalCluster); 1: in this process.")
+@click.option("--workers", default="1", show_default=True,
+              help="Local worker processes (a Dask LocalCluster); 1: in this process; "
+                   "'all': one per core.")
 @click.option("--scheduler", default=None, help="An existing Dask cluster, tcp://HOST:PORT.")
 @click.option("--chunk-size", "chunk_size", type=click.IntRange(min=1), default=None,
               help="Designs per chunk [default: within 160 MB of memory per chunk].")
@@ -51,10 +52,18 @@ def _netcdf_output(path: str | None, overwrite: bool):
 @overwrite_option
 @progress_option
 @handle_errors
-def run(config: str, out: str, workers: int, scheduler: str | None, chunk_size: int | None,
+def run(config: str, out: str, workers: str, scheduler: str | None, chunk_size: int | None,
         resume: bool, netcdf: str | None, as_json: bool, overwrite: bool,
         progress: bool | None) -> None:
     """Compute the designs of CONFIG (a TOML file) into a zarr store."""
+    if workers != "all":
+        try:
+            workers = int(workers)
+        except ValueError:
+            raise CliError(f"--workers must be a positive integer or 'all', got {workers!r}"
+                           ) from None
+        if workers < 1:
+            raise CliError(f"--workers must be a positive integer or 'all', got {workers}")
     if scheduler is not None and workers != 1:
         raise CliError("give --workers or --scheduler, not both")
     netcdf_out = _netcdf_output(netcdf, overwrite)

@@ -22,6 +22,7 @@ from __future__ import annotations
 import json
 import logging
 import math
+import os
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -236,7 +237,9 @@ def _results(client, settings: dict, space, chunks: list[tuple[int, int]]
     Serially in this process when ``client`` is None; otherwise a bounded
     number of chunks in flight on the cluster (two per worker thread).
     """
-    params = lambda d: {k: d[k] for k in PARAMETERS}      # noqa: E731
+    def params(designs: dict) -> dict:
+        return {k: designs[k] for k in PARAMETERS}          # theta0_deg is theta0
+
     if client is None:
         for start, stop in chunks:
             designs = space.designs(start, stop)
@@ -267,7 +270,8 @@ def _results(client, settings: dict, space, chunks: list[tuple[int, int]]
         yield start, stop, designs, values
 
 
-def run_study(config: StudyConfig, out: str | Path, *, workers: int = 1, scheduler: Any = None,
+def run_study(config: StudyConfig, out: str | Path, *, workers: int | str = 1,
+              scheduler: Any = None,
               resume: bool = False, overwrite: bool = False, progress: bool | None = None,
               chunk_size: int | None = None) -> StudySummary:
     """Compute a design study into a zarr store, chunk by chunk.
@@ -278,9 +282,9 @@ def run_study(config: StudyConfig, out: str | Path, *, workers: int = 1, schedul
         The designs and metrics (:func:`~biqs.design.config.load_config`).
     out : str or Path
         The zarr store (a folder, ``STUDY.zarr``).
-    workers : int
+    workers : int or "all"
         1: in this process; more: that many local worker processes (a Dask
-        ``LocalCluster``, one thread each).
+        ``LocalCluster``, one thread each); ``"all"``: one per local core.
     scheduler : str or dask.distributed.Client, optional
         An existing Dask cluster (``"tcp://HOST:PORT"`` or a client); not
         with ``workers``.
@@ -307,6 +311,8 @@ def run_study(config: StudyConfig, out: str | Path, *, workers: int = 1, schedul
     """
     start_time = time.perf_counter()
     out = Path(out)
+    if workers == "all":
+        workers = os.cpu_count() or 1
     if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
         raise ParameterError(f"workers must be a positive integer, got {workers!r}",
                              field="workers", value=workers, limit=1)
