@@ -109,11 +109,12 @@ def _summary(path: str, best: str | None, largest: bool) -> dict[str, Any]:
         values = np.where(ok, ds[best].values, np.nan)
         order = np.argsort(-values if largest else values, kind="stable")
         order = [int(i) for i in order[:BEST_COUNT] if np.isfinite(values[i])]
+        chosen = ds.isel(design=order).load()
         rows = []
-        for i in order:
+        for j, i in enumerate(order):
             row = {"design": i}
-            row.update({name: ds[name].values[i].item() for name in COORDINATES})
-            row.update({name: float(ds[name].values[i]) for name in metrics})
+            row.update({name: chosen[name].values[j].item() for name in COORDINATES})
+            row.update({name: float(chosen[name].values[j]) for name in metrics})
             rows.append(row)
         out["best"] = {"metric": best, "largest": largest, "designs": rows}
     return out
@@ -186,7 +187,7 @@ def plot(path: str, x: str, y: str, color: str | None, out: str, overwrite: bool
     with plotting.style():
         axes = plotting.design_density(xs[keep], ys[keep], None if cs is None else cs[keep],
                                        labels=(xl, yl, cl),
-                                       title=f"{Path(path).name}: {int(keep.sum())} designs")
+                                       title=f"{Path(path).name}: {int(keep.sum()):,} designs")
         write_figure(axes.figure, figure)
 
 
