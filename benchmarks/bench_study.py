@@ -66,7 +66,7 @@ def child(count: int, out: str, workers: int) -> dict:
             "worker_peak_rss_mb": workers_mb}
 
 
-def overhead(count: int = OVERHEAD_DESIGNS, repeats: int = 2) -> dict:
+def overhead(count: int = OVERHEAD_DESIGNS, repeats: int = 3) -> dict:
     """Serial study against direct impulse_metrics calls on the same chunks.
 
     A first, tiny study pays for the imports; then the two are timed in turns
