@@ -9,6 +9,7 @@ import pytest
 import xarray as xr
 
 import biqs
+from biqs.design.impulse_metrics import numba_available
 from biqs.design import (DesignSpace, FrequencySettings, ImpulseSettings, StudyConfig,
                          export_netcdf, impulse_metrics, open_study, periodic_metrics, run_study)
 from biqs.design import study as study_module
@@ -131,15 +132,31 @@ def test_netcdf_export_equals_the_store(tmp_path):
 
 def test_chunk_memory_bound_holds_for_the_reference_path():
     """The measured peak of a chunk stays within HISTORY_BYTES per design and step."""
-    c = config(samples=40, impulse=ImpulseSettings(impulse=0.6, t_end=2.0, dt=0.005))
+    c = config(samples=40, impulse=ImpulseSettings(impulse=0.6, t_end=2.0, dt=0.005,
+                                                   backend="numpy"))
     designs = c.space.designs(0, 40)
     tracemalloc.start()
     study_module.compute_chunk(study_module._settings(c), {k: designs[k] for k in PARAMETERS})
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     assert peak <= study_module.HISTORY_BYTES * 401 * 40
-    big = config(samples=10**7, impulse=ImpulseSettings(t_end=10.0, dt=0.005))
+    big = config(samples=10**7, impulse=ImpulseSettings(t_end=10.0, dt=0.005, backend="numpy"))
     size = study_module.default_chunk_size(big)
     assert size * study_module.HISTORY_BYTES * 2001 <= study_module.CHUNK_MEMORY < 2**30
     assert study_module.default_chunk_size(big, workers=2) == size
+
+
+@pytest.mark.skipif(not numba_available(), reason="numba is not installed")
+def test_the_compiled_path_keeps_no_histories_and_takes_large_chunks():
+    c = config(samples=400, impulse=ImpulseSettings(impulse=0.6, t_end=2.0, dt=0.005,
+                                                    backend="numba"))
+    designs = c.space.designs(0, 400)
+    study_module.compute_chunk(study_module._settings(c), {k: designs[k] for k in PARAMETERS})
+    tracemalloc.start()                      # compiled already: measure the second call
+    study_module.compute_chunk(study_module._settings(c), {k: designs[k] for k in PARAMETERS})
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak < 2000 * 400                 # bytes per design, independent of the 401 steps
+    big = config(samples=10**7, impulse=ImpulseSettings(t_end=10.0, dt=0.005, backend="numba"))
+    assert study_module.default_chunk_size(big) == study_module.MAX_CHUNK
     assert study_module.default_chunk_size(config(samples=8), workers=2) == 1

@@ -33,7 +33,7 @@ import numpy as np
 from ..errors import ParameterError
 from ..solvers.progress import Progress, estimated_seconds
 from .config import StudyConfig
-from .impulse_metrics import impulse_metrics
+from .impulse_metrics import impulse_metrics, numba_available
 from .metrics import (IMPULSE_METRICS, PARAMETERS, PERIODIC_METRICS, STATUS, STATUS_OK, Metric)
 from .periodic_metrics import periodic_metrics
 from .store import (STATUS_PENDING, create_store, pending_chunks, remove_store, store_arrays,
@@ -64,12 +64,13 @@ def study_metrics(config: StudyConfig) -> tuple[Metric, ...]:
 def default_chunk_size(config: StudyConfig, workers: int = 1) -> int:
     """Designs per chunk: within :data:`CHUNK_MEMORY`, and at least 4 chunks per worker.
 
-    The impulse path's memory grows with the number of time steps
-    (:data:`HISTORY_BYTES` per design and step); the periodic path keeps one
-    design at a time and goes in chunks of :data:`PERIODIC_CHUNK`.
+    The reference (numpy) impulse path's memory grows with the number of time
+    steps (:data:`HISTORY_BYTES` per design and step); the compiled kernel keeps
+    no histories (a few hundred bytes per design), so its chunks are
+    :data:`MAX_CHUNK`; the periodic path goes in chunks of :data:`PERIODIC_CHUNK`.
     """
     size = MAX_CHUNK
-    if config.impulse is not None:
+    if config.impulse is not None and _keeps_histories(config.impulse.backend):
         steps = math.ceil(config.impulse.t_end / config.impulse.dt) + 1
         size = min(size, max(1, CHUNK_MEMORY // (HISTORY_BYTES * steps)))
     if config.frequency is not None:
@@ -77,6 +78,13 @@ def default_chunk_size(config: StudyConfig, workers: int = 1) -> int:
     if workers > 1:
         size = min(size, max(1, math.ceil(config.space.n / (4 * workers))))
     return int(min(size, config.space.n))
+
+
+def _keeps_histories(backend: str | None) -> bool:
+    """Whether the impulse path of ``backend`` keeps time histories (the numpy reference)."""
+    if backend is None or backend == "auto":
+        return not numba_available()
+    return backend == "numpy"
 
 
 def _settings(config: StudyConfig) -> dict[str, Any]:
