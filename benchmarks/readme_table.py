@@ -30,6 +30,28 @@ def render(results: dict[str, dict]) -> str:
             f"{_s(r['biqs_batched_rk4_s'])} (best of 3) | `solve_ivp` (DOP853, rtol 1e-9) per "
             f"design: {_s(r['solve_ivp_dop853_per_design_s'])} | {r['speed_ratio']:.3g}× | every "
             f"metric within {r['worst_metric_difference']:.2g} relative |")
+    if "kernel" in results:
+        r = results["kernel"]
+        rows.append(
+            f"| impulse metrics of {r['designs']:,} designs ({r['t_end']:g} s, dt = {r['dt']:g}), "
+            f"no histories kept | numba kernel: {r['kernel_one_thread_ms_per_design']:.3g} ms per "
+            f"design on one thread, {1e3 * r['kernel_all_threads_s'] / r['designs']:.3g} ms on "
+            f"{r['threads']} | batched numpy RK4 (`impulse_response`): "
+            f"{r['numpy_ms_per_design']:.3g} ms per design | {r['speed_ratio_one_thread']:.3g}× "
+            f"(one thread), {r['speed_ratio_all_threads']:.3g}× (all) | every metric within "
+            f"{r['worst_metric_difference']:.2g} relative; compiled once in "
+            f"{r['jit_compile_s']:.3g} s, then loaded from the cache in "
+            f"{r['jit_cache_load_s']:.2g} s |")
+    if "study" in results:
+        r = results["study"]["study"]
+        o = results["study"].get("overhead", {})
+        rows.append(
+            f"| a design study of {r['designs']:,} random designs (seven parameters, I = 0.6 N s, "
+            f"10 s, dt = 0.005) on {r['workers']} local Dask workers | {r['seconds']:.3g} s "
+            f"({r['ms_per_design']:.3g} ms per design, {r['chunks']:,} chunks of "
+            f"{r['chunk_size']:,}); peak memory {r['driver_peak_rss_mb']:.0f} MB (study) + "
+            f"{max(r['worker_peak_rss_mb']):.0f} MB per worker | | | engine overhead against "
+            f"direct `impulse_metrics` calls: {100 * o.get('overhead_fraction', float('nan')):.2g} % |")
     if "frf" in results:
         r = results["frf"]
         newton = _s(r["biqs_newton_sweep_s"])
@@ -39,7 +61,7 @@ def render(results: dict[str, dict]) -> str:
             f"warm-started: {_s(r['fsolve_per_frequency_s'])} | {r['speed_ratio_vs_fsolve']:.3g}× | "
             f"amplitudes within {r['max_relative_difference_vs_fsolve']:.2g} |")
         m = r.get("mousai_hb1")
-        if isinstance(m, dict):
+        if isinstance(m, dict) and "seconds" in m:
             rows.append(
                 f"| same curve with [mousai](https://pypi.org/project/mousai/) (`hb_time`, "
                 f"relative coordinates, warm-started) | {newton} | {_s(m['seconds'])} | "
@@ -56,6 +78,14 @@ def render(results: dict[str, dict]) -> str:
                     f"{r['continuation_ms_per_point']:.3g} ms per point | | | |")
         rows.append(f"| same curve with Floquet stability of every point | "
                     f"{_s(r['biqs_newton_sweep_with_floquet_s'])} | | | |")
+        st = r.get("stability")
+        if isinstance(st, dict):
+            rows.append(
+                f"| cost of stability in a sweep (HB1 / HB5), Hill's method against RK4 Floquet | "
+                f"Hill: {st['hb1_hill_cost_ratio']:.3g}× / {st['hb5_hill_cost_ratio']:.3g}× the "
+                f"sweep alone | RK4 Floquet: {st['hb1_floquet_cost_ratio']:.3g}× / "
+                f"{st['hb5_floquet_cost_ratio']:.3g}× | | multipliers within "
+                f"{st['hill_vs_floquet_max_multiplier_difference_hb9']:.2g} (HB9) |")
     if "reproduce" in results:
         r = results["reproduce"]
         figures = {k: v for k, v in r["seconds"].items() if k.startswith("fig")}

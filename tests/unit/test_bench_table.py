@@ -21,6 +21,14 @@ RESULTS = {
             "oia_time_over_newton": 38.0, "oia_vs_newton_max_relative_difference": 1.5e-10,
             "continuation_points": 1311, "continuation_ms_per_point": 0.86,
             "biqs_newton_sweep_with_floquet_s": 0.16},
+    "kernel": {"designs": 1000, "t_end": 10.0, "dt": 0.005, "kernel_one_thread_ms_per_design": 0.04,
+               "kernel_all_threads_s": 0.03, "threads": 2, "numpy_ms_per_design": 0.6,
+               "speed_ratio_one_thread": 15.0, "speed_ratio_all_threads": 20.0,
+               "worst_metric_difference": 7e-16, "jit_compile_s": 20.0, "jit_cache_load_s": 0.5},
+    "study": {"study": {"designs": 10**6, "workers": 2, "seconds": 200.0, "ms_per_design": 0.2,
+                        "chunks": 123, "chunk_size": 8192, "driver_peak_rss_mb": 300.0,
+                        "worker_peak_rss_mb": [250.0, 260.0]},
+              "overhead": {"overhead_fraction": 0.05}},
     "reproduce": {"total_seconds": 26.0, "seconds": {"fig05": 0.7, "fig08": 3.5, "claims": 2.8}},
 }
 
@@ -30,6 +38,8 @@ def test_the_table_shows_the_numbers_of_the_run(tmp_path):
     assert bad_rows(table) == []
     assert "| 24× |" in table and "30 s" in table and "52,505" in table and "Fig. 8: 3.5 s" in table
     assert "mousai" not in table           # not installed: no row
+    assert "| 15× (one thread), 20× (all) |" in table and "1,000,000 random designs" in table
+    assert "260 MB per worker" in table
     readme = tmp_path / "README.md"
     readme.write_text("intro\n<!-- begin: benchmarks -->\nold\n<!-- end: benchmarks -->\nend\n")
     out = tmp_path / "out"
