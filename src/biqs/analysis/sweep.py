@@ -28,8 +28,9 @@ from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.nonlinear import SOLVERS, SolveResult
 
 __all__ = ["sweep", "solve_points", "solve_failure", "solve_by_force_homotopy",
-           "reached_from_predecessors", "SAME_SOLUTION", "BASIN_CONTRACTION",
-           "HOMOTOPY_START", "HOMOTOPY_MAX_STEP", "HOMOTOPY_MIN_STEP", "ALREADY_THERE"]
+           "reached_from_predecessors", "solve_from", "SAME_SOLUTION", "BASIN_CONTRACTION",
+           "HOMOTOPY_START", "HOMOTOPY_MAX_STEP", "HOMOTOPY_MIN_STEP", "ALREADY_THERE",
+           "SUBSTEP_HALVINGS"]
 
 #: Two solutions are the same when they differ by less than this, relative to the
 #: scale of the unknowns (the solver's tolerance is 1e-10 on the residual, so the
@@ -45,6 +46,9 @@ HOMOTOPY_MAX_STEP = 0.5
 HOMOTOPY_MIN_STEP = 1.0 / 64
 #: A predecessor closer than this (scaled) to a solution already is that solution.
 ALREADY_THERE = 1e-9
+#: A step that Newton cannot take from the predecessor is halved at most this many times
+#: (down to 1/32 of the grid's step) before the sweep treats it as a jump.
+SUBSTEP_HALVINGS = 5
 
 
 def solve_points(hb: HarmonicBalance, omega: np.ndarray, x0: np.ndarray, solver: str, tol: float,
@@ -55,6 +59,34 @@ def solve_points(hb: HarmonicBalance, omega: np.ndarray, x0: np.ndarray, solver:
     options = {} if max_iter is None else {"max_iter": max_iter}
     return SOLVERS[solver](hb.equations(omega), x0, tol=tol, x_scale=xs, f_scale=fs,
                            raise_on_failure=raise_on_failure, **options)
+
+
+def solve_from(hb: HarmonicBalance, omega_from: float, x_from: np.ndarray, omega_to: float,
+               solver: str, tol: float) -> SolveResult:
+    """The solution at ``omega_to`` reached from the solution ``x_from`` (n,) at ``omega_from``.
+
+    One solve from ``x_from``; where it fails (a sharp, lightly damped peak
+    between the two frequencies), the step is split: from the last frequency
+    reached, a substep of half the failed one, never growing again, down to
+    :data:`SUBSTEP_HALVINGS` halvings of the whole step.  Returns the solve
+    at ``omega_to`` (K = 1), or the first failure when no substeps get there
+    (the branch ends between the two frequencies: a fold).
+    """
+    first = solve_points(hb, np.array([omega_to]), x_from[None], solver, tol)
+    if first.success[0]:
+        return first
+    w, x, h = omega_from, x_from[None], 0.5 * (omega_to - omega_from)
+    smallest = abs(omega_to - omega_from) / 2**SUBSTEP_HALVINGS
+    while abs(h) >= smallest:
+        target = omega_to if abs(omega_to - w) <= abs(h) * (1 + 1e-9) else w + h
+        trial = solve_points(hb, np.array([target]), x, solver, tol)
+        if trial.success[0]:
+            if target == omega_to:
+                return trial
+            w, x = target, trial.x
+        else:
+            h *= 0.5
+    return first
 
 
 def solve_failure(hb: HarmonicBalance, omega: float, x: np.ndarray, result: SolveResult,
@@ -172,7 +204,7 @@ def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
         j = k + m
         # sequential from the jump until the sweep rejoins the batched solutions
         while j < K:
-            one = solve_points(hb, omega[j:j + 1], X[j - 1:j], solver, tol)
+            one = solve_from(hb, float(omega[j - 1]), X[j - 1], float(omega[j]), solver, tol)
             if not one.success[0]:
                 # past a fold the branch ends: like a real sweep, land on the solution
                 # that exists here (the one reached from the linear response)
@@ -203,7 +235,7 @@ def reach_backwards(hb, omega, X, ok, j, solver, tol, failure) -> tuple[np.ndarr
     q = j + 1 + int(later[0])
     x, total = X[q:q + 1], 0
     for i in range(q - 1, j - 1, -1):
-        r = solve_points(hb, omega[i:i + 1], x, solver, tol)
+        r = solve_from(hb, float(omega[i + 1]), x[0], float(omega[i]), solver, tol)
         total += int(r.iterations[0])
         if not r.success[0]:
             raise solve_failure(hb, float(omega[i]), r.x[0], r, solver)

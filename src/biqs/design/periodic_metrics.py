@@ -6,8 +6,11 @@ response curve is swept up *and* down in frequency, so that the branch a
 one-way sweep jumps off at a fold (the upper branch of a softening or
 hardening peak) is never missed, and every peak and maximum is refined
 between the frequencies (:meth:`~biqs.FrequencyResponse.peaks`).
-``backend="loop"`` is the reference path: one
-:func:`~biqs.frequency_response` per design and direction.
+``backend="batched"`` (the default) solves a chunk of designs at once
+(:mod:`biqs.design.batch_periodic`: one batched Newton over all designs at
+each frequency, the refinement batched over all maxima); ``backend="loop"``
+is the reference path: one :func:`~biqs.frequency_response` per design and
+direction.  Both give the same metrics (to 1e-6) and statuses.
 """
 
 from __future__ import annotations
@@ -17,17 +20,20 @@ from typing import Mapping
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_positive_array
+from .._validation import as_positive_array, as_real, check_positive_integer
 from ..analysis.frequency_response import frequency_response
 from ..errors import ConvergenceError, GeometryLimitError, ParameterError
 from ..models import natural_frequencies
+from .batch_periodic import chunk_metrics
 from .impulse_metrics import ISOLATORS, _model, design_params
 from .metrics import (PERIODIC_METRICS, STATUS_LINKAGE_LIMIT, STATUS_NOT_CONVERGED, STATUS_OK,
                       MetricBatch)
 
 __all__ = ["periodic_metrics", "curve_metrics", "PERIODIC_BACKENDS"]
 
-PERIODIC_BACKENDS = ("loop",)
+PERIODIC_BACKENDS = ("batched", "loop")
+#: Designs solved together by the batched backend (about 50 MB of HB coefficients).
+BATCH_DESIGNS = 1000
 
 
 def curve_metrics(curves) -> dict[str, float]:
@@ -50,7 +56,7 @@ def curve_metrics(curves) -> dict[str, float]:
 def periodic_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
                      form: str = "exact", omega: ArrayLike = (0.3, 30.0, 200),
                      force_amplitude: float = 2.0, harmonics: int = 3,
-                     backend: str = "loop") -> MetricBatch:
+                     backend: str = "batched", chunk: int = BATCH_DESIGNS) -> MetricBatch:
     """Periodic metrics of ``B`` designs (:data:`~biqs.design.metrics.PERIODIC_METRICS`).
 
     Parameters
@@ -65,8 +71,11 @@ def periodic_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs"
         ``A`` of ``F = A cos(omega t)`` (N).
     harmonics : int
         HB order ``N``.
-    backend : {"loop"}
+    backend : {"batched", "loop"}
+        ``"batched"``: all designs of a chunk at once (module docstring);
         ``"loop"``: :func:`~biqs.frequency_response` per design (reference).
+    chunk : int
+        Designs per batched solve (``"batched"`` only).
 
     Returns
     -------
@@ -82,9 +91,25 @@ def periodic_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs"
         raise ParameterError(f"backend must be one of {', '.join(PERIODIC_BACKENDS)}, got "
                              f"{backend!r}", field="backend", value=backend,
                              limit=PERIODIC_BACKENDS)
+    chunk = check_positive_integer("chunk", chunk)
     grid = frequency_grid(omega)
+    force_amplitude = as_real("force_amplitude", force_amplitude)
+    if force_amplitude == 0.0:
+        raise ParameterError("force_amplitude must be non-zero", field="force_amplitude",
+                             value=0.0)
+    harmonics = check_positive_integer("harmonics", harmonics)
     params, status, message = design_params(designs)
     values = {m.name: np.full(status.size, np.nan) for m in PERIODIC_METRICS}
+    if backend == "batched":
+        todo = np.flatnonzero(status == STATUS_OK)
+        for start in range(0, todo.size, chunk):
+            rows = todo[start:start + chunk]
+            model = _model([params[i] for i in rows], isolator, form)
+            got, status[rows], message[rows] = chunk_metrics(model, grid, force_amplitude,
+                                                             harmonics)
+            for name, value in got.items():
+                values[name][rows] = value
+        return MetricBatch(values=values, status=status, message=message.astype(str))
     for i, p in enumerate(params):
         if status[i] != STATUS_OK:
             continue

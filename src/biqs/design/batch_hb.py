@@ -1,0 +1,216 @@
+"""Harmonic balance of many designs at once: one problem per (design, frequency) pair.
+
+:class:`~biqs.solvers.harmonic_balance.HarmonicBalance` is batched over the
+frequencies of one design.  :class:`BatchHarmonicBalance` holds a *batch* of
+``B`` designs and evaluates the same Galerkin balances (Section 3.2) for ``K``
+problems, problem ``k`` being design ``design[k]`` at frequency ``omega[k]``,
+so that one batched Newton (:func:`biqs.solvers.nonlinear.newton`) solves a
+whole chunk of designs at once.  The equations, the AFT grid, the gauge for
+``kb = 0`` and the scales of the unknowns are those of ``HarmonicBalance``
+(row for row), which the tests check against it.
+
+The force of the problems is evaluated on the model restricted to their
+designs (:func:`select_designs`), whose per-design arrays broadcast against
+the last axis of ``u``: the samples are laid out ``(M, K)``.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+
+from ..errors import ParameterError
+from ..models.base import Isolator
+from ..models.equations import dynamic_stiffness
+from ..models.linear import natural_frequencies
+from ..solvers.harmonic_balance import Evaluation, HarmonicBasis, default_samples
+
+__all__ = ["BatchHarmonicBalance", "select_designs"]
+
+
+def select_designs(model: Isolator, index: np.ndarray) -> Isolator:
+    """The batch model of the designs ``index`` (K,) of the batch ``model`` (B designs).
+
+    Every per-design array of an isolator has the batch shape ``(B,)`` (the
+    :class:`~biqs.models.base.Isolator` contract); the copy has those arrays,
+    and those inside tuples, indexed by ``index``, everything else shared.
+    Repeated indices are allowed (one entry per problem).
+    """
+    B = model.batch_size
+    if model.batch_shape != (B,):
+        raise ParameterError("select_designs takes a batch model of shape (B,), got "
+                             f"{model.batch_shape}", field="model", value=model.batch_shape)
+    index = np.asarray(index, dtype=int)
+
+    def pick(value):
+        if isinstance(value, np.ndarray) and value.shape == (B,):
+            return value[index]
+        if isinstance(value, tuple) and value and not isinstance(value[0], (np.ndarray, tuple)):
+            # per-design objects (e.g. the Params of a BIQS batch)
+            return tuple(np.asarray(value, dtype=object)[index]) if len(value) == B else value
+        if isinstance(value, tuple):
+            return tuple(pick(v) for v in value)
+        return value
+
+    out = copy.copy(model)
+    out.__dict__.update({k: pick(v) for k, v in model.__dict__.items()})
+    return out
+
+
+class BatchHarmonicBalance:
+    """HB equations of ``B`` designs under ``F(t) = A cos(w t)``, batched over problems.
+
+    Parameters
+    ----------
+    model : Isolator
+        A batch of ``B`` designs (``batch_shape == (B,)``).
+    harmonics : int
+        Order ``N >= 1``.
+    force_amplitude : float
+        ``A``.
+    samples : int, optional
+        AFT samples per period (default
+        :func:`~biqs.solvers.harmonic_balance.default_samples`).
+
+    Notes
+    -----
+    Unknowns ``x`` of shape ``(K, n)``, ``n = 2 (2N + 1)``; every method takes
+    the frequencies ``omega`` (K,) and the designs ``design`` (K,) of the
+    problems.  The rows are those of
+    :meth:`HarmonicBalance.evaluate
+    <biqs.solvers.harmonic_balance.HarmonicBalance.evaluate>`.
+    """
+
+    def __init__(self, model: Isolator, harmonics: int, force_amplitude: float,
+                 samples: int | None = None) -> None:
+        if len(model.batch_shape) != 1:
+            raise ParameterError("BatchHarmonicBalance takes a batch of designs (shape (B,)), got "
+                                 f"shape {model.batch_shape}", field="model",
+                                 value=model.batch_shape)
+        self.model = model
+        self.harmonics = int(harmonics)
+        self.force_amplitude = float(force_amplitude)
+        self.basis = HarmonicBasis(self.harmonics, default_samples(model, self.harmonics)
+                                   if samples is None else int(samples))
+        B = model.batch_size
+        self.m1, self.m2, self.kb = (np.broadcast_to(np.asarray(v, dtype=float), (B,)).copy()
+                                     for v in (model.m1, model.m2, model.kb))
+        self.free = self.kb == 0.0
+        self.gauge_scale = np.maximum(np.asarray(natural_frequencies(model)[1]), 1e-12) ** 2
+        self.k_lin = np.broadcast_to(np.asarray(model.linear_stiffness, dtype=float), (B,))
+        self.c_lin = np.broadcast_to(np.asarray(model.linear_damping, dtype=float), (B,))
+
+    @property
+    def size(self) -> int:
+        """Number of unknowns ``2 (2N + 1)``."""
+        return 2 * self.basis.size
+
+    @property
+    def designs(self) -> int:
+        """Number of designs ``B`` of the batch."""
+        return self.m1.size
+
+    def evaluate(self, x: np.ndarray, omega: np.ndarray, design: np.ndarray, *,
+                 jacobian: bool = True) -> Evaluation:
+        """Residual ``R`` (K, n) and optionally ``dR/dx`` (K, n, n) of the problems.
+
+        Parameters
+        ----------
+        x : ndarray (K, n)
+        omega : ndarray (K,)
+        design : ndarray of int (K,)
+            The design of each problem (index into the batch).
+        """
+        basis, n = self.basis, self.basis.size
+        x = np.asarray(x, dtype=float)
+        omega = np.asarray(omega, dtype=float)
+        a, b = x[:, :n], x[:, n:]
+        cu = a - b
+        u = basis.synthesis @ cu.T                       # (M, K): designs on the last axis
+        du_theta = basis.synthesis_derivative @ cu.T
+        du = du_theta * omega
+        sub = select_designs(self.model, design)
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            if jacobian:
+                q, dq_du, dq_ddu = sub.force_derivatives(u, du)
+            else:
+                q = sub.force(u, du)
+        qc = (basis.projection @ q).T                    # (K, 2N+1)
+        m1, m2, kb = self.m1[design], self.m2[design], self.kb[design]
+        free = self.free[design]
+        w2 = omega ** 2
+        d2 = np.diagonal(basis.derivative2)
+        r1 = (m1 * w2)[:, None] * d2 * a + qc
+        r1[:, 1] -= self.force_amplitude
+        r2 = (m2 * w2)[:, None] * d2 * b - qc + kb[:, None] * b
+        gauge = self.gauge_scale[design] * (m1 * a[:, 0] + m2 * b[:, 0])
+        r2[:, 0] = np.where(free, gauge, r2[:, 0])
+        R = np.concatenate([r1, r2], axis=1)
+        J = None
+        if jacobian:
+            weights = np.concatenate([dq_du, dq_ddu * omega], axis=0)      # (2M, K)
+            dqc = np.einsum("im,mk,mj->kij", basis.projection_twice, weights,
+                            basis.synthesis_stacked, optimize=True)
+            J = np.empty((x.shape[0], 2 * n, 2 * n))
+            diag = np.arange(n)
+            J[:, :n, :n] = dqc
+            J[:, :n, n:] = -dqc
+            J[:, n:, :n] = -dqc
+            J[:, n:, n:] = dqc
+            J[:, diag, diag] += (m1 * w2)[:, None] * d2
+            J[:, n + diag, n + diag] += (m2 * w2)[:, None] * d2 + kb[:, None]
+            rows = np.flatnonzero(free)
+            J[rows, n, :] = 0.0
+            J[rows, n, 0] = self.gauge_scale[design[rows]] * m1[rows]
+            J[rows, n, n] = self.gauge_scale[design[rows]] * m2[rows]
+        return Evaluation(residual=R, jacobian=J)
+
+    def equations(self, omega: np.ndarray, design: np.ndarray):
+        """The equations of the problems ``(omega, design)`` (K,) in the form of :mod:`.nonlinear`.
+
+        Returns ``fun(X, idx, jacobian=True) -> (R, dR/dx)`` (or ``R`` alone)
+        for the problems ``idx``.
+        """
+        omega, design = np.asarray(omega, dtype=float), np.asarray(design, dtype=int)
+
+        def fun(X: np.ndarray, idx: np.ndarray, jacobian: bool = True):
+            ev = self.evaluate(X, omega[idx], design[idx], jacobian=jacobian)
+            return (ev.residual, ev.jacobian) if jacobian else ev.residual
+        return fun
+
+    def linear_guess(self, omega: np.ndarray, design: np.ndarray) -> np.ndarray:
+        """The exact HB solution of the linearised isolators (first harmonic), (K, n)."""
+        omega, design = np.asarray(omega, dtype=float), np.asarray(design, dtype=int)
+        sub = select_designs(self.model, design)
+        Z11, Z12, Z22 = dynamic_stiffness(sub, 1j * omega, self.k_lin[design],
+                                          self.c_lin[design])
+        det = Z11 * Z22 - Z12 * Z12
+        Y1 = self.force_amplitude * Z22 / det
+        Y2 = -self.force_amplitude * Z12 / det
+        n = self.basis.size
+        x = np.zeros((omega.size, self.size))
+        x[:, 1], x[:, 2] = Y1.real, -Y1.imag
+        x[:, n + 1], x[:, n + 2] = Y2.real, -Y2.imag
+        return x
+
+    def scales(self, omega: np.ndarray, design: np.ndarray, guess: np.ndarray | None = None
+               ) -> tuple[np.ndarray, np.ndarray]:
+        """Typical sizes of the unknowns and residual rows, as
+        :meth:`HarmonicBalance.scales <biqs.solvers.harmonic_balance.HarmonicBalance.scales>`."""
+        guess = self.linear_guess(omega, design) if guess is None else guess
+        n = self.basis.size
+        a_ref = np.maximum(np.max(np.abs(guess[:, :n]), axis=1), 1e-300)
+        b_ref = np.maximum(np.max(np.abs(guess[:, n:]), axis=1), 1e-300)
+        xs = np.concatenate([np.repeat(a_ref[:, None], n, 1), np.repeat(b_ref[:, None], n, 1)], 1)
+        fs = np.full(xs.shape, max(abs(self.force_amplitude), 1e-300))
+        return xs, fs
+
+    def orbit_inside(self, x: np.ndarray, design: np.ndarray) -> np.ndarray:
+        """Per problem: does the whole orbit stay inside the linkage's valid range?"""
+        n = self.basis.size
+        fine = HarmonicBasis(self.harmonics, max(64 * self.harmonics + 1, self.basis.samples))
+        u = fine.synthesis @ (x[:, :n] - x[:, n:]).T           # (M, K)
+        sub = select_designs(self.model, design)
+        with np.errstate(invalid="ignore"):
+            return np.all(sub.inside(u), axis=0)
