@@ -6,6 +6,7 @@ import pytest
 import biqs
 from biqs.analysis.sweep import sweep
 from biqs.design import periodic_metrics
+from biqs.design.batch_force import HAVE_NUMBA
 from biqs.design.batch_hb import BatchHarmonicBalance, select_designs
 from biqs.design.batch_sweep import batch_sweep
 from biqs.design.metrics import STATUS_LINKAGE_LIMIT, STATUS_OK
@@ -43,7 +44,7 @@ def test_selected_designs_are_those_designs():
         np.testing.assert_array_equal(sub.force_derivatives(u, du)[1][:, col],
                                       model.design(int(i)).force_derivatives(u[:, col],
                                                                              du[:, col])[1])
-    assert sub.params == tuple(DESIGNS[i] for i in index)
+    assert list(sub.params) == [DESIGNS[i] for i in index]
     with pytest.raises(biqs.ParameterError, match="batch model"):
         select_designs(model.design(0), index)
 
@@ -109,3 +110,25 @@ def test_bad_batched_arguments_name_themselves():
         periodic_metrics({"k": [1200.0]}, chunk=0)
     with pytest.raises(biqs.ParameterError, match="force_amplitude"):
         periodic_metrics({"k": [1200.0]}, force_amplitude=0.0)
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="numba is not installed")
+def test_compiled_force_equals_the_numpy_path():
+    rng = np.random.default_rng(5)
+    designs = [biqs.Params(k=k, n=n, c=c, Cd=cd) for k, n, c, cd in
+               zip(rng.uniform(800, 2000, 40), rng.integers(2, 5, 40), rng.uniform(0.01, 0.5, 40),
+                   rng.uniform(0, 0.3, 40))]
+    model = biqs.BIQS(designs)
+    compiled = BatchHarmonicBalance(model, 3, 2.0)
+    reference = BatchHarmonicBalance(model, 3, 2.0, kernel="numpy")
+    assert (compiled.kernel, reference.kernel) == ("numba", "numpy")
+    design = rng.integers(0, 40, 200)
+    omega = rng.uniform(0.5, 25.0, 200)
+    x = rng.normal(size=(200, compiled.size)) * 5e-3
+    a, b = compiled.evaluate(x, omega, design), reference.evaluate(x, omega, design)
+    np.testing.assert_allclose(a.residual, b.residual, rtol=1e-12, atol=1e-12 * np.abs(
+        b.residual).max())
+    np.testing.assert_allclose(a.jacobian, b.jacobian, rtol=1e-12, atol=1e-12 * np.abs(
+        b.jacobian).max())
+    with pytest.raises(biqs.ParameterError, match="kernel must be one of numba, numpy"):
+        BatchHarmonicBalance(model, 3, 2.0, kernel="c")

@@ -22,11 +22,16 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..models.base import Isolator
+from ..models.biqs import BIQS
 from ..models.equations import dynamic_stiffness
 from ..models.linear import natural_frequencies
 from ..solvers.harmonic_balance import Evaluation, HarmonicBasis, default_samples
+from .batch_force import HAVE_NUMBA, exact_constants, exact_force_derivatives
 
-__all__ = ["BatchHarmonicBalance", "select_designs"]
+__all__ = ["BatchHarmonicBalance", "DesignSelector", "select_designs", "KERNELS"]
+
+#: How the force of the exact BIQS is evaluated (:class:`BatchHarmonicBalance`).
+KERNELS = ("numba", "numpy")
 
 
 def select_designs(model: Isolator, index: np.ndarray) -> Isolator:
@@ -34,28 +39,93 @@ def select_designs(model: Isolator, index: np.ndarray) -> Isolator:
 
     Every per-design array of an isolator has the batch shape ``(B,)`` (the
     :class:`~biqs.models.base.Isolator` contract); the copy has those arrays,
-    and those inside tuples, indexed by ``index``, everything else shared.
-    Repeated indices are allowed (one entry per problem).
+    those inside tuples, and tuples of one object per design (the ``Params``
+    of a BIQS batch) indexed by ``index``, everything else shared.  Repeated
+    indices are allowed (one entry per problem).
     """
-    B = model.batch_size
-    if model.batch_shape != (B,):
-        raise ParameterError("select_designs takes a batch model of shape (B,), got "
-                             f"{model.batch_shape}", field="model", value=model.batch_shape)
-    index = np.asarray(index, dtype=int)
+    return DesignSelector(model)(index)
 
-    def pick(value):
-        if isinstance(value, np.ndarray) and value.shape == (B,):
-            return value[index]
-        if isinstance(value, tuple) and value and not isinstance(value[0], (np.ndarray, tuple)):
-            # per-design objects (e.g. the Params of a BIQS batch)
-            return tuple(np.asarray(value, dtype=object)[index]) if len(value) == B else value
-        if isinstance(value, tuple):
-            return tuple(pick(v) for v in value)
-        return value
 
-    out = copy.copy(model)
-    out.__dict__.update({k: pick(v) for k, v in model.__dict__.items()})
-    return out
+class DesignSelector:
+    """:func:`select_designs` of one batch model, with its per-design attributes found once.
+
+    Parameters
+    ----------
+    model : Isolator
+        A batch of ``B`` designs (``batch_shape == (B,)``).
+    """
+
+    def __init__(self, model: Isolator) -> None:
+        B = model.batch_size
+        if model.batch_shape != (B,):
+            raise ParameterError("select_designs takes a batch model of shape (B,), got "
+                                 f"{model.batch_shape}", field="model", value=model.batch_shape)
+        self.model = model
+        self._plan()
+
+    def _plan(self) -> None:
+        """Find the per-design attributes (again when the model has cached new ones)."""
+        B = self.model.batch_size
+
+        def plan(value):
+            """``value`` as data to index: an array, a list of plans, or None (shared)."""
+            if isinstance(value, np.ndarray):
+                return value if value.shape == (B,) else None
+            if isinstance(value, tuple) and value and not isinstance(value[0],
+                                                                     (np.ndarray, tuple)):
+                if len(value) != B:
+                    return None
+                objects = np.empty(B, dtype=object)
+                objects[:] = value
+                return ("objects", objects)
+            if isinstance(value, tuple):
+                parts = [plan(v) for v in value]
+                return ("tuple", parts) if any(p is not None for p in parts) else None
+            return None
+
+        state = self.model.__dict__
+        self._keys = set(state)
+        self._plans = {k: p for k, p in ((k, plan(v)) for k, v in state.items())
+                       if p is not None}
+
+    def __call__(self, index: np.ndarray) -> Isolator:
+        """The batch model of the designs ``index`` (K,)."""
+        index = np.asarray(index, dtype=int)
+        state = self.model.__dict__
+        if state.keys() != self._keys:         # e.g. constants the model caches on first use
+            self._plan()
+
+        def take(value, p):
+            if isinstance(p, np.ndarray):
+                return p[index]
+            if p[0] == "objects":
+                return p[1][index]
+            return tuple(v if q is None else take(v, q) for v, q in zip(value, p[1]))
+
+        out = copy.copy(self.model)
+        out.__dict__.update({k: take(state[k], p) for k, p in self._plans.items()})
+        return out
+
+
+def _product_basis(basis: HarmonicBasis) -> tuple[np.ndarray, np.ndarray]:
+    """``(F, L)`` with ``P diag(g) E = (g F) L[:q]`` and ``P diag(h) E D1 = (h F) L[q:]``.
+
+    ``F`` (M, q) samples ``cos k theta, sin k theta`` for ``k = 0..2N``
+    (``q = 2 (2N + 1)``).  Each product ``P[i] E[:, j]`` of two harmonics of
+    order ``<= N`` is a trigonometric polynomial of order ``<= 2N``, exactly a
+    combination of the columns of ``F`` on the grid: so the AFT Jacobian
+    needs the ``2N + 1`` harmonics of ``g`` and ``h`` instead of a product
+    over all ``M`` samples per entry.  ``L`` (2q, (2N+1)**2) holds both parts.
+    """
+    N, n = basis.harmonics, basis.size
+    k = np.arange(2 * N + 1)
+    F = np.concatenate([np.cos(np.outer(basis.phases, k)), np.sin(np.outer(basis.phases, k))],
+                       axis=1)
+    products = (basis.projection.T[:, :, None] * basis.synthesis[:, None, :]).reshape(
+        basis.samples, n * n)
+    L, *_ = np.linalg.lstsq(F, products, rcond=None)
+    LD = (L.reshape(-1, n, n) @ basis.derivative).reshape(-1, n * n)
+    return F, np.concatenate([L, LD])
 
 
 class BatchHarmonicBalance:
@@ -72,6 +142,11 @@ class BatchHarmonicBalance:
     samples : int, optional
         AFT samples per period (default
         :func:`~biqs.solvers.harmonic_balance.default_samples`).
+    kernel : {"numba", "numpy"}
+        How the exact BIQS force is evaluated: compiled
+        (:func:`~biqs.design.batch_force.exact_force_derivatives`, when numba
+        is installed) or by the model's numpy methods (the reference, and the
+        path of every other model).
 
     Notes
     -----
@@ -83,12 +158,13 @@ class BatchHarmonicBalance:
     """
 
     def __init__(self, model: Isolator, harmonics: int, force_amplitude: float,
-                 samples: int | None = None) -> None:
+                 samples: int | None = None, kernel: str = "numba") -> None:
         if len(model.batch_shape) != 1:
             raise ParameterError("BatchHarmonicBalance takes a batch of designs (shape (B,)), got "
                                  f"shape {model.batch_shape}", field="model",
                                  value=model.batch_shape)
         self.model = model
+        self.select = DesignSelector(model)
         self.harmonics = int(harmonics)
         self.force_amplitude = float(force_amplitude)
         self.basis = HarmonicBasis(self.harmonics, default_samples(model, self.harmonics)
@@ -98,6 +174,14 @@ class BatchHarmonicBalance:
                                      for v in (model.m1, model.m2, model.kb))
         self.free = self.kb == 0.0
         self.gauge_scale = np.maximum(np.asarray(natural_frequencies(model)[1]), 1e-12) ** 2
+        self._fourier, self._products = _product_basis(self.basis)
+        if kernel not in KERNELS:
+            raise ParameterError(f"kernel must be one of {', '.join(KERNELS)}, got {kernel!r}",
+                                 field="kernel", value=kernel, limit=KERNELS)
+        compiled = kernel == "numba" and HAVE_NUMBA and isinstance(model, BIQS) \
+            and model.form == "exact"
+        self.kernel = "numba" if compiled else "numpy"
+        self._consts = exact_constants(model) if compiled else None
         self.k_lin = np.broadcast_to(np.asarray(model.linear_stiffness, dtype=float), (B,))
         self.c_lin = np.broadcast_to(np.asarray(model.linear_damping, dtype=float), (B,))
 
@@ -130,12 +214,13 @@ class BatchHarmonicBalance:
         u = basis.synthesis @ cu.T                       # (M, K): designs on the last axis
         du_theta = basis.synthesis_derivative @ cu.T
         du = du_theta * omega
-        sub = select_designs(self.model, design)
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            if jacobian:
-                q, dq_du, dq_ddu = sub.force_derivatives(u, du)
+            if self._consts is not None:
+                q, dq_du, dq_ddu = exact_force_derivatives(u, du, self._consts[:, design])
+            elif jacobian:
+                q, dq_du, dq_ddu = self.select(design).force_derivatives(u, du)
             else:
-                q = sub.force(u, du)
+                q = self.select(design).force(u, du)
         qc = (basis.projection @ q).T                    # (K, 2N+1)
         m1, m2, kb = self.m1[design], self.m2[design], self.kb[design]
         free = self.free[design]
@@ -149,9 +234,9 @@ class BatchHarmonicBalance:
         R = np.concatenate([r1, r2], axis=1)
         J = None
         if jacobian:
-            weights = np.concatenate([dq_du, dq_ddu * omega], axis=0)      # (2M, K)
-            dqc = np.einsum("im,mk,mj->kij", basis.projection_twice, weights,
-                            basis.synthesis_stacked, optimize=True)
+            # P diag(g) E + P diag(h) E D1 from the harmonics 0..2N of g = dQ/du, h = w dQ/du'
+            spectrum = np.concatenate([self._fourier.T @ dq_du, self._fourier.T @ (dq_ddu * omega)])
+            dqc = (spectrum.T @ self._products).reshape(-1, n, n)
             J = np.empty((x.shape[0], 2 * n, 2 * n))
             diag = np.arange(n)
             J[:, :n, :n] = dqc
@@ -182,7 +267,7 @@ class BatchHarmonicBalance:
     def linear_guess(self, omega: np.ndarray, design: np.ndarray) -> np.ndarray:
         """The exact HB solution of the linearised isolators (first harmonic), (K, n)."""
         omega, design = np.asarray(omega, dtype=float), np.asarray(design, dtype=int)
-        sub = select_designs(self.model, design)
+        sub = self.select(design)
         Z11, Z12, Z22 = dynamic_stiffness(sub, 1j * omega, self.k_lin[design],
                                           self.c_lin[design])
         det = Z11 * Z22 - Z12 * Z12
@@ -211,6 +296,6 @@ class BatchHarmonicBalance:
         n = self.basis.size
         fine = HarmonicBasis(self.harmonics, max(64 * self.harmonics + 1, self.basis.samples))
         u = fine.synthesis @ (x[:, :n] - x[:, n:]).T           # (M, K)
-        sub = select_designs(self.model, design)
+        sub = self.select(design)
         with np.errstate(invalid="ignore"):
             return np.all(sub.inside(u), axis=0)
