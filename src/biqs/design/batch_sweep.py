@@ -35,11 +35,13 @@ from ..solvers.nonlinear import newton
 from .batch_hb import BatchHarmonicBalance
 from .metrics import STATUS_LINKAGE_LIMIT, STATUS_NOT_CONVERGED, STATUS_OK
 
-__all__ = ["BatchCurves", "batch_sweep", "batch_solve", "LANDING_BLOCK"]
+__all__ = ["BatchCurves", "batch_sweep", "batch_solve", "batch_solve_from", "LANDING_BLOCK"]
 
 #: A backward landing looks for the next point solved from the linear response in blocks
 #: of this many frequencies (it is usually one of the next few).
 LANDING_BLOCK = 4
+#: The solve a design is at: a step from its previous point, a substep, a landing after a jump.
+_STEP, _SUBSTEP, _LAND = 0, 1, 2
 
 
 @dataclass(frozen=True)
@@ -77,28 +79,32 @@ def batch_solve(bhb: BatchHarmonicBalance, omega: np.ndarray, design: np.ndarray
                   f_scale=fs, raise_on_failure=False)
 
 
-def _substeps(bhb, design, w_from, x_from, w_to, tol):
-    """Batched :func:`~biqs.analysis.sweep.solve_from` after its first solve failed.
+def batch_solve_from(bhb: BatchHarmonicBalance, design: np.ndarray, w_from: np.ndarray,
+                     x_from: np.ndarray, w_to: np.ndarray, tol: float
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """Batched :func:`~biqs.analysis.sweep.solve_from`: the solutions at ``w_to`` (K, n) and success.
 
-    Returns the solutions (K, n) at ``w_to`` and a success mask (K,).
+    One solve from ``x_from`` (K, n) at ``w_from`` (K,); where it fails,
+    substeps of half the failed one from the last frequency reached, down to
+    :data:`~biqs.analysis.sweep.SUBSTEP_HALVINGS` halvings, all problems at once.
     """
-    K = design.size
-    w, x = w_from.copy(), x_from.copy()
+    r = batch_solve(bhb, w_to, design, x_from, tol)
+    done = r.success.copy()
+    w, at = w_from.copy(), x_from.copy()
     h = 0.5 * (w_to - w_from)
     smallest = np.abs(w_to - w_from) / 2**SUBSTEP_HALVINGS
-    done = np.zeros(K, dtype=bool)
-    live = np.abs(h) >= smallest
+    live = ~done & (np.abs(h) >= smallest)
     while live.any():
         k = np.flatnonzero(live)
         target = np.where(np.abs(w_to[k] - w[k]) <= np.abs(h[k]) * (1 + 1e-9), w_to[k],
                           w[k] + h[k])
-        trial = batch_solve(bhb, target, design[k], x[k], tol)
+        trial = batch_solve(bhb, target, design[k], at[k], tol)
         good, bad = k[trial.success], k[~trial.success]
-        w[good], x[good] = target[trial.success], trial.x[trial.success]
+        w[good], at[good] = target[trial.success], trial.x[trial.success]
         done[good] = target[trial.success] == w_to[good]
         h[bad] *= 0.5
         live = ~done & (np.abs(h) >= smallest)
-    return x, done
+    return np.where(r.success[:, None], r.x, at), done
 
 
 class _Sweep:
@@ -151,39 +157,104 @@ class _Sweep:
                 continue
             self.X[d, 0] = again.x[0]
 
-    def step(self, j: int) -> None:
-        """Point ``j`` of every running design, from its point ``j - 1``."""
-        bhb, tol = self.bhb, self.tol
-        design = np.flatnonzero(self.status == STATUS_OK)
-        if design.size == 0:
-            return
-        omega = np.full(design.size, self.omega[j])
-        prev = self.X[design, j - 1]
-        r = batch_solve(bhb, omega, design, prev, tol)
-        x, solved = r.x, r.success.copy()
-        if not solved.all():                     # split the step where Newton fails
-            k = np.flatnonzero(~solved)
-            xk, ok = _substeps(bhb, design[k], np.full(k.size, self.omega[j - 1]), prev[k],
-                               omega[k], tol)
-            x[k[ok]], solved[k[ok]] = xk[ok], True
-        inside = bhb.orbit_inside(x, design)
-        for i in np.flatnonzero(solved & ~inside):          # a sweep cannot pass the limit
-            self.outside(int(design[i]), j, x[i])
-        keep = solved & inside
-        self.X[design[keep], j] = x[keep]
-        jump = np.flatnonzero(~solved)
-        if jump.size:
-            self.land(j, design[jump])
+    def run(self) -> None:
+        """Every later point of every design, all designs advancing together.
 
-    def land(self, j: int, design: np.ndarray) -> None:
-        """After a jump at point ``j``: the solution reached from the linear response there."""
-        bhb = self.bhb
-        omega = np.full(design.size, self.omega[j])
-        r = batch_solve(bhb, omega, design, bhb.linear_guess(omega, design), self.tol)
-        ok = r.success & bhb.orbit_inside(r.x, design)
-        self.X[design[ok], j] = r.x[ok]
-        for d in design[~ok]:
-            self.land_backwards(int(d), j)
+        Each design is at its own point ``j`` in one of three modes: a step
+        from its point ``j - 1`` (:data:`_STEP`), a substep towards ``j`` from
+        the last frequency reached (:data:`_SUBSTEP`), or a landing after a
+        jump from the linear response at ``j`` (:data:`_LAND`).  Each round is
+        one batched Newton over the current solve of every running design.
+        """
+        bhb, omega, P = self.bhb, self.omega, self.omega.size
+        B = bhb.designs
+        j = np.where(self.status == STATUS_OK, 1, P)
+        mode = np.full(B, _STEP)
+        w_at, x_at = np.zeros(B), np.zeros((B, bhb.size))          # substeps: where they are
+        h = np.zeros(B)
+        while True:
+            d = np.flatnonzero((j < P) & (self.status == STATUS_OK))
+            if d.size == 0:
+                return
+            jd, md = j[d], mode[d]
+            target = omega[jd]
+            x0 = self.X[d, jd - 1].copy()
+            sub = md == _SUBSTEP
+            near = np.abs(target[sub] - w_at[d[sub]]) <= np.abs(h[d[sub]]) * (1 + 1e-9)
+            target[sub] = np.where(near, target[sub], w_at[d[sub]] + h[d[sub]])
+            x0[sub] = x_at[d[sub]]
+            land = md == _LAND
+            if land.any():
+                x0[land] = bhb.linear_guess(target[land], d[land])
+            r = batch_solve(bhb, target, d, x0, self.tol)
+            ok = r.success
+            at_point = ok & (target == omega[jd])
+            inside = np.ones(d.size, dtype=bool)
+            inside[at_point] = bhb.orbit_inside(r.x[at_point], d[at_point])
+            # a landing that fails or leaves the range goes backwards from a later point
+            back = np.flatnonzero(land & ~(ok & inside))
+            if back.size:
+                self.land_backwards_batch(d[back], jd[back])
+                j[d[back]], mode[d[back]] = jd[back] + 1, _STEP
+            # a step or substep that reaches the point: past the limit stops the design
+            for i in np.flatnonzero(at_point & ~inside & ~land):
+                self.outside(int(d[i]), int(jd[i]), r.x[i])
+            done = at_point & inside
+            self.X[d[done], jd[done]] = r.x[done]
+            j[d[done]] += 1
+            mode[d[done]] = _STEP
+            # a substep that got part of the way goes on from there
+            part = ok & ~at_point
+            w_at[d[part]], x_at[d[part]] = target[part], r.x[part]
+            # a failed step is split; a failed substep halves; too small a substep is a jump
+            first = (md == _STEP) & ~ok
+            k = d[first]
+            w_at[k], x_at[k] = omega[j[k] - 1], self.X[k, j[k] - 1]
+            h[k] = 0.5 * (omega[j[k]] - omega[j[k] - 1])
+            mode[k] = _SUBSTEP
+            k = d[sub & ~ok]
+            h[k] *= 0.5
+            small = np.abs(h[k]) < np.abs(omega[j[k]] - omega[j[k] - 1]) / 2**SUBSTEP_HALVINGS
+            mode[k[small]] = _LAND
+
+    def land_backwards_batch(self, design: np.ndarray, j: np.ndarray) -> None:
+        """:func:`~biqs.analysis.sweep.reach_backwards` for the designs ``design`` at ``j``, batched.
+
+        From the next point solved from the linear response (and inside the
+        range), back to ``j`` by steps from each point to the one before
+        (:func:`batch_solve_from`).  A design for which this fails takes the
+        single-design function, whose error it then gets.
+        """
+        bhb, omega, P = self.bhb, self.omega, self.omega.size
+        q = j + 1
+        x = np.zeros((design.size, bhb.size))
+        found = np.zeros(design.size, dtype=bool)
+        while True:
+            k = np.flatnonzero(~found & (q < P))
+            if k.size == 0:
+                break
+            w = omega[q[k]]
+            r = batch_solve(bhb, w, design[k], bhb.linear_guess(w, design[k]), self.tol)
+            ok = r.success & bhb.orbit_inside(r.x, design[k])
+            found[k[ok]], x[k[ok]] = True, r.x[ok]
+            q[k[~ok]] += 1
+        alone = list(np.flatnonzero(~found))
+        walking = found.copy()
+        while True:
+            k = np.flatnonzero(walking & (q > j))
+            if k.size == 0:
+                break
+            xk, ok = batch_solve_from(bhb, design[k], omega[q[k]], x[k], omega[q[k] - 1], self.tol)
+            x[k[ok]] = xk[ok]
+            q[k[ok]] -= 1
+            walking[k[~ok]] = False
+            alone.extend(k[~ok])
+        arrived = np.flatnonzero(walking)
+        inside = bhb.orbit_inside(x[arrived], design[arrived])
+        self.X[design[arrived[inside]], j[arrived[inside]]] = x[arrived[inside]]
+        alone.extend(arrived[~inside])
+        for i in alone:
+            self.land_backwards(int(design[i]), int(j[i]))
 
     def land_backwards(self, d: int, j: int) -> None:
         """Design ``d`` lands at ``j`` by :func:`~biqs.analysis.sweep.reach_backwards`."""
@@ -225,7 +296,6 @@ def batch_sweep(bhb: BatchHarmonicBalance, omega: np.ndarray, tol: float = 1e-10
     """
     state = _Sweep(bhb, np.asarray(omega, dtype=float), tol)
     state.first()
-    for j in range(1, state.omega.size):
-        state.step(j)
+    state.run()
     return BatchCurves(omega=state.omega, coefficients=state.X, status=state.status,
                        message=state.message)
