@@ -17,11 +17,12 @@ sys.path.insert(0, str(Path(__file__).parent))
 
 import bench_frf  # noqa: E402
 import bench_impulse  # noqa: E402
+import bench_periodic  # noqa: E402
 import bench_reproduce  # noqa: E402
 import readme_table  # noqa: E402
 
 BENCHMARKS = {"impulse": bench_impulse.run, "frf": bench_frf.run,
-              "reproduce": bench_reproduce.run}
+              "reproduce": bench_reproduce.run, "periodic": bench_periodic.run}
 
 
 def main(names: list[str]) -> None:

@@ -61,7 +61,6 @@ def _candidates(omega: np.ndarray, X: np.ndarray, pick: np.ndarray, design: np.n
     """The :class:`Candidates` of the picked points ``(b, k, q)`` of curves ``X`` (B, P, n)."""
     b, k, q = np.nonzero(pick)
     P = omega.size
-    lo = np.clip(k - 1, 0, P - 3)
     lo = np.where(k == 0, 0, np.where(k == P - 1, P - 2, k - 1))
     count = np.where((k == 0) | (k == P - 1), 2, 3)
     cols = np.minimum(lo[:, None] + np.arange(3)[None, :], P - 1)
@@ -92,13 +91,10 @@ def chunk_metrics(model: Isolator, omega: np.ndarray, force_amplitude: float, ha
     run, X_up, X_down = run[good], up.coefficients[run[good]], down.coefficients[good]
     if run.size == 0:
         return values, status, message
-    picks = []
-    for X, w in ((X_up, omega), (X_down, omega[::-1])):
-        picks.append(grid_candidates(quantities(X, harmonics)))
+    picks = [grid_candidates(quantities(X, harmonics)) for X in (X_up, X_down)]
     # a down-sweep maximum on the very points of an up-sweep maximum is refined once
-    mirrored = X_down[:, ::-1]
     size = np.maximum(np.max(np.abs(X_up), axis=2), 1e-300)
-    same = np.max(np.abs(mirrored - X_up), axis=2) <= SAME_POINT * size        # (b, P)
+    same = np.max(np.abs(X_down[:, ::-1] - X_up), axis=2) <= SAME_POINT * size     # (b, P)
     near = same.copy()
     near[:, 1:] &= same[:, :-1]
     near[:, :-1] &= same[:, 1:]
@@ -106,12 +102,8 @@ def chunk_metrics(model: Isolator, omega: np.ndarray, force_amplitude: float, ha
     picks[1] &= ~twin[:, ::-1]
     results = []
     for X, w, pick in ((X_up, omega, picks[0]), (X_down, omega[::-1], picks[1])):
-        cand = _candidates(w, X, pick, run)
-        # the refinement works on the chunk's batch: map designs back to ``index`` in ``run``
-        cand = Candidates(design=np.searchsorted(run, cand.design), quantity=cand.quantity,
-                          omega=cand.omega, x=cand.x, count=cand.count,
-                          omega_width=cand.omega_width)
-        results.append((cand, *refine_maxima(sub_of(sub, model, run, bhb), cand)))
+        cand = _candidates(w, X, pick, run)          # designs: indices into the chunk
+        results.append((cand, *refine_maxima(bhb, cand)))
     names = (("peak_omega_y1", "peak_amplitude_y1"), ("peak_omega_y2", "peak_amplitude_y2"),
              ("omega_max_transmissibility", "max_transmissibility"))
     design = np.concatenate([c.design for c, _, _ in results])
@@ -125,15 +117,7 @@ def chunk_metrics(model: Isolator, omega: np.ndarray, force_amplitude: float, ha
         order = rows[np.lexsort((value[rows], design[rows]))]
         last = np.flatnonzero(np.append(np.diff(design[order]) != 0, True))
         top = order[last]                             # the highest maximum of each design
-        values[w_name][run[design[top]]] = omega_at[top]
-        values[v_name][run[design[top]]] = value[top]
+        values[w_name][design[top]] = omega_at[top]
+        values[v_name][design[top]] = value[top]
     return values, status, message
 
-
-def sub_of(sub: BatchHarmonicBalance, model: Isolator, run: np.ndarray,
-           bhb: BatchHarmonicBalance) -> BatchHarmonicBalance:
-    """The HB equations of the designs ``run`` of ``model`` (``sub`` when it is that batch)."""
-    if sub.designs == run.size:
-        return sub
-    return BatchHarmonicBalance(select_designs(model, run), bhb.harmonics, bhb.force_amplitude,
-                                bhb.basis.samples)

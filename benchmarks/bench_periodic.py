@@ -1,0 +1,84 @@
+"""Periodic metrics of many random designs: the batched backend against a loop of sweeps.
+
+The alternative is what the reference path does and what a researcher writes
+with biqs today: one :func:`biqs.frequency_response` per design and direction
+(up and down, so that no branch beyond a fold is missed) and the refined
+peaks of each curve (``backend="loop"``).  Both run in the same process on
+the same random designs (seven parameters around the paper's reference,
+HB3, exact model, 200 frequencies 0.3-30 rad/s, ``F = 2 cos wt``); the loop
+on a subset, its time scaled per design.  The result also gives the time of
+``designs`` designs (``python benchmarks/bench_periodic.py 10000`` for the
+issue's 10^4) and the worst relative difference of every metric on the
+subset.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")   # small products: threads only contend
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+
+from biqs.design import periodic_metrics  # noqa: E402
+
+OMEGA = (0.3, 30.0, 200)
+HARMONICS = 3
+FORCE = 2.0
+
+
+def random_designs(count: int, seed: int = 2026) -> dict[str, np.ndarray]:
+    """``count`` designs: seven parameters uniform around the reference (seeded)."""
+    rng = np.random.default_rng(seed)
+    return {"m1": rng.uniform(1.0, 4.0, count), "k": rng.uniform(800.0, 2000.0, count),
+            "n": rng.integers(2, 5, count).astype(float),
+            "theta0": rng.uniform(math.radians(20), math.radians(40), count),
+            "l": rng.uniform(0.15, 0.25, count), "c": rng.uniform(0.02, 0.5, count),
+            "Cd": rng.uniform(0.0, 0.2, count)}
+
+
+def run(count: int = 2000, loop_count: int = 20) -> dict:
+    """Time ``count`` designs batched and ``loop_count`` of them by the loop."""
+    designs = random_designs(count)
+    options = dict(omega=OMEGA, harmonics=HARMONICS, force_amplitude=FORCE)
+    periodic_metrics({k: v[:2] for k, v in designs.items()}, **options)   # compile, warm up
+    start = time.perf_counter()
+    ours = periodic_metrics(designs, **options)
+    t_ours = time.perf_counter() - start
+    subset = {k: v[:loop_count] for k, v in designs.items()}
+    start = time.perf_counter()
+    theirs = periodic_metrics(subset, backend="loop", **options)
+    t_theirs = time.perf_counter() - start
+    differences = {}
+    for name, value in theirs.values.items():
+        mine = ours.values[name][:loop_count]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            rel = np.abs(mine - value) / np.abs(value)
+        differences[name] = float(np.nanmax(rel)) if np.isfinite(rel).any() else 0.0
+    per_ours, per_theirs = t_ours / count, t_theirs / loop_count
+    return {
+        "benchmark": "periodic metrics of random designs (HB3, exact, 200 frequencies)",
+        "designs": count,
+        "loop_designs": loop_count,
+        "biqs_batched_s": t_ours,
+        "biqs_batched_per_design_s": per_ours,
+        "loop_per_design_s": per_theirs,
+        "speed_ratio": per_theirs / per_ours,
+        "batched_10k_designs_s_extrapolated": 1e4 * per_ours,
+        "status_counts": ours.counts(),
+        "statuses_equal_on_subset": bool(np.array_equal(ours.status[:loop_count],
+                                                        theirs.status)),
+        "max_relative_difference": differences,
+        "worst_metric_difference": max(differences.values()),
+    }
+
+
+if __name__ == "__main__":
+    import json
+    import sys
+
+    args = [int(a) for a in sys.argv[1:]]
+    print(json.dumps(run(*args), indent=2))
