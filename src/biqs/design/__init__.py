@@ -4,7 +4,11 @@
   the design status codes.
 * :mod:`biqs.design.impulse_metrics` — impulse metrics and stroke of many designs.
 * :mod:`biqs.design.periodic_metrics` — natural frequency, resonance peaks and
-  transmissibility of many designs.
+  transmissibility of many designs; batched by :mod:`~biqs.design.batch_hb`
+  (HB equations of many designs), :mod:`~biqs.design.batch_force` (the exact
+  force, compiled), :mod:`~biqs.design.batch_sweep` (sweeps),
+  :mod:`~biqs.design.batch_refine` (refined maxima) and
+  :mod:`~biqs.design.batch_periodic` (a chunk's metrics).
 """
 
 from .impulse_metrics import impulse_metrics
