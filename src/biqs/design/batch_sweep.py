@@ -2,21 +2,24 @@
 
 :func:`batch_sweep` gives every design of a batch the response curve that
 :func:`biqs.analysis.sweep.sweep` gives it alone — each point the solution
-reached from its predecessor, a jump where the branch ends at a fold — but
-steps through the frequencies with *one* batched Newton over all designs at
-each frequency (:class:`~biqs.design.batch_hb.BatchHarmonicBalance`):
+reached from its predecessor, a jump where the branch ends at a fold — with
+*one* batched Newton per round over the current solve of every design
+(:class:`~biqs.design.batch_hb.BatchHarmonicBalance`); each design is at its
+own point, so a design that needs more solves at a fold does not hold up the
+others:
 
 1. the first frequency from the linear responses;
-2. each next frequency from the previous solutions; where Newton fails, the
-   step is split (:func:`biqs.analysis.sweep.solve_from`: halves of the
-   failed step, at most :data:`~biqs.analysis.sweep.SUBSTEP_HALVINGS`), all
-   failing designs at once;
+2. each next point from the previous one; where Newton fails, the step is
+   split (as :func:`biqs.analysis.sweep.solve_from`: halves of the failed
+   step, at most :data:`~biqs.analysis.sweep.SUBSTEP_HALVINGS`);
 3. where the substeps fail too, the branch has ended (a fold): the design
-   lands on the solution reached from the linear response there.
+   lands on the solution reached from the linear response there, or, where
+   there is none, on the one a short backward sweep from the next such point
+   reaches (:func:`~biqs.analysis.sweep.reach_backwards`, batched).
 
 The rare designs that need more — a force homotopy at the first frequency,
-or a backward sweep to land after a jump — take the single-design functions
-of :mod:`biqs.analysis.sweep` for that step, so the semantics stay one.  A
+or a backward landing that fails — take the single-design functions of
+:mod:`biqs.analysis.sweep`, so the semantics and the messages stay one.  A
 design whose orbit leaves the linkage's range, or that no solve reaches,
 stops with its status and message; the others go on.
 """
