@@ -7,7 +7,11 @@
 * :mod:`biqs.design.stream` and :mod:`biqs.design.kernels` — the numba RK4 over
   designs that streams those metrics without keeping time histories.
 * :mod:`biqs.design.periodic_metrics` — natural frequency, resonance peaks and
-  transmissibility of many designs.
+  transmissibility of many designs; batched by :mod:`~biqs.design.batch_hb`
+  (HB equations of many designs), :mod:`~biqs.design.batch_force` (the exact
+  force, compiled), :mod:`~biqs.design.batch_sweep` (sweeps),
+  :mod:`~biqs.design.batch_refine` (refined maxima) and
+  :mod:`~biqs.design.batch_periodic` (a chunk's metrics).
 * :mod:`biqs.design.space` — :class:`DesignSpace`: which designs, chunk by chunk.
 * :mod:`biqs.design.config` — :class:`StudyConfig` and its TOML file.
 * :mod:`biqs.design.study` — :func:`run_study`: the engine (serial or Dask).
