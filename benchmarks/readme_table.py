@@ -42,6 +42,17 @@ def render(results: dict[str, dict]) -> str:
             f"{r['worst_metric_difference']:.2g} relative; compiled once in "
             f"{r['jit_compile_s']:.3g} s, then loaded from the cache in "
             f"{r['jit_cache_load_s']:.2g} s |")
+    if "periodic" in results:
+        r = results["periodic"]
+        rows.append(
+            f"| periodic metrics of {r['designs']:,} random designs (HB3, exact model, 200 "
+            f"frequencies, swept up and down, refined peaks) | batched over designs: "
+            f"{1e3 * r['biqs_batched_per_design_s']:.3g} ms per design (10,000 designs: "
+            f"{r['batched_10k_designs_s_extrapolated']:.3g} s on one core) | a loop of "
+            f"`frequency_response` calls: {1e3 * r['loop_per_design_s']:.3g} ms per design "
+            f"({r['loop_designs']} designs) | {r['speed_ratio']:.3g}× | every metric within "
+            f"{r['worst_metric_difference']:.2g} relative; statuses "
+            f"{'equal' if r['statuses_equal_on_subset'] else 'DIFFER'} |")
     if "study" in results:
         r = results["study"]["study"]
         o = results["study"].get("overhead", {})
