@@ -61,8 +61,9 @@ def render(results: dict[str, dict]) -> str:
             f"10 s, dt = 0.005) on {r['workers']} local Dask workers | {r['seconds']:.3g} s "
             f"({r['ms_per_design']:.3g} ms per design, {r['chunks']:,} chunks of "
             f"{r['chunk_size']:,}); peak memory {r['driver_peak_rss_mb']:.0f} MB (study) + "
-            f"{max(r['worker_peak_rss_mb']):.0f} MB per worker | | | engine overhead against "
-            f"direct `impulse_metrics` calls: {100 * o.get('overhead_fraction', float('nan')):.2g} % |")
+            f"{max(r['worker_peak_rss_mb']):.0f} MB per worker | | | the engine's own cost "
+            f"(store, writes, bookkeeping) on a one-chunk study of {o.get('designs', 0):,} designs: "
+            f"{o.get('overhead_ms_per_chunk', float('nan')):.3g} ms |")
     if "frf" in results:
         r = results["frf"]
         newton = _s(r["biqs_newton_sweep_s"])

@@ -28,7 +28,7 @@ RESULTS = {
     "study": {"study": {"designs": 10**6, "workers": 2, "seconds": 200.0, "ms_per_design": 0.2,
                         "chunks": 123, "chunk_size": 8192, "driver_peak_rss_mb": 300.0,
                         "worker_peak_rss_mb": [250.0, 260.0]},
-              "overhead": {"overhead_fraction": 0.05}},
+              "overhead": {"designs": 2000, "overhead_ms_per_chunk": 225.0}},
     "periodic": {"designs": 2000, "loop_designs": 20, "biqs_batched_per_design_s": 0.024,
                  "batched_10k_designs_s_extrapolated": 240.0, "loop_per_design_s": 0.2,
                  "speed_ratio": 8.5, "worst_metric_difference": 3e-8,
@@ -43,7 +43,7 @@ def test_the_table_shows_the_numbers_of_the_run(tmp_path):
     assert "| 24× |" in table and "30 s" in table and "52,505" in table and "Fig. 8: 3.5 s" in table
     assert "mousai" not in table           # not installed: no row
     assert "| 15× (one thread), 20× (all) |" in table and "1,000,000 random designs" in table
-    assert "260 MB per worker" in table and "| 8.5× |" in table and "statuses equal" in table
+    assert "260 MB per worker" in table and "2,000 designs: 225 ms" in table and "| 8.5× |" in table and "statuses equal" in table
     readme = tmp_path / "README.md"
     readme.write_text("intro\n<!-- begin: benchmarks -->\nold\n<!-- end: benchmarks -->\nend\n")
     out = tmp_path / "out"
