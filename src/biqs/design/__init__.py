@@ -15,6 +15,8 @@
 * :mod:`biqs.design.space` — :class:`DesignSpace`: which designs, chunk by chunk.
 * :mod:`biqs.design.config` — :class:`StudyConfig` and its TOML file.
 * :mod:`biqs.design.study` — :func:`run_study`: the engine (serial or Dask).
+* :mod:`biqs.design.objectives` and :mod:`biqs.design.optimize` —
+  :func:`optimize`: the best design or a Pareto front under metric limits.
 * :mod:`biqs.design.store` — the study's zarr store, :func:`open_study`,
   :func:`export_netcdf`.
 """
@@ -26,7 +28,12 @@ from .space import DesignSpace
 from .config import FrequencySettings, ImpulseSettings, StudyConfig, load_config, parse_config
 from .store import export_netcdf, open_study
 from .study import StudySummary, run_study
+from .objectives import (Constraint, OptimizationConfig, load_optimization_config,
+                         parse_optimization_config)
+from .optimize import OptimizationResult, optimize
 
 __all__ = ["impulse_metrics", "periodic_metrics", "MetricBatch", "METRICS", "STATUS",
            "DesignSpace", "StudyConfig", "ImpulseSettings", "FrequencySettings", "load_config",
-           "parse_config", "run_study", "StudySummary", "open_study", "export_netcdf"]
+           "parse_config", "run_study", "StudySummary", "open_study", "export_netcdf",
+           "optimize", "OptimizationResult", "OptimizationConfig", "Constraint",
+           "load_optimization_config", "parse_optimization_config"]

@@ -1,0 +1,97 @@
+"""``biqs optimize CONFIG.toml --out DIR``: the best design, or a Pareto front.
+
+Writes into ``DIR``:
+
+* ``best.toml`` — the best design, in the keys of ``--config``
+  (:data:`~biqs.cli.options.PARAM_KEYS`), so ``biqs impulse --config
+  DIR/best.toml`` runs it as it is;
+* ``result.json`` — :meth:`~biqs.design.optimize.OptimizationResult.as_dict`,
+  the configuration, and the reference design's metrics;
+* for two or more objectives, ``pareto.csv`` (the front) and ``pareto.png``
+  (the front in the first two objectives, the paper's reference design and its
+  equivalent SMD marked).
+
+No file is replaced without ``--overwrite``; every file is checked first.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import click
+import numpy as np
+
+from ..design.objectives import load_optimization_config
+from ..design.optimize import OptimizationResult, optimize, reference_metrics
+from ..design.metrics import METRICS
+from .messages import fmt, handle_errors
+from .options import PARAM_KEYS, overwrite_option
+from .output import _replacing, prepare_folder, prepare_output, write_columns, write_figure
+from .progress import progress_option
+
+__all__ = ["optimize_command", "best_toml", "pareto_axes"]
+
+
+def best_toml(result: OptimizationResult) -> str:
+    """The best design as a ``--config`` TOML file (keys of :data:`PARAM_KEYS`)."""
+    values = result.params.as_dict()
+    lines = [f"# biqs optimize: {result.message}"]
+    for key, field in PARAM_KEYS.items():
+        value = values[field]
+        if key == "theta0_deg":
+            value = math.degrees(value)
+        lines.append(f"{key} = {int(value)}" if key == "n" else f"{key} = {float(value)!r}")
+    return "\n".join(lines) + "\n"
+
+
+def pareto_axes(pareto: dict[str, np.ndarray], names: tuple[str, str],
+                references: dict[str, dict[str, float]], ax: Any = None) -> Any:
+    """Plot a front in two objectives with the reference designs marked; return the Axes."""
+    from ..plotting import new_figure
+
+    if ax is None:
+        ax = new_figure(size=(6.0, 4.5))[1][0, 0]
+    x, y = names
+    ax.plot(pareto[x], pareto[y], "o-", ms=3, lw=1, label="Pareto front")
+    for (label, values), marker in zip(references.items(), ("*", "s")):
+        ax.plot([values[x]], [values[y]], marker, ms=10, label=label)
+    ax.set_xlabel(f"{x} ({METRICS[x].units})")
+    ax.set_ylabel(f"{y} ({METRICS[y].units})")
+    ax.legend()
+    return ax
+
+
+@click.command("optimize")
+@click.argument("config", type=click.Path(dir_okay=False))
+@click.option("--out", "out", required=True, type=click.Path(file_okay=False),
+              help="Folder of best.toml, result.json (and pareto.csv, pareto.png).")
+@overwrite_option
+@progress_option
+@handle_errors
+def optimize_command(config: str, out: str, overwrite: bool, progress: bool | None) -> None:
+    """Optimise the designs of CONFIG (a TOML file): a best design or a Pareto front."""
+    settings = load_optimization_config(config)
+    folder = prepare_folder(out)
+    names = ["best.toml", "result.json"] + (["pareto.csv", "pareto.png"]
+                                            if settings.pareto else [])
+    outputs = {name: prepare_output(str(folder / name), f"--out {name}", overwrite)
+               for name in names}
+    result = optimize(settings, progress=progress)
+    references = reference_metrics(settings)
+    with _replacing(outputs["best.toml"].path) as target:
+        target.write_text(best_toml(result))
+    document = result.as_dict() | {"config": settings.as_dict(), "references": references}
+    with _replacing(outputs["result.json"].path) as target:
+        target.write_text(json.dumps(document, indent=2, allow_nan=True) + "\n")
+    if result.pareto is not None:
+        write_columns(outputs["pareto.csv"], result.pareto)
+        ax = pareto_axes(result.pareto, (settings.objectives[0][0], settings.objectives[1][0]),
+                         references)
+        write_figure(ax.figure, outputs["pareto.png"])
+    state = "feasible" if result.feasible else "INFEASIBLE"
+    objectives = ", ".join(f"{k} = {fmt(v)}" for k, v in result.objectives.items())
+    click.echo(f"{folder}: {result.message}; best ({state}): {objectives}; "
+               f"{result.evaluations} evaluations in {result.seconds:.1f} s")
