@@ -30,10 +30,10 @@ from .store import export_netcdf, open_study
 from .study import StudySummary, run_study
 from .objectives import (Constraint, OptimizationConfig, load_optimization_config,
                          parse_optimization_config)
-from .optimize import OptimizationResult, optimize
+from .optimize import OptimizationResult, optimize, reference_metrics
 
 __all__ = ["impulse_metrics", "periodic_metrics", "MetricBatch", "METRICS", "STATUS",
            "DesignSpace", "StudyConfig", "ImpulseSettings", "FrequencySettings", "load_config",
            "parse_config", "run_study", "StudySummary", "open_study", "export_netcdf",
            "optimize", "OptimizationResult", "OptimizationConfig", "Constraint",
-           "load_optimization_config", "parse_optimization_config"]
+           "load_optimization_config", "parse_optimization_config", "reference_metrics"]

@@ -264,7 +264,7 @@ def _single(evaluator: DesignEvaluator, tracker: _Tracker) -> np.ndarray:
                            popsize=max(1, math.ceil(config.population / dims)),
                            maxiter=config.generations, seed=config.seed, vectorized=True,
                            updating="deferred", integrality=evaluator.integer, polish=False,
-                           tol=0.0, init="sobol" if dims > 1 else "latinhypercube")
+                           tol=0.0, init="latinhypercube")
     return seen["x"]
 
 
