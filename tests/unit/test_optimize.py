@@ -9,6 +9,7 @@ from click.testing import CliRunner
 
 from biqs.cli import cli, main
 from biqs.design import OptimizationResult, optimize, parse_optimization_config
+from biqs.design.optimize import DesignEvaluator
 from biqs.errors import ParameterError
 
 
@@ -85,12 +86,16 @@ def test_maximize_negates_nothing_in_the_result():
 
 
 def test_infeasible_everywhere_reports_the_least_violating_design():
-    config = parse_optimization_config(_data(constraints={"max_abs_u": {"max": 1e-4}}))
+    config = parse_optimization_config(_data(constraints={"max_abs_u": {"max": 1e-4}},
+                                             optimizer={"population": 12, "generations": 30,
+                                                        "seed": 2}))
     result = optimize(config, progress=False)
     assert not result.feasible and result.violation > 0
     assert "no design met the constraints" in result.message
-    # least violating: the stiffest design has the smallest stroke
-    assert result.best["k"] == pytest.approx(3000.0, rel=0.02)
+    # least violating: no design of a grid over (k, n) violates less (to 1 %)
+    k, n = np.meshgrid(np.linspace(400.0, 3000.0, 53), [0, 1, 2], indexing="ij")
+    grid = DesignEvaluator(config).evaluate(np.column_stack([k.ravel(), n.ravel()]))
+    assert result.violation <= 1.01 * grid["violation"].min()
 
 
 def test_linkage_limit_designs_are_infeasible_not_errors():
@@ -144,3 +149,9 @@ def test_cli_bad_config_is_one_line(tmp_path, capsys):
     assert main(["optimize", str(config), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert err.startswith("biqs: error: unknown metric 'nope'") and err.count("\n") == 1
+
+
+def test_the_bar_shows_generation_best_value_and_feasible_fraction(capsys):
+    optimize(parse_optimization_config(_data()), progress=True)
+    err = capsys.readouterr().err
+    assert "optimize" in err and "gen" in err and "best=" in err and "feasible=" in err

@@ -38,7 +38,7 @@ from ..solvers.progress import wanted
 from .metrics import PARAMETERS, STATUS_OK
 from .objectives import OptimizationConfig
 from .space import _REFERENCE
-from .study import compute_chunk
+from .study import PERIODIC_DESIGN_SECONDS, compute_chunk
 
 __all__ = ["optimize", "OptimizationResult", "DesignEvaluator", "reference_metrics",
            "non_dominated", "PENALTY", "FAILED_VIOLATION"]
@@ -47,6 +47,9 @@ __all__ = ["optimize", "OptimizationResult", "DesignEvaluator", "reference_metri
 PENALTY = 1e12
 #: Violation of a design whose metrics could not be computed.
 FAILED_VIOLATION = 1e6
+#: Rough cost of the impulse metrics of one design (s, for the progress bar only;
+#: measured: 0.25 ms with the compiled kernel, 10 s at dt = 0.002).
+IMPULSE_DESIGN_SECONDS = 3e-4
 
 
 class DesignEvaluator:
@@ -217,7 +220,9 @@ class _Tracker:
         self.best = math.inf
         self.bar = None
         generations = config.generations + 1
-        if wanted(progress, 0.01 * generations * config.population):
+        per_design = (IMPULSE_DESIGN_SECONDS if config.study.impulse else 0.0) + \
+            (PERIODIC_DESIGN_SECONDS if config.study.frequency else 0.0)
+        if wanted(progress, per_design * generations * config.population):
             from tqdm import tqdm
             self.bar = tqdm(total=generations, desc="optimize", unit="gen", file=sys.stderr,
                             mininterval=0.5)
