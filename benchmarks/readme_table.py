@@ -64,6 +64,15 @@ def render(results: dict[str, dict]) -> str:
             f"{max(r['worker_peak_rss_mb']):.0f} MB per worker | | | the engine's own cost "
             f"(store, writes, bookkeeping) on a one-chunk study of {o.get('designs', 0):,} designs: "
             f"{o.get('overhead_ms_per_chunk', float('nan')):.3g} ms |")
+    if "optimize" in results:
+        r = results["optimize"]
+        rows.append(
+            f"| the README's optimisation (min `max_abs_a2` with `max_abs_u` <= 35 mm, "
+            f"differential evolution) | {r['optimize_s']:.3g} s for {r['evaluations']:,} "
+            f"evaluations ({r['evaluations_per_s']:,.0f} per second, each population one batch) "
+            f"| one design per call: {r['single_design_estimate_s']:.3g} s (estimated) | "
+            f"{r['speed_ratio']:.3g}× | best {r['best_max_abs_a2']:.4g} m/s², stroke "
+            f"{1e3 * r['best_max_abs_u']:.4g} mm |")
     if "frf" in results:
         r = results["frf"]
         newton = _s(r["biqs_newton_sweep_s"])

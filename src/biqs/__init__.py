@@ -16,6 +16,7 @@ from .analysis.frequency_response import (FrequencyResponse, frequency_response,
 from .analysis.impulse import ImpulseMetrics, ImpulseResponse, impulse_response
 from .analysis.shock import ShockSpectrum, response_srs, srs
 from .analysis.transient import TransientResponse, transient_response
+from .design import optimize
 from .design.space import DesignSpace
 from .errors import ConvergenceError, GeometryLimitError, ParameterError
 from .models import BIQS, SMD, Constant, Harmonic, loads, natural_frequencies
@@ -28,5 +29,5 @@ __all__ = [
     "impulse_response", "ImpulseResponse", "ImpulseMetrics",
     "loads", "transient_response", "TransientResponse", "srs", "response_srs", "ShockSpectrum",
     "frequency_response", "FrequencyResponse", "steady_state_amplitudes",
-    "ParameterError", "GeometryLimitError", "ConvergenceError", "errors", "DesignSpace",
+    "ParameterError", "GeometryLimitError", "ConvergenceError", "errors", "DesignSpace", "optimize",
 ]

@@ -33,6 +33,9 @@ RESULTS = {
                  "batched_10k_designs_s_extrapolated": 240.0, "loop_per_design_s": 0.2,
                  "speed_ratio": 8.5, "worst_metric_difference": 3e-8,
                  "statuses_equal_on_subset": True},
+    "optimize": {"evaluations": 9966, "optimize_s": 2.5, "evaluations_per_s": 3986.4,
+                 "single_design_estimate_s": 74.0, "speed_ratio": 29.6,
+                 "best_max_abs_a2": 0.02616, "best_max_abs_u": 0.035},
     "reproduce": {"total_seconds": 26.0, "seconds": {"fig05": 0.7, "fig08": 3.5, "claims": 2.8}},
 }
 
@@ -44,6 +47,7 @@ def test_the_table_shows_the_numbers_of_the_run(tmp_path):
     assert "mousai" not in table           # not installed: no row
     assert "| 15× (one thread), 20× (all) |" in table and "1,000,000 random designs" in table
     assert "260 MB per worker" in table and "2,000 designs: 225 ms" in table and "| 8.5× |" in table and "statuses equal" in table
+    assert "9,966 evaluations (3,986 per second" in table and "| 29.6× |" in table
     readme = tmp_path / "README.md"
     readme.write_text("intro\n<!-- begin: benchmarks -->\nold\n<!-- end: benchmarks -->\nend\n")
     out = tmp_path / "out"
