@@ -1,4 +1,5 @@
-"""The ``biqs`` command line: ``biqs info | impulse | srs | frf | reproduce | study``.
+"""The ``biqs`` command line: ``biqs info | impulse | srs | frf | reproduce | study``,
+``biqs sensitivity | robustness``.
 
 The commands only parse, call the library and print.  Bad input — an unknown
 flag, an unknown config key, a value out of range, a geometry that breaks, a
@@ -14,7 +15,7 @@ Layout: :mod:`~biqs.cli.options` (shared options, config loading),
 warnings, number formatting), :mod:`~biqs.cli.progress` (progress bars) and one
 module per command (:mod:`~biqs.cli.info`, :mod:`~biqs.cli.impulse`,
 :mod:`~biqs.cli.srs`, :mod:`~biqs.cli.frf`, :mod:`~biqs.cli.reproduce`,
-:mod:`~biqs.cli.study`).
+:mod:`~biqs.cli.study`, :mod:`~biqs.cli.sensitivity`, :mod:`~biqs.cli.robustness`).
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ import click
 
 from .. import __version__
 from ..errors import BiqsError
-from . import frf, impulse, info, reproduce, srs, study
+from . import frf, impulse, info, reproduce, robustness, sensitivity, srs, study
 from .messages import CliError, one_line, warnings_as_lines
 from .options import PARAM_KEYS, build_params
 
@@ -41,7 +42,7 @@ def cli(ctx: click.Context) -> None:
 
 
 for _command in (info.info, impulse.impulse, srs.srs, frf.frf, reproduce.reproduce,
-                 study.study):
+                 study.study, sensitivity.sensitivity, robustness.robustness):
     cli.add_command(_command)
 del _command        # the one click group of this module is ``cli`` (docs find it by type)
 

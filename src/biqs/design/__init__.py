@@ -15,6 +15,11 @@
 * :mod:`biqs.design.space` — :class:`DesignSpace`: which designs, chunk by chunk.
 * :mod:`biqs.design.config` — :class:`StudyConfig` and its TOML file.
 * :mod:`biqs.design.study` — :func:`run_study`: the engine (serial or Dask).
+* :mod:`biqs.design.sobol` — :func:`sensitivity`: Sobol' indices of the metrics.
+* :mod:`biqs.design.monte_carlo` — :func:`robustness`: Monte Carlo over the
+  impulse and the tolerances of one design.
+* :mod:`biqs.design.uq_config` — their ``[sensitivity]``, ``[uncertainty]``
+  and ``[constraints]`` tables.
 * :mod:`biqs.design.store` — the study's zarr store, :func:`open_study`,
   :func:`export_netcdf`.
 """
@@ -26,7 +31,13 @@ from .space import DesignSpace
 from .config import FrequencySettings, ImpulseSettings, StudyConfig, load_config, parse_config
 from .store import export_netcdf, open_study
 from .study import StudySummary, run_study
+from .uq_config import (RobustnessConfig, SensitivityConfig, load_robustness_config,
+                        load_sensitivity_config)
+from .sobol import SobolResult, sensitivity
+from .monte_carlo import RobustnessResult, robustness
 
 __all__ = ["impulse_metrics", "periodic_metrics", "MetricBatch", "METRICS", "STATUS",
            "DesignSpace", "StudyConfig", "ImpulseSettings", "FrequencySettings", "load_config",
-           "parse_config", "run_study", "StudySummary", "open_study", "export_netcdf"]
+           "parse_config", "run_study", "StudySummary", "open_study", "export_netcdf",
+           "sensitivity", "SobolResult", "SensitivityConfig", "load_sensitivity_config",
+           "robustness", "RobustnessResult", "RobustnessConfig", "load_robustness_config"]

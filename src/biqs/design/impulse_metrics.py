@@ -111,7 +111,7 @@ def _stroke_of_extremes(model, top: np.ndarray, bottom: np.ndarray
 
 
 def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
-                    form: str = "exact", impulse: float = 0.6, on: str = "m1",
+                    form: str = "exact", impulse: ArrayLike = 0.6, on: str = "m1",
                     t_end: float = 10.0, dt: float = 0.005, backend: str = "auto"
                     ) -> MetricBatch:
     """Impulse metrics (Section 4.6) and stroke of ``B`` designs.
@@ -124,8 +124,8 @@ def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
         The BIQS of each design, or its equivalent SMD (``Cd = g0``, ``k = a1``).
     form : {"exact", "taylor", "taylor-linear-damping"}
         The BIQS model (ignored for the SMD).
-    impulse : float
-        Impulse ``I`` (N s) at ``t = 0`` (Eq. 17).
+    impulse : float or array_like (B,)
+        Impulse ``I`` (N s) at ``t = 0`` (Eq. 17), one for all designs or one each.
     on : {"m1", "m2"}
         The mass the impulse hits.
     t_end, dt : float
@@ -179,6 +179,10 @@ def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
                              "use backend='numpy'", field="backend", value=backend,
                              limit=("numpy",))
     params, status, message = design_params(designs)
+    impulse = as_real_array("impulse", impulse, max_ndim=1)
+    if impulse.ndim == 1 and impulse.size != status.size:
+        raise ParameterError(f"impulse has {impulse.size} values for {status.size} designs",
+                             field="impulse", value=impulse.size, limit=status.size)
     values = {m.name: np.full(status.size, np.nan) for m in IMPULSE_METRICS}
     todo = [i for i in range(status.size) if status[i] == STATUS_OK]
     run = _numba_metrics if backend == "numba" else _numpy_metrics
@@ -190,12 +194,13 @@ def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
 
 def _numpy_metrics(params: list[Params | None], todo: list[int], values: dict[str, np.ndarray],
                    status: np.ndarray, message: np.ndarray, *, isolator: str, form: str,
-                   impulse: float, on: str, t_end: float, dt: float) -> None:
+                   impulse: np.ndarray, on: str, t_end: float, dt: float) -> None:
     """The reference: :func:`biqs.impulse_response` on the designs ``todo`` (in place)."""
-    kwargs = {"impulse": impulse, "impulse_m2": 0.0} if on == "m1" else \
-        {"impulse": 0.0, "impulse_m2": impulse}
     todo = list(todo)
     while todo:
+        dose = impulse if impulse.ndim == 0 else impulse[todo]
+        kwargs = {"impulse": dose, "impulse_m2": 0.0} if on == "m1" else \
+            {"impulse": 0.0, "impulse_m2": dose}
         model = _model([params[i] for i in todo], isolator, form)
         try:
             r = impulse_response(model, t_end=t_end, dt=dt, progress=False, **kwargs)
@@ -228,12 +233,12 @@ def _steps(t_end: float, dt: float) -> int:
 
 def _numba_metrics(params: list[Params | None], todo: list[int], values: dict[str, np.ndarray],
                    status: np.ndarray, message: np.ndarray, *, isolator: str, form: str,
-                   impulse: float, on: str, t_end: float, dt: float) -> None:
+                   impulse: np.ndarray, on: str, t_end: float, dt: float) -> None:
     """The compiled kernel on the designs ``todo`` (in place), metrics as the reference's."""
     from .stream import stream_impulse
 
     n_steps = _steps(t_end, dt)
-    impulse = float(as_real_array("impulse", impulse, max_ndim=0))
+    impulse = impulse if impulse.ndim == 0 else impulse[todo]
     model = _model([params[i] for i in todo], isolator, form)
     check_step_size(model, float(dt))
     m1, m2 = np.asarray(model.m1, dtype=float), np.asarray(model.m2, dtype=float)
