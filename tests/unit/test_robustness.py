@@ -172,3 +172,21 @@ def test_cli_bad_config_is_one_line(tmp_path, capsys):
                           str(tmp_path / "out")], capsys)
     assert code == 2 and err.count("\n") == 1 and "'gauss'" in err and "r.toml" in err
     assert not (tmp_path / "out" / "robustness.json").exists()
+
+
+@pytest.mark.parametrize("backend", ["numpy", "numba"])
+def test_impulse_metrics_take_one_impulse_per_design(backend):
+    from biqs.design import impulse_metrics
+
+    designs = {"k": np.array([1000.0, 1200.0, 1400.0])}
+    doses = np.array([0.3, 0.6, 5.0])               # the last leaves the linkage's range
+    both = impulse_metrics(designs, impulse=doses, t_end=1.0, backend=backend)
+    for i, dose in enumerate(doses):
+        one = impulse_metrics({"k": designs["k"][i:i + 1]}, impulse=dose, t_end=1.0,
+                              backend=backend)
+        assert both.status[i] == one.status[0]
+        np.testing.assert_allclose(both.values["max_abs_u"][i], one.values["max_abs_u"][0],
+                                   rtol=1e-12)
+    assert list(both.status) == [0, 0, 1]
+    with pytest.raises(ParameterError, match="impulse has 2 values for 3 designs"):
+        impulse_metrics(designs, impulse=doses[:2], backend=backend)

@@ -273,8 +273,9 @@ def sensitivity(config: SensitivityConfig | Mapping[str, Any],
     ...                       "frequency": {"omega": [1.0, 30.0, 40], "harmonics": 1},
     ...                       "sensitivity": {"samples": 64, "metrics": ["natural_frequency"]}},
     ...                      progress=False)
-    >>> round(result.index("natural_frequency", "k")["ST"], 2)
-    1.0
+    >>> ix = {p: result.index("natural_frequency", p)["ST"] for p in result.parameters}
+    >>> ix["k"] > 0.9, ix["c"]          # Eq. (22) has k, not c
+    (True, 0.0)
     """
     if not isinstance(config, SensitivityConfig):
         config = parse_sensitivity_config(dict(config))
