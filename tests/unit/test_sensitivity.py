@@ -133,3 +133,21 @@ def test_cli_bad_config_is_one_line(tmp_path, capsys):
                           str(tmp_path / "out")], capsys)
     assert code == 2 and err.count("\n") == 1
     assert "unknown metric 'max_abs_uu'" in err and "s.toml" in err
+
+
+def test_choices_and_integer_ranges_are_sampled_as_the_study_maps_them():
+    from biqs.design.sobol import design_table
+    from biqs.design.uq_config import parse_sensitivity_config
+
+    config = parse_sensitivity_config({"space": {"ranges": {"n": [2, 4], "c": [0.5, 1.5]},
+                                                 "choices": {"kb": [0.0, 50.0]}},
+                                       "fixed": {"k": 1300.0}})
+    unit = sobol_samples(config.study.space.dimensions, 64)
+    designs = design_table(config.study.space, unit)
+    assert set(np.unique(designs["n"])) == {2, 3, 4}
+    assert set(np.unique(designs["kb"])) == {0.0, 50.0}
+    assert np.all(designs["k"] == 1300.0) and designs["c"].min() >= 0.5
+    # the same mapping as the study's DesignSpace for the same unit coordinates
+    space = config.study.space
+    np.testing.assert_array_equal(designs["n"], space._value("n", unit[:, 0]))
+    np.testing.assert_array_equal(designs["kb"], space._value("kb", unit[:, 2]))

@@ -1,4 +1,4 @@
-"""``biqs robustness CONFIG.toml --out DIR``: Monte Carlo robustness (:func:`biqs.design.robustness`).
+"""``biqs robustness CONFIG.toml --out DIR``: Monte Carlo (:func:`biqs.design.robustness`).
 
 Writes ``DIR/robustness.json`` (percentiles per metric, exceedance
 probabilities per constraint), ``DIR/robustness.csv`` (every sample) and

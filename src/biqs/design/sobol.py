@@ -41,8 +41,8 @@ from .study import MAX_CHUNK, PERIODIC_CHUNK, PERIODIC_DESIGN_SECONDS, _settings
     study_metrics
 from .uq_config import SensitivityConfig, parse_sensitivity_config
 
-__all__ = ["SobolResult", "sobol_samples", "sobol_indices", "sensitivity", "design_table", "evaluate", "plot_sobol",
-           "CONFIDENCE"]
+__all__ = ["SobolResult", "sobol_samples", "sobol_indices", "sensitivity", "design_table",
+           "evaluate", "plot_sobol", "CONFIDENCE"]
 
 #: Confidence level of the bootstrap intervals.
 CONFIDENCE = 0.95
