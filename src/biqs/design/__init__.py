@@ -17,6 +17,11 @@
 * :mod:`biqs.design.study` — :func:`run_study`: the engine (serial or Dask).
 * :mod:`biqs.design.objectives` and :mod:`biqs.design.optimize` —
   :func:`optimize`: the best design or a Pareto front under metric limits.
+* :mod:`biqs.design.sobol` — :func:`sensitivity`: Sobol' indices of the metrics.
+* :mod:`biqs.design.monte_carlo` — :func:`robustness`: Monte Carlo over the
+  impulse and the tolerances of one design.
+* :mod:`biqs.design.uq_config` — their ``[sensitivity]``, ``[uncertainty]``
+  and ``[constraints]`` tables.
 * :mod:`biqs.design.store` — the study's zarr store, :func:`open_study`,
   :func:`export_netcdf`.
 """
@@ -31,9 +36,15 @@ from .study import StudySummary, run_study
 from .objectives import (Constraint, OptimizationConfig, load_optimization_config,
                          parse_optimization_config)
 from .optimize import OptimizationResult, optimize, reference_metrics
+from .uq_config import (RobustnessConfig, SensitivityConfig, load_robustness_config,
+                        load_sensitivity_config)
+from .sobol import SobolResult, sensitivity
+from .monte_carlo import RobustnessResult, robustness
 
 __all__ = ["impulse_metrics", "periodic_metrics", "MetricBatch", "METRICS", "STATUS",
            "DesignSpace", "StudyConfig", "ImpulseSettings", "FrequencySettings", "load_config",
            "parse_config", "run_study", "StudySummary", "open_study", "export_netcdf",
            "optimize", "OptimizationResult", "OptimizationConfig", "Constraint",
-           "load_optimization_config", "parse_optimization_config", "reference_metrics"]
+           "load_optimization_config", "parse_optimization_config", "reference_metrics",
+           "sensitivity", "SobolResult", "SensitivityConfig", "load_sensitivity_config",
+           "robustness", "RobustnessResult", "RobustnessConfig", "load_robustness_config"]

@@ -75,6 +75,18 @@ class Constraint:
                                  field=f"constraints.{self.metric}", value=self.max,
                                  limit=self.min)
 
+    def violated(self, values: "np.ndarray") -> "np.ndarray":
+        """Where ``values`` (any shape) break the bound (NaN compares as not broken)."""
+        import numpy as np
+
+        values = np.asarray(values)
+        bad = np.zeros(values.shape, dtype=bool)
+        if self.min is not None:
+            bad |= values < self.min
+        if self.max is not None:
+            bad |= values > self.max
+        return bad
+
     def describe(self) -> str:
         """``"max_abs_u <= 0.035"``, ``"4 <= natural_frequency <= 9"``."""
         if self.min is None:
@@ -82,6 +94,31 @@ class Constraint:
         if self.max is None:
             return f"{self.metric} >= {self.min:g}"
         return f"{self.min:g} <= {self.metric} <= {self.max:g}"
+
+
+def parse_constraints(constraints: dict, source: str) -> tuple[Constraint, ...]:
+    """The ``[constraints]`` table, ``metric = { min = ..., max = ... }``, as Constraints.
+
+    The one parser of that table (optimisation and robustness); whether each
+    metric is known and computed is the caller's check.
+    """
+    bounds = []
+    for metric, bound in constraints.items():
+        if isinstance(bound, dict) and set(bound) - {"min", "max"}:
+            key = sorted(set(bound) - {"min", "max"})[0]
+            raise ParameterError(f"unknown key constraints.{metric}.{key} in {source}; a "
+                                 f"constraint takes min and max", field=f"constraints.{metric}",
+                                 value=key, limit=("min", "max"))
+        if not isinstance(bound, dict):
+            raise ParameterError(f"constraints.{metric} in {source} must be a table "
+                                 f"{{ min = ..., max = ... }}, got {plain(bound)}",
+                                 field=f"constraints.{metric}", value=bound)
+        try:
+            bounds.append(Constraint(metric, bound.get("min"), bound.get("max")))
+        except ParameterError as exc:
+            raise ParameterError(f"{exc} (in {source})", field=exc.field, value=exc.value,
+                                 limit=exc.limit) from None
+    return tuple(bounds)
 
 
 @dataclass(frozen=True)
@@ -225,17 +262,7 @@ def parse_optimization_config(data: dict[str, Any], source: str = "python",
             raise ParameterError(f"objective.{sense} in {source} must be a list of metric names,"
                                  f" got {plain(names)}", field=f"objective.{sense}", value=names)
         objectives += [(name, sense) for name in names]
-    bounds = []
-    for metric, bound in constraints.items():
-        if not isinstance(bound, dict) or set(bound) - {"min", "max"}:
-            raise ParameterError(f"constraints.{metric} in {source} must be a table "
-                                 f"{{ min = ..., max = ... }}, got {plain(bound)}",
-                                 field=f"constraints.{metric}", value=bound)
-        try:
-            bounds.append(Constraint(metric, bound.get("min"), bound.get("max")))
-        except ParameterError as exc:
-            raise ParameterError(f"{exc} (in {source})", field=exc.field, value=exc.value,
-                                 limit=exc.limit) from None
+    bounds = parse_constraints(constraints, source)
     unknown = sorted(set(optimizer) - set(_OPTIMIZER))
     if unknown:
         raise ParameterError(f"unknown key optimizer.{unknown[0]} in {source}; the keys of "
