@@ -50,7 +50,8 @@ from .impulse_metrics import ISOLATORS, impulse_metrics
 from .periodic_metrics import periodic_metrics
 from .space import DesignSpace
 
-__all__ = ["StudyConfig", "ImpulseSettings", "FrequencySettings", "load_config", "parse_config"]
+__all__ = ["StudyConfig", "ImpulseSettings", "FrequencySettings", "load_config", "parse_config",
+           "read_toml"]
 
 _IMPULSE_DEFAULTS = {k: p.default for k, p in inspect.signature(impulse_metrics).parameters.items()
                      if p.kind is p.KEYWORD_ONLY}
@@ -303,6 +304,23 @@ def _parse(data: dict[str, Any], source: str, folder: Path | None) -> StudyConfi
                        source=source)
 
 
+def read_toml(path: str | Path, what: str = "study config") -> dict[str, Any]:
+    """The table of a TOML file, or a ParameterError naming the file and why.
+
+    The one reader of the design configs (study, optimisation, sensitivity,
+    robustness); ``what`` names the kind of file in the message.
+    """
+    path = Path(path)
+    try:
+        return tomllib.loads(path.read_bytes().decode("utf-8"))
+    except OSError as exc:
+        raise ParameterError(f"cannot read the {what} {path}: {exc.strerror}",
+                             field="config", value=str(path)) from None
+    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise ParameterError(f"the {what} {path} is not valid TOML: {exc}",
+                             field="config", value=str(path)) from None
+
+
 def load_config(path: str | Path) -> StudyConfig:
     """Read and validate a study's TOML file (:func:`parse_config`).
 
@@ -312,12 +330,4 @@ def load_config(path: str | Path) -> StudyConfig:
         The file cannot be read, is not TOML, or breaks the schema (naming the key).
     """
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_bytes().decode("utf-8"))
-    except OSError as exc:
-        raise ParameterError(f"cannot read the study config {path}: {exc.strerror}",
-                             field="config", value=str(path)) from None
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise ParameterError(f"the study config {path} is not valid TOML: {exc}",
-                             field="config", value=str(path)) from None
-    return parse_config(data, source=str(path), folder=path.parent)
+    return parse_config(read_toml(path), source=str(path), folder=path.parent)

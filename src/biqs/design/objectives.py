@@ -24,14 +24,13 @@ periodic ones ``[frequency]``).  Every error is one
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from .._validation import plain
 from ..errors import ParameterError
-from .config import StudyConfig, parse_config
+from .config import StudyConfig, parse_config, read_toml
 from .metrics import IMPULSE_METRICS, METRICS
 from .study import study_metrics
 
@@ -282,12 +281,5 @@ def load_optimization_config(path: str | Path) -> OptimizationConfig:
         The file cannot be read, is not TOML, or breaks the schema (naming the key).
     """
     path = Path(path)
-    try:
-        data = tomllib.loads(path.read_bytes().decode("utf-8"))
-    except OSError as exc:
-        raise ParameterError(f"cannot read the optimisation config {path}: {exc.strerror}",
-                             field="config", value=str(path)) from None
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise ParameterError(f"the optimisation config {path} is not valid TOML: {exc}",
-                             field="config", value=str(path)) from None
+    data = read_toml(path, "optimisation config")
     return parse_optimization_config(data, source=str(path), folder=path.parent)

@@ -28,14 +28,13 @@ Every error is one :class:`~biqs.errors.ParameterError` naming the key and file.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
 from .._validation import plain
 from ..errors import ParameterError
-from .config import StudyConfig, parse_config
+from .config import StudyConfig, parse_config, read_toml
 from .metrics import METRICS, PARAMETERS, PERIODIC_METRICS
 from .objectives import Constraint, parse_constraints
 from .study import study_metrics
@@ -305,14 +304,7 @@ def parse_robustness_config(data: dict[str, Any], source: str = "python",
 
 def _read(path: str | Path) -> tuple[dict, Path]:
     path = Path(path)
-    try:
-        return tomllib.loads(path.read_bytes().decode("utf-8")), path
-    except OSError as exc:
-        raise ParameterError(f"cannot read the config {path}: {exc.strerror}", field="config",
-                             value=str(path)) from None
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise ParameterError(f"the config {path} is not valid TOML: {exc}", field="config",
-                             value=str(path)) from None
+    return read_toml(path, "config"), path
 
 
 def load_sensitivity_config(path: str | Path) -> SensitivityConfig:
