@@ -49,3 +49,23 @@ def test_bad_arguments_name_themselves():
         impulse_metrics({"q": [1.0]})
     with pytest.raises(biqs.ParameterError, match="isolator must be"):
         impulse_metrics({"k": [1.0]}, isolator="x")
+
+
+def test_a_design_with_nothing_to_refine_matches_the_loop():
+    """Found by the robustness tests: a heavily damped design on a coarse grid left the
+    batched refiner an empty Newton batch, which failed formatting its message."""
+    design = dict(m1=[2.0], m2=[100.0], k=[1062.186], n=[2], theta0=[0.67773], l=[0.113828],
+                  c=[1.10753], Cd=[14.848], kb=[0.0])
+    batched = periodic_metrics(design, omega=(1, 30, 20), harmonics=1)
+    loop = periodic_metrics(design, omega=(1, 30, 20), harmonics=1, backend="loop")
+    assert list(batched.status) == list(loop.status) == [STATUS_OK]
+    for name, value in loop.values.items():
+        np.testing.assert_allclose(batched.values[name], value, rtol=1e-6, equal_nan=True)
+
+
+def test_newton_on_no_problem_returns_an_empty_result():
+    from biqs.solvers.nonlinear import newton
+
+    result = newton(lambda X, idx, jacobian=True: (X, np.eye(2)[None].repeat(len(X), 0))
+                    if jacobian else X, np.zeros((0, 2)))
+    assert result.x.shape == (0, 2) and result.success.size == 0 and result.all_converged

@@ -104,7 +104,9 @@ def _bordered(fun: Fun, border: Border) -> Fun:
 
 
 def _finish(x, success, iterations, norm, n_eval, solver, raise_on_failure, tol):
-    if np.all(success):
+    if success.size == 0:
+        message = "no problem to solve"
+    elif np.all(success):
         message = f"converged: max ||F|| = {np.max(norm):.3g} <= tol = {tol:.3g}"
     else:
         bad = np.flatnonzero(~success)
