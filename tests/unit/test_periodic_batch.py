@@ -132,3 +132,21 @@ def test_compiled_force_equals_the_numpy_path():
         b.jacobian).max())
     with pytest.raises(biqs.ParameterError, match="kernel must be one of numba, numpy"):
         BatchHarmonicBalance(model, 3, 2.0, kernel="c")
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="the compiled Newton needs numba")
+def test_compiled_newton_takes_the_iterates_of_newton():
+    from biqs.design.batch_newton import compiled_newton
+    from biqs.solvers.nonlinear import newton
+    bhb = BatchHarmonicBalance(biqs.BIQS(DESIGNS), 3, 2.0)
+    rng = np.random.default_rng(3)
+    design = rng.integers(0, len(DESIGNS), 60)
+    omega = rng.uniform(1.0, 20.0, 60)
+    x0 = bhb.linear_guess(omega, design) * rng.uniform(0.3, 3.0, (60, 1))
+    ref = newton(bhb.equations(omega, design), x0, tol=1e-10, f_scale=2.0, max_iter=4,
+                 raise_on_failure=False)
+    got = compiled_newton(bhb, omega, design, x0, 1e-10, max_iter=4)
+    assert 0 < ref.success.sum() and not ref.success.all()   # both outcomes are compared
+    np.testing.assert_array_equal(got.success, ref.success)
+    np.testing.assert_array_equal(got.iterations, ref.iterations)
+    np.testing.assert_allclose(got.x[ref.success], ref.x[ref.success], rtol=1e-9, atol=1e-13)

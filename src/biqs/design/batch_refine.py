@@ -27,6 +27,7 @@ from ..analysis.curves import JUMP_FRACTION, PROBE_RESIDUAL
 from ..solvers.harmonic_balance import half_peak_to_peak
 from ..solvers.nonlinear import newton
 from .batch_hb import BatchHarmonicBalance
+from .batch_newton import compiled_newton
 
 __all__ = ["Candidates", "refine_maxima", "quantities", "QUANTITY_INDEX", "SEARCH_TOLERANCE"]
 
@@ -108,9 +109,13 @@ class _Probe:
         xs, ws = self.xs[rows], self.ws[rows]
         omega, x0 = z_pred[:, -1] * ws, z_pred[:, :-1] * xs
         design = cand.design[rows]
-        solve = newton(self.bhb.equations(omega, design), x0, tol=PROBE_RESIDUAL,
-                       max_iter=_PROBE_ITERATIONS, f_scale=abs(self.bhb.force_amplitude),
-                       raise_on_failure=False)
+        if self.bhb.kernel == "numba":
+            solve = compiled_newton(self.bhb, omega, design, x0, PROBE_RESIDUAL,
+                                    _PROBE_ITERATIONS)
+        else:
+            solve = newton(self.bhb.equations(omega, design), x0, tol=PROBE_RESIDUAL,
+                           max_iter=_PROBE_ITERATIONS, f_scale=abs(self.bhb.force_amplitude),
+                           raise_on_failure=False)
         moved = np.linalg.norm(solve.x / xs - z_pred[:, :-1], axis=1)
         ok = solve.success & (moved <= JUMP_FRACTION * np.linalg.norm(right - left, axis=1))
         values = quantities(solve.x, self.bhb.harmonics)[r, cand.quantity[rows]]

@@ -36,6 +36,7 @@ from ..errors import ConvergenceError, GeometryLimitError
 from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.nonlinear import newton
 from .batch_hb import BatchHarmonicBalance
+from .batch_newton import compiled_newton
 from .metrics import STATUS_LINKAGE_LIMIT, STATUS_NOT_CONVERGED, STATUS_OK
 
 __all__ = ["BatchCurves", "batch_sweep", "batch_solve", "batch_solve_from", "LANDING_BLOCK"]
@@ -75,8 +76,12 @@ def batch_solve(bhb: BatchHarmonicBalance, omega: np.ndarray, design: np.ndarray
 
     The scales are those of :func:`biqs.analysis.sweep.solve_points` (the
     linear response at each problem's frequency); returns the
-    :class:`~biqs.solvers.nonlinear.SolveResult`.
+    :class:`~biqs.solvers.nonlinear.SolveResult`.  The exact BIQS with numba
+    takes :func:`~biqs.design.batch_newton.compiled_newton` (the same
+    iterates, without a numpy pass per iteration).
     """
+    if bhb.kernel == "numba":
+        return compiled_newton(bhb, omega, design, x0, tol, max_iter)
     xs, fs = bhb.scales(omega, design)
     return newton(bhb.equations(omega, design), x0, tol=tol, max_iter=max_iter, x_scale=xs,
                   f_scale=fs, raise_on_failure=False)

@@ -1,0 +1,226 @@
+"""Newton's method on the HB equations of the exact BIQS, one compiled loop over problems.
+
+:func:`biqs.solvers.nonlinear.newton` solves a batch of problems with one
+numpy pass per iteration and per backtrack; in a sweep of many designs most
+rounds end with a few problems that need many iterations at a fold, and
+their passes cost Python overhead, not arithmetic.  :func:`compiled_newton`
+runs the *same* iteration for every problem independently in compiled code
+(numba): the Galerkin residual and Jacobian of
+:meth:`BatchHarmonicBalance.evaluate
+<biqs.design.batch_hb.BatchHarmonicBalance.evaluate>` (Section 3.2, the
+exact force of Eqs. 13-14, 23 as in :mod:`biqs.design.batch_force`), the
+Newton step by Gaussian elimination with partial pivoting, and the
+backtracking line search of ``newton`` (merit ``||F / f_scale||_2**2``,
+sufficient decrease ``1 - 1e-4 lam``, the step halved at most
+``max_backtracks`` times; a problem with no acceptable step stops).  The
+iterates agree with ``newton``'s to rounding; the tests check the solutions
+and successes against it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..solvers.nonlinear import SolveResult
+from .batch_force import numba
+
+__all__ = ["compiled_newton"]
+
+
+def _residual(x, omega, A, S, Sd, SD1, Pj, d2, c, m1, m2, kb, free, gs, jac, R, J,
+              u, du, q, g, h):                              # pragma: no cover - compiled
+    """Residual ``R`` (2n7,) and, when ``jac``, Jacobian ``J`` of one problem at ``x``."""
+    n7, M = Pj.shape
+    s0, hh, l2, cD, kn, kc, lc, K2, Cd = c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]
+    for m in range(M):
+        acc = 0.0
+        accd = 0.0
+        for j in range(n7):
+            cu = x[j] - x[n7 + j]
+            acc += S[m, j] * cu
+            accd += Sd[m, j] * cu
+        u[m] = acc
+        du[m] = accd * omega
+    for m in range(M):
+        dd = u[m] * hh
+        s = s0 - dd
+        r2 = l2 - s * s
+        r = np.sqrt(r2)
+        D = cD / r2 + Cd
+        G = K2 * s * (dd * (s0 + s) / (r + lc)) / r
+        q[m] = D * du[m] + G
+        g[m] = -2.0 * hh * cD * s / (r2 * r2) * du[m] + kc / (r2 * r) - kn
+        h[m] = D * omega
+    w2 = omega * omega
+    for i in range(n7):
+        qc = 0.0
+        for m in range(M):
+            qc += Pj[i, m] * q[m]
+        R[i] = m1 * w2 * d2[i] * x[i] + qc
+        R[n7 + i] = m2 * w2 * d2[i] * x[n7 + i] - qc + kb * x[n7 + i]
+    R[1] -= A
+    if free:
+        R[n7] = gs * (m1 * x[0] + m2 * x[n7])
+    if not jac:
+        return
+    for i in range(n7):
+        for j in range(n7):
+            acc = 0.0
+            for m in range(M):
+                acc += Pj[i, m] * (g[m] * S[m, j] + h[m] * SD1[m, j])
+            J[i, j] = acc
+            J[i, n7 + j] = -acc
+            J[n7 + i, j] = -acc
+            J[n7 + i, n7 + j] = acc
+        J[i, i] += m1 * w2 * d2[i]
+        J[n7 + i, n7 + i] += m2 * w2 * d2[i] + kb
+    if free:
+        for j in range(2 * n7):
+            J[n7, j] = 0.0
+        J[n7, 0] = gs * m1
+        J[n7, n7] = gs * m2
+
+
+def _solve(J, R, step, LU):                                  # pragma: no cover - compiled
+    """``step = J^-1 R`` by Gaussian elimination with partial pivoting (non-finite: 0)."""
+    n = R.size
+    for i in range(n):
+        for j in range(n):
+            LU[i, j] = J[i, j]
+        step[i] = R[i]
+    for k in range(n):
+        p = k
+        big = abs(LU[k, k])
+        for i in range(k + 1, n):
+            if abs(LU[i, k]) > big:
+                big, p = abs(LU[i, k]), i
+        if p != k:
+            for j in range(n):
+                LU[k, j], LU[p, j] = LU[p, j], LU[k, j]
+            step[k], step[p] = step[p], step[k]
+        for i in range(k + 1, n):
+            f = LU[i, k] / LU[k, k]
+            for j in range(k + 1, n):
+                LU[i, j] -= f * LU[k, j]
+            step[i] -= f * step[k]
+    for k in range(n - 1, -1, -1):
+        acc = step[k]
+        for j in range(k + 1, n):
+            acc -= LU[k, j] * step[j]
+        step[k] = acc / LU[k, k]
+    for i in range(n):
+        if not np.isfinite(step[i]):
+            step[i] = 0.0
+
+
+def _merit(R, fs):                                           # pragma: no cover - compiled
+    acc = 0.0
+    for i in range(R.size):
+        acc += (R[i] / fs) ** 2
+    return acc
+
+
+def _norm(R, fs):                                            # pragma: no cover - compiled
+    big = 0.0
+    for i in range(R.size):
+        v = abs(R[i] / fs)
+        if not v <= big:          # also NaN: the norm is then infinite
+            big = v if np.isfinite(v) else np.inf
+    return big
+
+
+def _newton(X, omega, design, A, S, Sd, SD1, Pj, d2, consts, m1, m2, kb, free, gs, fs, tol,
+            max_iter, max_backtracks, success, iterations, norm):   # pragma: no cover
+    K, n = X.shape
+    M = S.shape[0]
+    R, Rt, step, xt = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    J, Jt, LU = np.empty((n, n)), np.empty((n, n)), np.empty((n, n))
+    u, du, q, g, h = np.empty(M), np.empty(M), np.empty(M), np.empty(M), np.empty(M)
+    for k in range(K):
+        d = design[k]
+        c = consts[:, d]
+        x = X[k]
+        args = (S, Sd, SD1, Pj, d2, c, m1[d], m2[d], kb[d], free[d], gs[d])
+        _residual(x, omega[k], A, *args, True, R, J, u, du, q, g, h)
+        nk = _norm(R, fs)
+        it = 0
+        active = nk > tol
+        while active and it < max_iter:
+            _solve(J, R, step, LU)
+            merit0 = _merit(R, fs)
+            lam = 1.0
+            accepted = False
+            for bt in range(max_backtracks):
+                for i in range(n):
+                    xt[i] = x[i] - lam * step[i]
+                _residual(xt, omega[k], A, *args, bt == 0, Rt, Jt, u, du, q, g, h)
+                merit = _merit(Rt, fs)
+                if np.isfinite(merit) and merit <= (1.0 - 1e-4 * lam) * merit0:
+                    for i in range(n):
+                        x[i] = xt[i]
+                        R[i] = Rt[i]
+                    if bt == 0:
+                        for i in range(n):
+                            for j in range(n):
+                                J[i, j] = Jt[i, j]
+                    else:
+                        _residual(x, omega[k], A, *args, True, Rt, J, u, du, q, g, h)
+                    accepted = True
+                    break
+                lam *= 0.5
+            it += 1
+            nk = _norm(R, fs)
+            active = nk > tol and accepted
+        iterations[k] = it
+        norm[k] = nk
+        success[k] = nk <= tol
+
+
+if numba is not None:
+    _jit = numba.njit(cache=True, error_model="numpy")
+    _residual, _solve, _merit, _norm = (_jit(f) for f in (_residual, _solve, _merit, _norm))
+    _newton = _jit(_newton)
+else:                                                        # pragma: no cover
+    _newton = None
+
+
+def compiled_newton(bhb, omega: np.ndarray, design: np.ndarray, x0: np.ndarray, tol: float,
+                    max_iter: int = 50, max_backtracks: int = 12) -> SolveResult:
+    """:func:`~biqs.solvers.nonlinear.newton` on the problems ``(omega, design)`` (K,), compiled.
+
+    Parameters
+    ----------
+    bhb : BatchHarmonicBalance
+        Its ``kernel`` must be ``"numba"`` (the exact BIQS with numba installed).
+    omega, design : ndarray (K,)
+        Frequency and design of each problem.
+    x0 : ndarray (K, n)
+        Initial guesses.
+    tol : float
+        Convergence when ``max |R_i| / |A| <= tol`` (the residual scale of a sweep).
+    max_iter, max_backtracks : int
+        As for ``newton``.
+
+    Returns
+    -------
+    SolveResult
+        ``x``, ``success``, ``iterations`` and ``residual_norm`` per problem.
+    """
+    basis = bhb.basis
+    S = np.ascontiguousarray(basis.synthesis)
+    X = np.array(x0, dtype=float, order="C", copy=True)
+    K = X.shape[0]
+    success, iterations, norm = np.zeros(K, dtype=np.bool_), np.zeros(K, dtype=np.int64), \
+        np.zeros(K)
+    _newton(X, np.ascontiguousarray(omega, dtype=float), np.ascontiguousarray(design, np.int64),
+            bhb.force_amplitude, S, np.ascontiguousarray(basis.synthesis_derivative),
+            np.ascontiguousarray(S @ basis.derivative), np.ascontiguousarray(basis.projection),
+            np.ascontiguousarray(np.diagonal(basis.derivative2)), bhb._consts, bhb.m1, bhb.m2,
+            bhb.kb, bhb.free, np.ascontiguousarray(bhb.gauge_scale, dtype=float),
+            max(abs(bhb.force_amplitude), 1e-300), float(tol), int(max_iter),
+            int(max_backtracks), success, iterations, norm)
+    bad = np.flatnonzero(~success)
+    message = "converged" if bad.size == 0 else \
+        f"newton did not converge for {bad.size} of {K} problem(s)"
+    return SolveResult(x=X, success=success, iterations=iterations, residual_norm=norm,
+                       n_evaluations=int(iterations.sum()), message=message, solver="newton")
