@@ -150,3 +150,22 @@ def test_compiled_newton_takes_the_iterates_of_newton():
     np.testing.assert_array_equal(got.success, ref.success)
     np.testing.assert_array_equal(got.iterations, ref.iterations)
     np.testing.assert_allclose(got.x[ref.success], ref.x[ref.success], rtol=1e-9, atol=1e-13)
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="the batched homotopy needs the compiled Newton")
+@pytest.mark.parametrize("force", [2.0, 40.0])
+def test_batched_force_homotopy_is_the_single_design_one(force):
+    from biqs.analysis.sweep import solve_by_force_homotopy
+    from biqs.design.batch_sweep import batch_force_homotopy
+    model = biqs.BIQS(DESIGNS)
+    bhb = BatchHarmonicBalance(model, 3, force)
+    design = np.arange(len(DESIGNS))
+    x, reached, failed = batch_force_homotopy(bhb, 4.0, design, 1e-10)
+    for d in design:
+        one = solve_by_force_homotopy(HarmonicBalance(model.design(int(d)), 3, force),
+                                      np.array([4.0]), "newton", 1e-10)
+        assert reached[d] == one.success[0]
+        if reached[d]:
+            np.testing.assert_allclose(x[d], one.x[0], rtol=1e-9, atol=1e-13)
+        else:
+            assert failed[d].message == one.message

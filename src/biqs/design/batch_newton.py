@@ -21,10 +21,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..solvers.nonlinear import SolveResult
+from ..solvers.nonlinear import SolveResult, _finish
 from .batch_force import numba
 
-__all__ = ["compiled_newton"]
+__all__ = ["compiled_newton", "problem_result"]
 
 
 def _residual(x, omega, A, S, Sd, SD1, Pj, d2, c, m1, m2, kb, free, gs, jac, R, J,
@@ -141,20 +141,21 @@ def _newton(X, omega, design, A, S, Sd, SD1, Pj, d2, consts, m1, m2, kb, free, g
         c = consts[:, d]
         x = X[k]
         args = (S, Sd, SD1, Pj, d2, c, m1[d], m2[d], kb[d], free[d], gs[d])
-        _residual(x, omega[k], A, *args, True, R, J, u, du, q, g, h)
-        nk = _norm(R, fs)
+        Ak, fk = A[k], fs[k]
+        _residual(x, omega[k], Ak, *args, True, R, J, u, du, q, g, h)
+        nk = _norm(R, fk)
         it = 0
         active = nk > tol
         while active and it < max_iter:
             _solve(J, R, step, LU)
-            merit0 = _merit(R, fs)
+            merit0 = _merit(R, fk)
             lam = 1.0
             accepted = False
             for bt in range(max_backtracks):
                 for i in range(n):
                     xt[i] = x[i] - lam * step[i]
-                _residual(xt, omega[k], A, *args, bt == 0, Rt, Jt, u, du, q, g, h)
-                merit = _merit(Rt, fs)
+                _residual(xt, omega[k], Ak, *args, bt == 0, Rt, Jt, u, du, q, g, h)
+                merit = _merit(Rt, fk)
                 if np.isfinite(merit) and merit <= (1.0 - 1e-4 * lam) * merit0:
                     for i in range(n):
                         x[i] = xt[i]
@@ -164,12 +165,12 @@ def _newton(X, omega, design, A, S, Sd, SD1, Pj, d2, consts, m1, m2, kb, free, g
                             for j in range(n):
                                 J[i, j] = Jt[i, j]
                     else:
-                        _residual(x, omega[k], A, *args, True, Rt, J, u, du, q, g, h)
+                        _residual(x, omega[k], Ak, *args, True, Rt, J, u, du, q, g, h)
                     accepted = True
                     break
                 lam *= 0.5
             it += 1
-            nk = _norm(R, fs)
+            nk = _norm(R, fk)
             active = nk > tol and accepted
         iterations[k] = it
         norm[k] = nk
@@ -185,7 +186,8 @@ else:                                                        # pragma: no cover
 
 
 def compiled_newton(bhb, omega: np.ndarray, design: np.ndarray, x0: np.ndarray, tol: float,
-                    max_iter: int = 50, max_backtracks: int = 12) -> SolveResult:
+                    max_iter: int = 50, max_backtracks: int = 12,
+                    force_amplitude: np.ndarray | None = None) -> SolveResult:
     """:func:`~biqs.solvers.nonlinear.newton` on the problems ``(omega, design)`` (K,), compiled.
 
     Parameters
@@ -200,6 +202,9 @@ def compiled_newton(bhb, omega: np.ndarray, design: np.ndarray, x0: np.ndarray, 
         Convergence when ``max |R_i| / |A| <= tol`` (the residual scale of a sweep).
     max_iter, max_backtracks : int
         As for ``newton``.
+    force_amplitude : ndarray (K,), optional
+        The force ``A`` of each problem (default: ``bhb.force_amplitude``), which
+        also scales its residual (a force homotopy's steps).
 
     Returns
     -------
@@ -210,17 +215,26 @@ def compiled_newton(bhb, omega: np.ndarray, design: np.ndarray, x0: np.ndarray, 
     S = np.ascontiguousarray(basis.synthesis)
     X = np.array(x0, dtype=float, order="C", copy=True)
     K = X.shape[0]
+    A = np.full(K, bhb.force_amplitude) if force_amplitude is None else \
+        np.ascontiguousarray(np.broadcast_to(force_amplitude, (K,)), dtype=float)
     success, iterations, norm = np.zeros(K, dtype=np.bool_), np.zeros(K, dtype=np.int64), \
         np.zeros(K)
     _newton(X, np.ascontiguousarray(omega, dtype=float), np.ascontiguousarray(design, np.int64),
-            bhb.force_amplitude, S, np.ascontiguousarray(basis.synthesis_derivative),
+            A, S, np.ascontiguousarray(basis.synthesis_derivative),
             np.ascontiguousarray(S @ basis.derivative), np.ascontiguousarray(basis.projection),
             np.ascontiguousarray(np.diagonal(basis.derivative2)), bhb._consts, bhb.m1, bhb.m2,
             bhb.kb, bhb.free, np.ascontiguousarray(bhb.gauge_scale, dtype=float),
-            max(abs(bhb.force_amplitude), 1e-300), float(tol), int(max_iter),
+            np.maximum(np.abs(A), 1e-300), float(tol), int(max_iter),
             int(max_backtracks), success, iterations, norm)
-    bad = np.flatnonzero(~success)
-    message = "converged" if bad.size == 0 else \
-        f"newton did not converge for {bad.size} of {K} problem(s)"
-    return SolveResult(x=X, success=success, iterations=iterations, residual_norm=norm,
-                       n_evaluations=int(iterations.sum()), message=message, solver="newton")
+    return _finish(X, success, iterations, norm, int(iterations.sum()), "newton", False, tol)
+
+
+def problem_result(result: SolveResult, i: int, tol: float) -> SolveResult:
+    """The :class:`~biqs.solvers.nonlinear.SolveResult` of problem ``i`` of ``result`` alone.
+
+    Its message is the one :func:`~biqs.solvers.nonlinear.newton` gives that
+    problem solved alone (the error of a design that fails names it).
+    """
+    one = slice(i, i + 1)
+    return _finish(result.x[one], result.success[one], result.iterations[one],
+                   result.residual_norm[one], int(result.iterations[i]), "newton", False, tol)

@@ -30,16 +30,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..analysis.sweep import (SUBSTEP_HALVINGS, reach_backwards, solve_by_force_homotopy,
+from ..analysis.sweep import (HOMOTOPY_MAX_STEP, HOMOTOPY_MIN_STEP, HOMOTOPY_START,
+                              SUBSTEP_HALVINGS, reach_backwards, solve_by_force_homotopy,
                               solve_failure, solve_points)
 from ..errors import ConvergenceError, GeometryLimitError
 from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.nonlinear import newton
 from .batch_hb import BatchHarmonicBalance
-from .batch_newton import compiled_newton
+from .batch_newton import compiled_newton, problem_result
 from .metrics import STATUS_LINKAGE_LIMIT, STATUS_NOT_CONVERGED, STATUS_OK
 
-__all__ = ["BatchCurves", "batch_sweep", "batch_solve", "batch_solve_from", "LANDING_BLOCK"]
+__all__ = ["BatchCurves", "batch_sweep", "batch_solve", "batch_solve_from",
+           "batch_force_homotopy", "LANDING_BLOCK"]
 
 #: A backward landing looks for the next point solved from the linear response in blocks
 #: of this many frequencies (it is usually one of the next few).
@@ -85,6 +87,42 @@ def batch_solve(bhb: BatchHarmonicBalance, omega: np.ndarray, design: np.ndarray
     xs, fs = bhb.scales(omega, design)
     return newton(bhb.equations(omega, design), x0, tol=tol, max_iter=max_iter, x_scale=xs,
                   f_scale=fs, raise_on_failure=False)
+
+
+def batch_force_homotopy(bhb: BatchHarmonicBalance, omega: float, design: np.ndarray,
+                         tol: float) -> tuple[np.ndarray, np.ndarray]:
+    """Batched :func:`~biqs.analysis.sweep.solve_by_force_homotopy` at ``omega`` for ``design`` (K,).
+
+    Each design raises its force from :data:`~biqs.analysis.sweep.HOMOTOPY_START`
+    of ``A`` in its own steps (doubled after a success up to
+    :data:`~biqs.analysis.sweep.HOMOTOPY_MAX_STEP`, halved after a failure down
+    to :data:`~biqs.analysis.sweep.HOMOTOPY_MIN_STEP`), all designs' current
+    steps in one compiled Newton (:func:`~biqs.design.batch_newton.compiled_newton`,
+    the exact BIQS only).  Returns the solutions (K, n), whether the full
+    force was reached (K,), and the last failed solve of each design (the
+    :class:`~biqs.solvers.nonlinear.SolveResult` of its own problem; ``None``
+    where none failed), whose iterate and message make a design's error as
+    in the single-design homotopy.
+    """
+    K = design.size
+    w = np.full(K, float(omega))
+    x = bhb.linear_guess(w, design) * HOMOTOPY_START
+    fraction, step = np.zeros(K), np.full(K, HOMOTOPY_START)
+    live = np.ones(K, dtype=bool)
+    failed: list = [None] * K
+    while live.any():
+        k = np.flatnonzero(live)
+        trial = np.minimum(1.0, fraction[k] + step[k])
+        r = compiled_newton(bhb, w[k], design[k], x[k], tol,
+                            force_amplitude=trial * bhb.force_amplitude)
+        good, bad = k[r.success], k[~r.success]
+        for i in np.flatnonzero(~r.success):
+            failed[k[i]] = problem_result(r, i, tol)
+        fraction[good], x[good] = trial[r.success], r.x[r.success]
+        step[good] = np.minimum(2 * step[good], HOMOTOPY_MAX_STEP)
+        step[bad] *= 0.5
+        live[k] = (fraction[k] < 1.0) & (step[k] >= HOMOTOPY_MIN_STEP)
+    return x, fraction >= 1.0, failed
 
 
 def batch_solve_from(bhb: BatchHarmonicBalance, design: np.ndarray, w_from: np.ndarray,
@@ -153,7 +191,11 @@ class _Sweep:
         r = batch_solve(bhb, omega, design, bhb.linear_guess(omega, design), self.tol)
         ok = r.success & bhb.orbit_inside(r.x, design)
         self.X[ok, 0] = r.x[ok]
-        for d in np.flatnonzero(~ok):
+        rest = np.flatnonzero(~ok)
+        if rest.size and bhb.kernel == "numba":
+            self.first_by_homotopy(rest)
+            return
+        for d in rest:
             hb = self.single(int(d))
             again = solve_by_force_homotopy(hb, self.omega[:1], "newton", self.tol)
             try:
@@ -164,6 +206,19 @@ class _Sweep:
                 self.fail(int(d), exc)
                 continue
             self.X[d, 0] = again.x[0]
+
+    def first_by_homotopy(self, rest: np.ndarray) -> None:
+        """Point 0 of the designs ``rest`` by :func:`batch_force_homotopy` (compiled kernel)."""
+        bhb, w0 = self.bhb, float(self.omega[0])
+        x, reached, failed = batch_force_homotopy(bhb, w0, rest, self.tol)
+        inside = np.zeros(rest.size, dtype=bool)
+        inside[reached] = bhb.orbit_inside(x[reached], rest[reached])
+        self.X[rest[inside], 0] = x[inside]
+        for i in np.flatnonzero(reached & ~inside):
+            self.outside(int(rest[i]), 0, x[i])
+        for i in np.flatnonzero(~reached):
+            d = int(rest[i])
+            self.fail(d, solve_failure(self.single(d), w0, failed[i].x[0], failed[i], "newton"))
 
     def run(self) -> None:
         """Every later point of every design, all designs advancing together.
