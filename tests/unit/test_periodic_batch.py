@@ -169,3 +169,16 @@ def test_batched_force_homotopy_is_the_single_design_one(force):
             np.testing.assert_allclose(x[d], one.x[0], rtol=1e-9, atol=1e-13)
         else:
             assert failed[d].message == one.message
+
+
+@pytest.mark.parametrize("harmonics", [1, 3, 5])
+def test_compiled_amplitudes_are_half_peak_to_peak(harmonics):
+    from biqs.design.batch_amplitude import half_peak_to_peak_many
+    from biqs.solvers.harmonic_balance import half_peak_to_peak
+    rng = np.random.default_rng(harmonics)
+    c = rng.normal(size=(30, 4, 2 * harmonics + 1)) / (1 + np.arange(2 * harmonics + 1))
+    c[0, 0, 1] = np.nan
+    got, ref = half_peak_to_peak_many(c, harmonics), half_peak_to_peak(c, harmonics)
+    assert got.shape == ref.shape == (30, 4)
+    np.testing.assert_allclose(got, ref, rtol=1e-13)
+    assert np.isnan(got[0, 0])

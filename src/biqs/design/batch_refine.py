@@ -24,8 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..analysis.curves import JUMP_FRACTION, PROBE_RESIDUAL
-from ..solvers.harmonic_balance import half_peak_to_peak
 from ..solvers.nonlinear import newton
+from .batch_amplitude import half_peak_to_peak_many
 from .batch_hb import BatchHarmonicBalance
 from .batch_newton import compiled_newton
 
@@ -42,8 +42,8 @@ _PROBE_ITERATIONS = 12
 def quantities(x: np.ndarray, harmonics: int) -> np.ndarray:
     """``[A_y1, A_y2, T_d]`` of HB coefficients ``x`` (..., n), shape (..., 3)."""
     n = x.shape[-1] // 2
-    amp1 = half_peak_to_peak(x[..., :n], harmonics)
-    amp2 = half_peak_to_peak(x[..., n:], harmonics)
+    amp1 = half_peak_to_peak_many(x[..., :n], harmonics)
+    amp2 = half_peak_to_peak_many(x[..., n:], harmonics)
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.stack([amp1, amp2, amp2 / amp1], axis=-1)
 
