@@ -27,8 +27,8 @@ from .batch_force import numba
 __all__ = ["compiled_newton", "problem_result"]
 
 
-def _residual(x, omega, A, S, Sd, SD1, Pj, d2, c, m1, m2, kb, free, gs, jac, R, J,
-              u, du, q, g, h):                              # pragma: no cover - compiled
+def _residual(x, omega, A, S, Sd, FT, L, Pj, d2, c, m1, m2, kb, free, gs, jac, R, J,
+              u, du, q, g, h, spec):                              # pragma: no cover - compiled
     """Residual ``R`` (2n7,) and, when ``jac``, Jacobian ``J`` of one problem at ``x``."""
     n7, M = Pj.shape
     s0, hh, l2, cD, kn, kc, lc, K2, Cd = c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]
@@ -63,15 +63,25 @@ def _residual(x, omega, A, S, Sd, SD1, Pj, d2, c, m1, m2, kb, free, gs, jac, R, 
         R[n7] = gs * (m1 * x[0] + m2 * x[n7])
     if not jac:
         return
+    # the Jacobian from the harmonics 0..2N of g and h (BatchHarmonicBalance's product basis)
+    nq = FT.shape[0]
+    for p in range(nq):
+        ag, ah = 0.0, 0.0
+        for m in range(M):
+            ag += FT[p, m] * g[m]
+            ah += FT[p, m] * h[m]
+        spec[p] = ag
+        spec[nq + p] = ah
     for i in range(n7):
         for j in range(n7):
             acc = 0.0
-            for m in range(M):
-                acc += Pj[i, m] * (g[m] * S[m, j] + h[m] * SD1[m, j])
+            for p in range(2 * nq):
+                acc += spec[p] * L[p, i * n7 + j]
             J[i, j] = acc
             J[i, n7 + j] = -acc
             J[n7 + i, j] = -acc
             J[n7 + i, n7 + j] = acc
+    for i in range(n7):
         J[i, i] += m1 * w2 * d2[i]
         J[n7 + i, n7 + i] += m2 * w2 * d2[i] + kb
     if free:
@@ -129,20 +139,21 @@ def _norm(R, fs):                                            # pragma: no cover 
     return big
 
 
-def _newton(X, omega, design, A, S, Sd, SD1, Pj, d2, consts, m1, m2, kb, free, gs, fs, tol,
+def _newton(X, omega, design, A, S, Sd, FT, L, Pj, d2, consts, m1, m2, kb, free, gs, fs, tol,
             max_iter, max_backtracks, success, iterations, norm):   # pragma: no cover
     K, n = X.shape
     M = S.shape[0]
     R, Rt, step, xt = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     J, Jt, LU = np.empty((n, n)), np.empty((n, n)), np.empty((n, n))
     u, du, q, g, h = np.empty(M), np.empty(M), np.empty(M), np.empty(M), np.empty(M)
+    spec = np.empty(L.shape[0])
     for k in range(K):
         d = design[k]
         c = consts[:, d]
         x = X[k]
-        args = (S, Sd, SD1, Pj, d2, c, m1[d], m2[d], kb[d], free[d], gs[d])
+        args = (S, Sd, FT, L, Pj, d2, c, m1[d], m2[d], kb[d], free[d], gs[d])
         Ak, fk = A[k], fs[k]
-        _residual(x, omega[k], Ak, *args, True, R, J, u, du, q, g, h)
+        _residual(x, omega[k], Ak, *args, True, R, J, u, du, q, g, h, spec)
         nk = _norm(R, fk)
         it = 0
         active = nk > tol
@@ -154,7 +165,7 @@ def _newton(X, omega, design, A, S, Sd, SD1, Pj, d2, consts, m1, m2, kb, free, g
             for bt in range(max_backtracks):
                 for i in range(n):
                     xt[i] = x[i] - lam * step[i]
-                _residual(xt, omega[k], Ak, *args, bt == 0, Rt, Jt, u, du, q, g, h)
+                _residual(xt, omega[k], Ak, *args, bt == 0, Rt, Jt, u, du, q, g, h, spec)
                 merit = _merit(Rt, fk)
                 if np.isfinite(merit) and merit <= (1.0 - 1e-4 * lam) * merit0:
                     for i in range(n):
@@ -165,7 +176,7 @@ def _newton(X, omega, design, A, S, Sd, SD1, Pj, d2, consts, m1, m2, kb, free, g
                             for j in range(n):
                                 J[i, j] = Jt[i, j]
                     else:
-                        _residual(x, omega[k], Ak, *args, True, Rt, J, u, du, q, g, h)
+                        _residual(x, omega[k], Ak, *args, True, Rt, J, u, du, q, g, h, spec)
                     accepted = True
                     break
                 lam *= 0.5
@@ -221,7 +232,8 @@ def compiled_newton(bhb, omega: np.ndarray, design: np.ndarray, x0: np.ndarray, 
         np.zeros(K)
     _newton(X, np.ascontiguousarray(omega, dtype=float), np.ascontiguousarray(design, np.int64),
             A, S, np.ascontiguousarray(basis.synthesis_derivative),
-            np.ascontiguousarray(S @ basis.derivative), np.ascontiguousarray(basis.projection),
+            np.ascontiguousarray(bhb._fourier.T), np.ascontiguousarray(bhb._products),
+            np.ascontiguousarray(basis.projection),
             np.ascontiguousarray(np.diagonal(basis.derivative2)), bhb._consts, bhb.m1, bhb.m2,
             bhb.kb, bhb.free, np.ascontiguousarray(bhb.gauge_scale, dtype=float),
             np.maximum(np.abs(A), 1e-300), float(tol), int(max_iter),
