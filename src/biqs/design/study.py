@@ -50,7 +50,7 @@ CHUNK_MEMORY = 160 * 2**20
 #: (its peak, measured with tracemalloc, is 11.2 of them; tested).
 HISTORY_BYTES = 16 * 8
 #: Largest chunk (designs); the periodic metrics go in chunks of PERIODIC_CHUNK.
-MAX_CHUNK, PERIODIC_CHUNK = 8192, 64
+MAX_CHUNK, PERIODIC_CHUNK = 8192, 256
 #: Rough cost of the periodic metrics of one design (s, for the progress bar only).
 PERIODIC_DESIGN_SECONDS = 0.2
 
