@@ -9,7 +9,9 @@ HB3, exact model, 200 frequencies 0.3-30 rad/s, ``F = 2 cos wt``); the loop
 on a subset, its time scaled per design.  The result also gives the time of
 ``designs`` designs (``python benchmarks/bench_periodic.py 10000`` for the
 issue's 10^4) and the worst relative difference of every metric on the
-subset.
+subset.  ``python benchmarks/bench_periodic.py study 10000 2`` instead times
+a study of that many designs of the same distribution through
+:func:`biqs.design.run_study` on that many workers (the 2-core figure).
 """
 
 from __future__ import annotations
@@ -76,9 +78,33 @@ def run(count: int = 2000, loop_count: int = 20) -> dict:
     }
 
 
+def study(count: int = 10000, workers: int = 2) -> dict:
+    """Time ``run_study`` of ``count`` random designs (the same ranges) on ``workers``."""
+    import tempfile
+
+    from biqs.design import parse_config, run_study
+
+    config = parse_config({
+        "space": {"sampling": "random", "samples": count, "seed": 2026,
+                  "ranges": {"m1": [1.0, 4.0], "k": [800.0, 2000.0], "n": [2, 4],
+                             "theta0_deg": [20.0, 40.0], "l": [0.15, 0.25], "c": [0.02, 0.5],
+                             "Cd": [0.0, 0.2]}},
+        "frequency": {"omega": list(OMEGA), "force_amplitude": FORCE, "harmonics": HARMONICS}})
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.perf_counter()
+        summary = run_study(config, os.path.join(folder, "study.zarr"), workers=workers,
+                            progress=False)
+        elapsed = time.perf_counter() - start
+    return {"benchmark": "periodic study (HB3, exact, 200 frequencies) via run_study",
+            "designs": count, "workers": workers, "study_s": elapsed,
+            "per_design_s": elapsed / count, "summary": str(summary)}
+
+
 if __name__ == "__main__":
     import json
     import sys
 
-    args = [int(a) for a in sys.argv[1:]]
-    print(json.dumps(run(*args), indent=2))
+    if sys.argv[1:2] == ["study"]:
+        print(json.dumps(study(*[int(a) for a in sys.argv[2:]]), indent=2))
+    else:
+        print(json.dumps(run(*[int(a) for a in sys.argv[1:]]), indent=2))

@@ -9,8 +9,10 @@
 * :mod:`biqs.design.periodic_metrics` — natural frequency, resonance peaks and
   transmissibility of many designs; batched by :mod:`~biqs.design.batch_hb`
   (HB equations of many designs), :mod:`~biqs.design.batch_force` (the exact
-  force, compiled), :mod:`~biqs.design.batch_sweep` (sweeps),
-  :mod:`~biqs.design.batch_refine` (refined maxima) and
+  force, compiled), :mod:`~biqs.design.batch_newton` (Newton on them,
+  compiled), :mod:`~biqs.design.batch_sweep` (sweeps),
+  :mod:`~biqs.design.batch_refine` (refined maxima),
+  :mod:`~biqs.design.batch_amplitude` (the curves' amplitudes, compiled) and
   :mod:`~biqs.design.batch_periodic` (a chunk's metrics).
 * :mod:`biqs.design.space` — :class:`DesignSpace`: which designs, chunk by chunk.
 * :mod:`biqs.design.config` — :class:`StudyConfig` and its TOML file.

@@ -8,13 +8,17 @@ runs the *same* iteration for every problem independently in compiled code
 (numba): the Galerkin residual and Jacobian of
 :meth:`BatchHarmonicBalance.evaluate
 <biqs.design.batch_hb.BatchHarmonicBalance.evaluate>` (Section 3.2, the
-exact force of Eqs. 13-14, 23 as in :mod:`biqs.design.batch_force`), the
+exact force of Eqs. 13-14, 23 as in :mod:`biqs.design.batch_force`, the
+Jacobian from the harmonics ``0..2N`` of ``dQ/du`` and ``dQ/du'`` in its
+product basis), the
 Newton step by Gaussian elimination with partial pivoting, and the
 backtracking line search of ``newton`` (merit ``||F / f_scale||_2**2``,
 sufficient decrease ``1 - 1e-4 lam``, the step halved at most
 ``max_backtracks`` times; a problem with no acceptable step stops).  The
-iterates agree with ``newton``'s to rounding; the tests check the solutions
-and successes against it.
+iterates agree with ``newton``'s to rounding (but for an exactly singular
+Jacobian: ``newton`` then takes least-squares steps, this a zero step, so
+the problem stalls); the tests check the solutions, successes and
+iterations against it.
 """
 
 from __future__ import annotations

@@ -17,8 +17,10 @@ others:
    there is none, on the one a short backward sweep from the next such point
    reaches (:func:`~biqs.analysis.sweep.reach_backwards`, batched).
 
-The rare designs that need more — a force homotopy at the first frequency,
-or a backward landing that fails — take the single-design functions of
+The designs that need a force homotopy at the first frequency take
+:func:`batch_force_homotopy` (all at once, with the exact BIQS's compiled
+Newton, :mod:`biqs.design.batch_newton`; otherwise one by one); the rare
+backward landing that fails takes the single-design functions of
 :mod:`biqs.analysis.sweep`, so the semantics and the messages stay one.  A
 design whose orbit leaves the linkage's range, or that no solve reaches,
 stops with its status and message; the others go on.
