@@ -128,6 +128,22 @@ def _product_basis(basis: HarmonicBasis) -> tuple[np.ndarray, np.ndarray]:
     return F, np.concatenate([L, LD])
 
 
+def _sparse_columns(L: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The nonzero entries of each column of ``L`` (r, c): ``(rows, values)``, each (c, t).
+
+    Padded with row 0 and value 0 to the most nonzeros ``t`` of a column; an
+    entry below 1e-13 of the largest is rounding (the product basis of
+    :func:`_product_basis` has a few harmonics per entry).
+    """
+    keep = np.abs(L) > 1e-13 * np.max(np.abs(L))
+    t = max(int(keep.sum(axis=0).max()), 1)
+    rows, values = np.zeros((L.shape[1], t), dtype=np.int64), np.zeros((L.shape[1], t))
+    for e in range(L.shape[1]):
+        r = np.flatnonzero(keep[:, e])
+        rows[e, :r.size], values[e, :r.size] = r, L[r, e]
+    return rows, values
+
+
 class BatchHarmonicBalance:
     """HB equations of ``B`` designs under ``F(t) = A cos(w t)``, batched over problems.
 
@@ -175,6 +191,8 @@ class BatchHarmonicBalance:
         self.free = self.kb == 0.0
         self.gauge_scale = np.maximum(np.asarray(natural_frequencies(model)[1]), 1e-12) ** 2
         self._fourier, self._products = _product_basis(self.basis)
+        #: The nonzeros of the product basis per Jacobian entry (for the compiled Newton).
+        self.product_entries = _sparse_columns(self._products)
         if kernel not in KERNELS:
             raise ParameterError(f"kernel must be one of {', '.join(KERNELS)}, got {kernel!r}",
                                  field="kernel", value=kernel, limit=KERNELS)

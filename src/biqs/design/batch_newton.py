@@ -31,9 +31,9 @@ from .batch_force import numba
 __all__ = ["compiled_newton", "problem_result"]
 
 
-def _residual(x, omega, A, S, Sd, FT, L, Pj, d2, c, m1, m2, kb, free, gs, jac, R, J,
-              u, du, q, g, h, spec):                              # pragma: no cover - compiled
-    """Residual ``R`` (2n7,) and, when ``jac``, Jacobian ``J`` of one problem at ``x``."""
+def _residual(x, omega, A, S, Sd, Pj, d2, c, m1, m2, kb, free, gs, R, u, du, q, g, h
+              ):                                            # pragma: no cover - compiled
+    """Residual ``R`` (2 n7,) of one problem at ``x``; ``g = dQ/du``, ``h = w dQ/du'`` (M,) too."""
     n7, M = Pj.shape
     s0, hh, l2, cD, kn, kc, lc, K2, Cd = c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]
     for m in range(M):
@@ -65,10 +65,18 @@ def _residual(x, omega, A, S, Sd, FT, L, Pj, d2, c, m1, m2, kb, free, gs, jac, R
     R[1] -= A
     if free:
         R[n7] = gs * (m1 * x[0] + m2 * x[n7])
-    if not jac:
-        return
-    # the Jacobian from the harmonics 0..2N of g and h (BatchHarmonicBalance's product basis)
-    nq = FT.shape[0]
+
+
+def _jacobian(omega, FT, Lidx, Lval, d2, m1, m2, kb, free, gs, g, h, spec, J
+              ):                                            # pragma: no cover - compiled
+    """Jacobian ``J`` of the point whose ``g``, ``h`` the last :func:`_residual` left.
+
+    From the harmonics ``0..2N`` of ``g`` and ``h`` (``spec``), through the
+    nonzero entries of :class:`~biqs.design.batch_hb.BatchHarmonicBalance`'s
+    product basis (``Lidx``, ``Lval``: each entry of ``dQc/dc`` a few harmonics).
+    """
+    nq, M = FT.shape
+    n7 = d2.size
     for p in range(nq):
         ag, ah = 0.0, 0.0
         for m in range(M):
@@ -76,11 +84,13 @@ def _residual(x, omega, A, S, Sd, FT, L, Pj, d2, c, m1, m2, kb, free, gs, jac, R
             ah += FT[p, m] * h[m]
         spec[p] = ag
         spec[nq + p] = ah
+    w2 = omega * omega
     for i in range(n7):
         for j in range(n7):
+            e = i * n7 + j
             acc = 0.0
-            for p in range(2 * nq):
-                acc += spec[p] * L[p, i * n7 + j]
+            for t in range(Lidx.shape[1]):
+                acc += spec[Lidx[e, t]] * Lval[e, t]
             J[i, j] = acc
             J[i, n7 + j] = -acc
             J[n7 + i, j] = -acc
@@ -143,24 +153,28 @@ def _norm(R, fs):                                            # pragma: no cover 
     return big
 
 
-def _newton(X, omega, design, A, S, Sd, FT, L, Pj, d2, consts, m1, m2, kb, free, gs, fs, tol,
-            max_iter, max_backtracks, success, iterations, norm):   # pragma: no cover
+def _newton(X, omega, design, A, S, Sd, FT, Lidx, Lval, Pj, d2, consts, m1, m2, kb, free, gs,
+            fs, tol, max_iter, max_backtracks, success, iterations, norm):   # pragma: no cover
     K, n = X.shape
     M = S.shape[0]
     R, Rt, step, xt = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    J, Jt, LU = np.empty((n, n)), np.empty((n, n)), np.empty((n, n))
+    J, LU = np.empty((n, n)), np.empty((n, n))
     u, du, q, g, h = np.empty(M), np.empty(M), np.empty(M), np.empty(M), np.empty(M)
-    spec = np.empty(L.shape[0])
+    spec = np.empty(2 * FT.shape[0])
     for k in range(K):
         d = design[k]
         c = consts[:, d]
         x = X[k]
-        args = (S, Sd, FT, L, Pj, d2, c, m1[d], m2[d], kb[d], free[d], gs[d])
+        w = omega[k]
+        res = (S, Sd, Pj, d2, c, m1[d], m2[d], kb[d], free[d], gs[d])
+        jac = (FT, Lidx, Lval, d2, m1[d], m2[d], kb[d], free[d], gs[d], g, h, spec, J)
         Ak, fk = A[k], fs[k]
-        _residual(x, omega[k], Ak, *args, True, R, J, u, du, q, g, h, spec)
+        _residual(x, w, Ak, *res, R, u, du, q, g, h)
         nk = _norm(R, fk)
         it = 0
         active = nk > tol
+        if active:
+            _jacobian(w, *jac)
         while active and it < max_iter:
             _solve(J, R, step, LU)
             merit0 = _merit(R, fk)
@@ -169,24 +183,20 @@ def _newton(X, omega, design, A, S, Sd, FT, L, Pj, d2, consts, m1, m2, kb, free,
             for bt in range(max_backtracks):
                 for i in range(n):
                     xt[i] = x[i] - lam * step[i]
-                _residual(xt, omega[k], Ak, *args, bt == 0, Rt, Jt, u, du, q, g, h, spec)
+                _residual(xt, w, Ak, *res, Rt, u, du, q, g, h)
                 merit = _merit(Rt, fk)
                 if np.isfinite(merit) and merit <= (1.0 - 1e-4 * lam) * merit0:
                     for i in range(n):
                         x[i] = xt[i]
                         R[i] = Rt[i]
-                    if bt == 0:
-                        for i in range(n):
-                            for j in range(n):
-                                J[i, j] = Jt[i, j]
-                    else:
-                        _residual(x, omega[k], Ak, *args, True, Rt, J, u, du, q, g, h, spec)
                     accepted = True
                     break
                 lam *= 0.5
             it += 1
             nk = _norm(R, fk)
             active = nk > tol and accepted
+            if active and it < max_iter:       # the Jacobian only where it is used
+                _jacobian(w, *jac)
         iterations[k] = it
         norm[k] = nk
         success[k] = nk <= tol
@@ -194,7 +204,8 @@ def _newton(X, omega, design, A, S, Sd, FT, L, Pj, d2, consts, m1, m2, kb, free,
 
 if numba is not None:
     _jit = numba.njit(cache=True, error_model="numpy")
-    _residual, _solve, _merit, _norm = (_jit(f) for f in (_residual, _solve, _merit, _norm))
+    _residual, _jacobian, _solve, _merit, _norm = (
+        _jit(f) for f in (_residual, _jacobian, _solve, _merit, _norm))
     _newton = _jit(_newton)
 else:                                                        # pragma: no cover
     _newton = None
@@ -236,7 +247,7 @@ def compiled_newton(bhb, omega: np.ndarray, design: np.ndarray, x0: np.ndarray, 
         np.zeros(K)
     _newton(X, np.ascontiguousarray(omega, dtype=float), np.ascontiguousarray(design, np.int64),
             A, S, np.ascontiguousarray(basis.synthesis_derivative),
-            np.ascontiguousarray(bhb._fourier.T), np.ascontiguousarray(bhb._products),
+            np.ascontiguousarray(bhb._fourier.T), *bhb.product_entries,
             np.ascontiguousarray(basis.projection),
             np.ascontiguousarray(np.diagonal(basis.derivative2)), bhb._consts, bhb.m1, bhb.m2,
             bhb.kb, bhb.free, np.ascontiguousarray(bhb.gauge_scale, dtype=float),
