@@ -193,6 +193,8 @@ class BatchHarmonicBalance:
         self._fourier, self._products = _product_basis(self.basis)
         #: The nonzeros of the product basis per Jacobian entry (for the compiled Newton).
         self.product_entries = _sparse_columns(self._products)
+        self._fine_synthesis = HarmonicBasis(
+            self.harmonics, max(64 * self.harmonics + 1, self.basis.samples)).synthesis
         if kernel not in KERNELS:
             raise ParameterError(f"kernel must be one of {', '.join(KERNELS)}, got {kernel!r}",
                                  field="kernel", value=kernel, limit=KERNELS)
@@ -312,8 +314,7 @@ class BatchHarmonicBalance:
     def orbit_inside(self, x: np.ndarray, design: np.ndarray) -> np.ndarray:
         """Per problem: does the whole orbit stay inside the linkage's valid range?"""
         n = self.basis.size
-        fine = HarmonicBasis(self.harmonics, max(64 * self.harmonics + 1, self.basis.samples))
-        u = fine.synthesis @ (x[:, :n] - x[:, n:]).T           # (M, K)
+        u = self._fine_synthesis @ (x[:, :n] - x[:, n:]).T     # (M, K)
         sub = self.select(design)
         with np.errstate(invalid="ignore"):
             return np.all(sub.inside(u), axis=0)
