@@ -132,3 +132,53 @@ def test_compiled_force_equals_the_numpy_path():
         b.jacobian).max())
     with pytest.raises(biqs.ParameterError, match="kernel must be one of numba, numpy"):
         BatchHarmonicBalance(model, 3, 2.0, kernel="c")
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="the compiled Newton needs numba")
+def test_compiled_newton_takes_the_iterates_of_newton():
+    from biqs.design.batch_newton import compiled_newton
+    from biqs.solvers.nonlinear import newton
+    bhb = BatchHarmonicBalance(biqs.BIQS(DESIGNS), 3, 2.0)
+    rng = np.random.default_rng(3)
+    design = rng.integers(0, len(DESIGNS), 60)
+    omega = rng.uniform(1.0, 20.0, 60)
+    x0 = bhb.linear_guess(omega, design) * rng.uniform(0.3, 3.0, (60, 1))
+    ref = newton(bhb.equations(omega, design), x0, tol=1e-10, f_scale=2.0, max_iter=4,
+                 raise_on_failure=False)
+    got = compiled_newton(bhb, omega, design, x0, 1e-10, max_iter=4)
+    assert 0 < ref.success.sum() and not ref.success.all()   # both outcomes are compared
+    np.testing.assert_array_equal(got.success, ref.success)
+    np.testing.assert_array_equal(got.iterations, ref.iterations)
+    np.testing.assert_allclose(got.x[ref.success], ref.x[ref.success], rtol=1e-9, atol=1e-13)
+
+
+@pytest.mark.skipif(not HAVE_NUMBA, reason="the batched homotopy needs the compiled Newton")
+@pytest.mark.parametrize("force", [2.0, 40.0])
+def test_batched_force_homotopy_is_the_single_design_one(force):
+    from biqs.analysis.sweep import solve_by_force_homotopy
+    from biqs.design.batch_sweep import batch_force_homotopy
+    model = biqs.BIQS(DESIGNS)
+    bhb = BatchHarmonicBalance(model, 3, force)
+    design = np.arange(len(DESIGNS))
+    x, reached, failed = batch_force_homotopy(bhb, 4.0, design, 1e-10)
+    for d in design:
+        one = solve_by_force_homotopy(HarmonicBalance(model.design(int(d)), 3, force),
+                                      np.array([4.0]), "newton", 1e-10)
+        assert reached[d] == one.success[0]
+        if reached[d]:
+            np.testing.assert_allclose(x[d], one.x[0], rtol=1e-9, atol=1e-13)
+        else:
+            assert failed[d].message == one.message
+
+
+@pytest.mark.parametrize("harmonics", [1, 3, 5])
+def test_compiled_amplitudes_are_half_peak_to_peak(harmonics):
+    from biqs.design.batch_amplitude import half_peak_to_peak_many
+    from biqs.solvers.harmonic_balance import half_peak_to_peak
+    rng = np.random.default_rng(harmonics)
+    c = rng.normal(size=(30, 4, 2 * harmonics + 1)) / (1 + np.arange(2 * harmonics + 1))
+    c[0, 0, 1] = np.nan
+    got, ref = half_peak_to_peak_many(c, harmonics), half_peak_to_peak(c, harmonics)
+    assert got.shape == ref.shape == (30, 4)
+    np.testing.assert_allclose(got, ref, rtol=1e-13)
+    assert np.isnan(got[0, 0])

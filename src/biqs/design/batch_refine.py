@@ -24,9 +24,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..analysis.curves import JUMP_FRACTION, PROBE_RESIDUAL
-from ..solvers.harmonic_balance import half_peak_to_peak
 from ..solvers.nonlinear import newton
+from .batch_amplitude import half_peak_to_peak_many
 from .batch_hb import BatchHarmonicBalance
+from .batch_newton import compiled_newton
 
 __all__ = ["Candidates", "refine_maxima", "quantities", "QUANTITY_INDEX", "SEARCH_TOLERANCE"]
 
@@ -41,8 +42,8 @@ _PROBE_ITERATIONS = 12
 def quantities(x: np.ndarray, harmonics: int) -> np.ndarray:
     """``[A_y1, A_y2, T_d]`` of HB coefficients ``x`` (..., n), shape (..., 3)."""
     n = x.shape[-1] // 2
-    amp1 = half_peak_to_peak(x[..., :n], harmonics)
-    amp2 = half_peak_to_peak(x[..., n:], harmonics)
+    amp1 = half_peak_to_peak_many(x[..., :n], harmonics)
+    amp2 = half_peak_to_peak_many(x[..., n:], harmonics)
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.stack([amp1, amp2, amp2 / amp1], axis=-1)
 
@@ -108,9 +109,13 @@ class _Probe:
         xs, ws = self.xs[rows], self.ws[rows]
         omega, x0 = z_pred[:, -1] * ws, z_pred[:, :-1] * xs
         design = cand.design[rows]
-        solve = newton(self.bhb.equations(omega, design), x0, tol=PROBE_RESIDUAL,
-                       max_iter=_PROBE_ITERATIONS, f_scale=abs(self.bhb.force_amplitude),
-                       raise_on_failure=False)
+        if self.bhb.kernel == "numba":
+            solve = compiled_newton(self.bhb, omega, design, x0, PROBE_RESIDUAL,
+                                    _PROBE_ITERATIONS)
+        else:
+            solve = newton(self.bhb.equations(omega, design), x0, tol=PROBE_RESIDUAL,
+                           max_iter=_PROBE_ITERATIONS, f_scale=abs(self.bhb.force_amplitude),
+                           raise_on_failure=False)
         moved = np.linalg.norm(solve.x / xs - z_pred[:, :-1], axis=1)
         ok = solve.success & (moved <= JUMP_FRACTION * np.linalg.norm(right - left, axis=1))
         values = quantities(solve.x, self.bhb.harmonics)[r, cand.quantity[rows]]
