@@ -52,7 +52,7 @@ HISTORY_BYTES = 16 * 8
 #: Largest chunk (designs); the periodic metrics go in chunks of PERIODIC_CHUNK.
 MAX_CHUNK, PERIODIC_CHUNK = 8192, 256
 #: Rough cost of the periodic metrics of one design (s, for the progress bar only).
-PERIODIC_DESIGN_SECONDS = 0.2
+PERIODIC_DESIGN_SECONDS = 0.007
 
 
 def study_metrics(config: StudyConfig) -> tuple[Metric, ...]:
