@@ -25,6 +25,15 @@ BIFURCATION_MARKERS = {"fold": "o", "period-doubling": "s", "neimark-sacker": "D
 DENSITY_POINTS = 20_000
 
 
+def _titled_axes(rows: int, cols: int, size: tuple[float, float], title: str | None,
+                 **options) -> np.ndarray:
+    """A new figure's grid of Axes, shape (rows, cols), under ``title`` (if any)."""
+    fig, grid = new_figure(rows, cols, size, **options)
+    if title:
+        fig.suptitle(title)
+    return np.asarray(grid)
+
+
 def impulse_panels(results: ImpulseResponse | Sequence[ImpulseResponse],
                    labels: Sequence[str] | None = None, axes: np.ndarray | None = None,
                    title: str | None = None) -> np.ndarray:
@@ -44,9 +53,7 @@ def impulse_panels(results: ImpulseResponse | Sequence[ImpulseResponse],
     if isinstance(results, ImpulseResponse):
         results = [results]
     if axes is None:
-        fig, axes = new_figure(3, 2, (7.0, 7.0), sharex=True)
-        if title:
-            fig.suptitle(title)
+        axes = _titled_axes(3, 2, (7.0, 7.0), title, sharex=True)
     flat = np.asarray(axes).reshape(-1)
     for i, r in enumerate(results):
         label = labels[i] if labels is not None else None
@@ -73,10 +80,7 @@ def frequency_response_panels(responses, labels: Sequence[str] | None = None,
     if not isinstance(responses, (list, tuple)):
         responses = [responses]
     if axes is None:
-        fig, grid = new_figure(1, 3, (10.0, 3.2))
-        axes = grid[0]
-        if title:
-            fig.suptitle(title)
+        axes = _titled_axes(1, 3, (10.0, 3.2), title)[0]
     for i, f in enumerate(responses):
         label = labels[i] if labels else None
         for ax, values in zip(axes, (f.amplitude_y1, f.amplitude_y2, f.transmissibility)):
@@ -138,10 +142,7 @@ def shock_spectrum_panels(spectra, labels: Sequence[str] | None = None,
     if not isinstance(spectra, (list, tuple)):
         spectra = [spectra]
     if axes is None:
-        fig, grid = new_figure(1, 2, (10.0, 4.0))
-        axes = grid[0]
-        if title:
-            fig.suptitle(title)
+        axes = _titled_axes(1, 2, (10.0, 4.0), title)[0]
     names = list(labels) if labels else [f"{i}" for i in range(len(spectra))]
     for spectrum, name in zip(spectra, names):
         axes[0].loglog(spectrum.frequency_hz, spectrum.srs, label=name)
@@ -171,10 +172,7 @@ def design_density(x: np.ndarray, y: np.ndarray, color: np.ndarray | None = None
     designs (log scale) or by the mean of ``color`` in the bin.  Returns the Axes.
     """
     if axes is None:
-        fig, grid = new_figure(1, 1, (6.0, 4.5))
-        axes = grid[0, 0]
-        if title:
-            fig.suptitle(title)
+        axes = _titled_axes(1, 1, (6.0, 4.5), title)[0, 0]
     xlabel, ylabel, clabel = labels
     if x.size > DENSITY_POINTS:
         art = axes.hexbin(x, y, C=color, gridsize=120, mincnt=1, cmap="viridis",
