@@ -111,7 +111,7 @@ def impulse_metrics(response: TimeResponse, drift_origin: float = 0.0) -> Impuls
     drift = np.where(np.asarray(model.kb) > 0, 0.0, p_end / mass)
     t = response.t if response.t.ndim == response.y1.ndim else \
         response.t.reshape((-1,) + (1,) * (response.y1.ndim - 1))
-    if drift_origin:
+    if np.any(drift_origin):         # a float, or one per design (random loads)
         t = t - drift_origin
 
     def max_abs(x: np.ndarray) -> np.ndarray:       # NaN-skipping, without a temporary

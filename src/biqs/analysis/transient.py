@@ -32,7 +32,7 @@ from numpy.typing import ArrayLike
 from .._validation import as_real_array
 from ..errors import ParameterError
 from ..models.base import Isolator
-from ..models.loads import ForceHistory, Impulse, Load, Pulse
+from ..models.loads import ForceHistory, Impulse, Load, Pulse, RandomForce
 from ..solvers.integrate import TimeResponse, integrate
 from ..solvers.rk import ButcherTableau
 from .impulse import ImpulseResponse, impulse_metrics, impulse_response
@@ -54,16 +54,18 @@ class TransientResponse(ImpulseResponse):
 
 
 def _check_load(load: object) -> None:
-    if not isinstance(load, (Impulse, Pulse, ForceHistory)):
-        raise ParameterError(f"load must be an Impulse, a pulse or a ForceHistory, got "
-                             f"{type(load).__name__}", field="load", value=repr(load))
+    if not isinstance(load, (Impulse, Pulse, ForceHistory, RandomForce)):
+        raise ParameterError(f"load must be an Impulse, a pulse, a ForceHistory or a "
+                             f"RandomForce, got {type(load).__name__}", field="load", value=repr(load))
 
 
-def _check_fixed_step(load: Pulse | ForceHistory, dt: np.ndarray) -> None:
+def _check_fixed_step(load: Pulse | ForceHistory | RandomForce, dt: np.ndarray) -> None:
     """Refuse a fixed step that does not resolve the load or misses one of its jumps."""
     start = float(load.t[0]) if isinstance(load, ForceHistory) else 0.0
     active = load.duration - start
     dt_max = float(np.max(dt))
+    if isinstance(load, RandomForce):
+        load.check_step(dt_max)         # the highest frequency of its PSD
     limit = active / MIN_STEPS_PER_PULSE
     if dt_max > limit * (1 + 1e-9):
         raise ParameterError(

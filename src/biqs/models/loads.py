@@ -45,9 +45,11 @@ from ._load_checks import MASSES
 from ._load_checks import check_on as _check_on
 from ._load_checks import finite as _finite
 from .force_history import ForceHistory
+from .random_load import PSD, RandomForce
 
 __all__ = ["Impulse", "Pulse", "HalfSine", "Rectangular", "Triangular", "Sawtooth", "Haversine",
            "ForceHistory", "Load", "PULSES", "MASSES", "pulse"]
+__all__ += ["PSD", "RandomForce"]
 
 @dataclass(frozen=True)
 class Impulse:
@@ -249,4 +251,4 @@ def pulse(name: str, impulse: float, duration: float, on: str = "m1") -> Pulse:
 
 
 #: Every load a transient response accepts.
-Load = Union[Impulse, Pulse, ForceHistory]
+Load = Union[Impulse, Pulse, ForceHistory, RandomForce]
