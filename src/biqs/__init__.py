@@ -16,6 +16,7 @@ from .analysis.frequency_response import (FrequencyResponse, frequency_response,
 from .analysis.impulse import ImpulseMetrics, ImpulseResponse, impulse_response
 from .analysis.shock import ShockSpectrum, response_srs, srs
 from .analysis.transient import TransientResponse, transient_response
+from .analysis.random_response import RandomResponse, random_response
 from .design import optimize
 from .design.space import DesignSpace
 from .errors import ConvergenceError, GeometryLimitError, ParameterError
@@ -31,3 +32,4 @@ __all__ = [
     "frequency_response", "FrequencyResponse", "steady_state_amplitudes",
     "ParameterError", "GeometryLimitError", "ConvergenceError", "errors", "DesignSpace", "optimize",
 ]
+__all__ += ["random_response", "RandomResponse"]
