@@ -137,7 +137,8 @@ class PSD:
                                  "negative; a PSD must be >= 0", field="psd.density",
                                  value=float(s[k]), limit=0.0)
         if not np.any(s > 0.0):
-            raise ParameterError("the PSD is zero everywhere: no force to synthesise",
+            raise ParameterError("the PSD is 0 N²/Hz at every point: it must be > 0 somewhere "
+                                 "(no force to synthesise)",
                                  field="psd.density", value=0.0, limit=0.0)
         f.flags.writeable = False
         s.flags.writeable = False
