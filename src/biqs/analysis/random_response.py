@@ -212,7 +212,7 @@ def startup_time(model: Isolator) -> float:
     scale = float(np.max(np.abs(eigenvalues)))
     moving = eigenvalues[np.abs(eigenvalues) > 1e-6 * scale]    # a Jordan pair at 0: ~1e-8
     sigma = float(np.min(-moving.real)) if moving.size else 0.0
-    return math.log(1.0 / STARTUP_DECAY) / sigma if sigma > 0 else math.inf
+    return math.log(1.0 / STARTUP_DECAY) / sigma if sigma > 1e-12 * scale else math.inf
 
 
 def _transfer(model: Isolator, f: np.ndarray, on: str) -> dict[str, np.ndarray]:
