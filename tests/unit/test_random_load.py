@@ -152,3 +152,13 @@ def test_batched_rk4_over_realisations_matches_dop853_of_each(model):
     np.testing.assert_allclose(rk.a2[:, 1], ref.a2, atol=1e-5 * np.max(np.abs(ref.a2)))
     m1, m2 = model.m1, model.m2                         # momentum = impulse of the force
     assert (m1 * rk.v1[-1, 1] + m2 * rk.v2[-1, 1]) == pytest.approx(one.impulse, abs=1e-9)
+
+
+def test_loads_compare_and_hash_by_value():
+    psd = PSD([1.0, 2.0], [0.1, 0.2])
+    assert psd == PSD([1.0, 2.0], [0.1, 0.2]) and psd != PSD([1.0, 2.0], [0.1, 0.3])
+    assert psd != PSD([1.0, 2.0], [0.1, 0.2], interpolation="linear")
+    a = RandomForce(psd, 4.0, 10.0, seed=1)
+    assert a == RandomForce(PSD([1.0, 2.0], [0.1, 0.2]), 4.0, 10.0, seed=1)
+    assert a != RandomForce(psd, 4.0, 10.0, seed=2)
+    assert len({a, RandomForce(psd, 4.0, 10.0, seed=1)}) == 1

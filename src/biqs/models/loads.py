@@ -28,6 +28,10 @@ haversine      ``(I/T) (1 - cos(2 pi s))``                 ``2I / T``
 ============== ========================================== ===========
 
 As ``T -> 0`` every pulse tends to the ideal impulse of the same ``I``.
+
+The stationary random force (:class:`~biqs.models.random_load.PSD`,
+:class:`~biqs.models.random_load.RandomForce`) is re-exported here from
+:mod:`biqs.models.random_load`.
 """
 
 from __future__ import annotations

@@ -195,6 +195,14 @@ class PSD:
         table = np.array(points).reshape(-1, 2)
         return cls(table[:, 0], table[:, 1], interpolation=interpolation)
 
+    def __eq__(self, other: object) -> bool:
+        return (isinstance(other, PSD) and self.interpolation == other.interpolation
+                and np.array_equal(self.frequency, other.frequency)
+                and np.array_equal(self.density, other.density))
+
+    def __hash__(self) -> int:
+        return hash((self.interpolation, self.frequency.tobytes(), self.density.tobytes()))
+
     @property
     def lowest_frequency(self) -> float:
         """The first frequency of the table, Hz."""
