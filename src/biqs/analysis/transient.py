@@ -115,8 +115,11 @@ def transient_response(model: Isolator, load: Load, t_end: ArrayLike = 10.0,
     ----------
     model : Isolator
         Any isolator, one design or a batch of ``B``.
-    load : Impulse, Pulse or ForceHistory
-        The load (:mod:`biqs.models.loads`), on ``m1`` or ``m2``.
+    load : Impulse, Pulse, ForceHistory or RandomForce
+        The load (:mod:`biqs.models.loads`), on ``m1`` or ``m2``.  The ``R``
+        realisations of a :class:`~biqs.models.random_load.RandomForce` are
+        the batch axis (with one design; or one each for a batch of ``R``);
+        RK4 must resolve its highest PSD frequency.
     t_end, dt : float or array of shape (B,)
         Duration and time step (output spacing for ``"dop853"``); ``t_end``
         must cover the load.
