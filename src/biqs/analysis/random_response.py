@@ -47,7 +47,8 @@ from ..errors import ParameterError
 from ..models.base import Isolator
 from ..models.equations import dynamic_stiffness
 from ..models.linear import linear_state_matrix
-from ..models.random_load import PSD, RandomForce
+from ..models.psd import PSD
+from ..models.random_load import RandomForce
 from ..solvers.rk import ButcherTableau
 from .impulse import STANDARD_GRAVITY
 from .transient import transient_response

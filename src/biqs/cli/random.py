@@ -19,7 +19,8 @@ import numpy as np
 
 from ..analysis.random_response import RANDOM_METRICS, random_response
 from ..models.loads import MASSES
-from ..models.random_load import PSD, RandomForce
+from ..models.psd import PSD
+from ..models.random_load import RandomForce
 from .messages import CliError, handle_errors
 from .options import build_params, make_model, model_options, params_options
 from .output import prepare_table_and_figure, write_columns

@@ -49,7 +49,8 @@ from ._load_checks import MASSES
 from ._load_checks import check_on as _check_on
 from ._load_checks import finite as _finite
 from .force_history import ForceHistory
-from .random_load import PSD, RandomForce
+from .psd import PSD
+from .random_load import RandomForce
 
 __all__ = ["Impulse", "Pulse", "HalfSine", "Rectangular", "Triangular", "Sawtooth", "Haversine",
            "ForceHistory", "Load", "PULSES", "MASSES", "pulse"]
