@@ -27,9 +27,10 @@ from typing import Callable
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_positive_array, as_real, check_positive, check_positive_integer
+from .._validation import as_positive_array, check_positive, check_positive_integer
 from ..errors import ParameterError
 from ..models.base import Isolator
+from ..models.multitone import MultiTone, balance_tones, lowest_order
 from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.nonlinear import SOLVERS
 from ..solvers.progress import Progress
@@ -58,7 +59,7 @@ TYPICAL_PATH_POINTS = 500
 MAX_WORKSPACE_BYTES = 4e9
 
 
-def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float = 2.0,
+def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float | MultiTone = 2.0,
                        harmonics: int | str = "auto", strategy: str = "sweep",
                        solver: str = "newton", *, samples: int | None = None, tol: float = 1e-10,
                        stability: str | bool | None = "hill", ds: float = 0.02,
@@ -66,7 +67,7 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
                        harmonics_tolerance: float = AUTO_TOLERANCE,
                        progress: bool | None = None, method: str | None = None
                        ) -> FrequencyResponse:
-    """Periodic response of an isolator to ``F = A cos(w t)`` by harmonic balance.
+    """Periodic response of an isolator to ``F = A cos(w t)`` (or a multi-tone force) by HB.
 
     Parameters
     ----------
@@ -76,8 +77,11 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         Forcing frequencies (rad/s), finite and ``> 0``.  For
         ``"continuation"`` the curve is followed from ``omega[0]`` to
         ``omega[-1]`` (exactly: the last point lies on ``omega[-1]``).
-    force_amplitude : float
-        ``A``.
+    force_amplitude : float or MultiTone
+        ``A`` of ``F = A cos(w t)``, or a :class:`~biqs.models.multitone.MultiTone`
+        ``F = sum_k A_k cos(k w t + phi_k)`` (on ``m1``; ``w`` the fundamental):
+        its spectrum forces the harmonics ``1..K``, which needs ``harmonics >= K``
+        (``"auto"`` starts at ``K``).  Residuals are then relative to ``max |A_k|``.
     harmonics : int or "auto"
         HB order ``N >= 1`` (the paper's method is ``N = 1``), or ``"auto"``
         (default): the smallest order whose amplitudes change by less than
@@ -119,14 +123,16 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
                       DeprecationWarning, stacklevel=2)
         strategy = method
     omega = as_positive_array("omega", omega)
-    A = as_real("force_amplitude", force_amplitude)
+    tones = balance_tones(force_amplitude)
+    force = tones if isinstance(force_amplitude, MultiTone) else tones.amplitudes[0]
+    A = tones.scale if isinstance(force_amplitude, MultiTone) else force
     if A == 0.0:
         raise ParameterError("force_amplitude must be non-zero", field="force_amplitude", value=A)
     auto = isinstance(harmonics, str)
     if auto and harmonics != "auto":
         raise ParameterError(f"harmonics must be a positive integer or 'auto', got {harmonics!r}",
                              field="harmonics", value=harmonics)
-    N = 1 if auto else check_positive_integer("harmonics", harmonics)
+    N = lowest_order(force) if auto else check_positive_integer("harmonics", harmonics)
     if strategy not in STRATEGIES:
         raise ParameterError(f"strategy must be one of {', '.join(STRATEGIES)}, got {strategy!r}")
     if solver not in SOLVERS:
@@ -137,7 +143,7 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
     if stability is not None and stability not in STABILITY_METHODS:
         raise ParameterError(f"stability must be one of {', '.join(STABILITY_METHODS)} or None, "
                              f"got {stability!r}", field="stability", value=stability)
-    hb = HarmonicBalance(model, N, A, samples)
+    hb = HarmonicBalance(model, N, force, samples)
     batch = omega.size if strategy == "sweep" else 1
     need = batch * (8.0 * 4 * hb.size**2 + 8.0 * 8 * hb.basis.samples)
     if need > MAX_WORKSPACE_BYTES:
@@ -163,7 +169,7 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
     with bar:
         if auto:
             hb, (X, w, iters, folds, message), selection = select_order(
-                model, A, solve, strategy == "continuation", tol, harmonics_tolerance, samples)
+                model, force, solve, strategy == "continuation", tol, harmonics_tolerance, samples)
         else:
             X, w, iters, folds, message = solve(hb)
     R = hb.evaluate(X, w, jacobian=False).residual
@@ -186,5 +192,5 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         iterations=np.asarray(iters), harmonics=hb.harmonics, samples=hb.basis.samples,
         force_amplitude=A, strategy=strategy, solver=solver if strategy == "sweep" else "newton",
         message=message, model=model, bifurcations=bifurcations, stability_method=stability,
-        order_selection=selection)
+        order_selection=selection, load=tones if isinstance(force, MultiTone) else None)
 

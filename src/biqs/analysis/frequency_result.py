@@ -20,6 +20,7 @@ from numpy.typing import ArrayLike
 from .._validation import check_positive_integer
 from ..errors import ParameterError
 from ..models.base import Isolator
+from ..models.multitone import MultiTone
 from ..solvers.bifurcations import Bifurcation
 from ..solvers.continuation import Fold
 from ..solvers.harmonic_balance import HarmonicBalance
@@ -59,6 +60,8 @@ class FrequencyResponse:
         the curve (:class:`~biqs.solvers.bifurcations.Bifurcation`), in path order
     stability_method : ``"hill"``, ``"floquet"`` or None (how ``stable`` was computed)
     order_selection : what ``harmonics="auto"`` tried (None for an explicit order)
+    load : the multi-tone force (:class:`~biqs.models.multitone.MultiTone`; None for
+        ``A cos(w t)``, whose ``A`` is ``force_amplitude``; else that is ``max |A_k|``)
     """
 
     omega: np.ndarray
@@ -85,12 +88,18 @@ class FrequencyResponse:
     bifurcations: tuple[Bifurcation, ...] = ()
     stability_method: str | None = None
     order_selection: OrderSelection | None = None
+    load: MultiTone | None = None
     _refined: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
     def transmissibility_db(self) -> np.ndarray:
         """``20 log10 T_d`` in dB (0 dB: as much motion as the capture mechanism's)."""
         return transmissibility_db(self.transmissibility)
+
+    @property
+    def force(self) -> float | MultiTone:
+        """The force solved for: ``A`` of ``A cos(w t)``, or the :attr:`load`'s tones."""
+        return self.force_amplitude if self.load is None else self.load
 
     @property
     def method(self) -> str:
@@ -101,7 +110,7 @@ class FrequencyResponse:
 
     def _refiner(self) -> CurveRefiner:
         if "refiner" not in self._refined:
-            hb = HarmonicBalance(self.model, self.harmonics, self.force_amplitude, self.samples)
+            hb = HarmonicBalance(self.model, self.harmonics, self.force, self.samples)
             self._refined["refiner"] = CurveRefiner(
                 hb, self.omega, self.coefficients, along_path=self.strategy == "continuation",
                 stability=self.stability_method)
@@ -238,7 +247,7 @@ class FrequencyResponse:
         """
         n = check_positive_integer("points", points)
         steady = steady_state_amplitudes(self.model, np.linspace(self.omega.min(), self.omega.max(),
-                                                                 n), self.force_amplitude, **options)
+                                                                 n), self.force, **options)
         order = np.argsort(self.omega)
         at = [np.interp(steady.omega, self.omega[order], v[order])
               for v in (self.amplitude_y1, self.amplitude_y2)]

@@ -25,6 +25,7 @@ from typing import Callable
 
 import numpy as np
 
+from ..models.multitone import lowest_order
 from ..solvers.harmonic_balance import HarmonicBalance, default_samples, half_peak_to_peak
 from ..solvers.nonlinear import newton
 
@@ -151,7 +152,8 @@ def select_order(model, force_amplitude: float, solve: Callable[[HarmonicBalance
     Parameters
     ----------
     model : Isolator
-    force_amplitude : float
+    force_amplitude : float or MultiTone
+        The force (a MultiTone of ``K`` tones starts the search at ``N = K``).
     solve : callable
         ``solve(hb) -> (X, omega, ...)``: the curve by the chosen strategy with the
         HB ``hb`` (coefficients (P, n) and frequencies (P,) first).
@@ -170,7 +172,7 @@ def select_order(model, force_amplitude: float, solve: Callable[[HarmonicBalance
         The HB of the order chosen, what ``solve`` returned for it, and the record.
     """
     trials: list[OrderTrial] = []
-    N = 1
+    N = lowest_order(force_amplitude)           # a multi-tone force needs N >= K
     converged = False
     while True:
         hb = HarmonicBalance(model, N, force_amplitude, samples)

@@ -10,6 +10,7 @@ from numpy.typing import ArrayLike
 from .._validation import as_positive_array, as_real, check_positive_integer
 from ..models.base import Isolator
 from ..models.forcing import Harmonic
+from ..models.multitone import MultiTone
 from ..models.linear import fastest_linear_rate
 from ..solvers.integrate import integrate
 
@@ -27,7 +28,8 @@ class SteadyState:
     steps_per_period: int
 
 
-def steady_state_amplitudes(model: Isolator, omega: ArrayLike, force_amplitude: float = 2.0, *,
+def steady_state_amplitudes(model: Isolator, omega: ArrayLike,
+                            force_amplitude: float | MultiTone = 2.0, *,
                             periods: int | None = None, settle_time: float = 20.0,
                             steps_per_period: int = 256,
                             progress: bool | None = None) -> SteadyState:
@@ -36,9 +38,15 @@ def steady_state_amplitudes(model: Isolator, omega: ArrayLike, force_amplitude: 
     One batched integration covers every frequency (each with its own step
     ``T / steps_per_period``); the run lasts ``periods`` periods (default:
     enough periods to cover ``settle_time`` seconds for the slowest frequency).
+    ``force_amplitude`` is ``A`` of ``A cos(w t)`` or a
+    :class:`~biqs.models.multitone.MultiTone` (then ``omega`` is its fundamental);
+    with ``kb = 0`` both masses then start with the common velocity
+    ``sum_k A_k sin(phi_k) / (k w (m1 + m2))`` that leaves the centre of mass
+    no mean drift (from rest, tones with phases would push it away for ever).
     """
     omega = as_positive_array("omega", omega)
-    A = as_real("force_amplitude", force_amplitude)
+    forcing = (force_amplitude.at(omega) if isinstance(force_amplitude, MultiTone)
+               else Harmonic(as_real("force_amplitude", force_amplitude), omega))
     spp = check_positive_integer("steps_per_period", steps_per_period)
     T = 2 * np.pi / omega
     # at low frequencies the step must also resolve the isolator's own (fastest) period
@@ -49,7 +57,14 @@ def steady_state_amplitudes(model: Isolator, omega: ArrayLike, force_amplitude: 
     else:
         periods_each = np.full(omega.size, check_positive_integer("periods", periods))
     dt = T / spp_each
-    r = integrate(model, periods_each * T, dt, forcing=Harmonic(A, omega), progress=progress)
+    y0 = None
+    if isinstance(force_amplitude, MultiTone) and float(model.kb) == 0.0:
+        k = np.arange(1, force_amplitude.harmonics + 1)
+        drift = np.sum(np.array(force_amplitude.amplitudes)[:, None]
+                       * np.sin(force_amplitude.phases)[:, None] / (k[:, None] * omega), axis=0)
+        v0 = drift / float(model.m1 + model.m2)
+        y0 = np.stack([0 * v0, 0 * v0, v0, v0])
+    r = integrate(model, periods_each * T, dt, forcing=forcing, y0=y0, progress=progress)
     amp1, amp2 = np.empty(omega.size), np.empty(omega.size)
     for b in range(omega.size):
         end = int(periods_each[b] * spp_each[b]) + 1

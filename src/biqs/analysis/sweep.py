@@ -139,12 +139,11 @@ def solve_by_force_homotopy(hb: HarmonicBalance, omega: np.ndarray, solver: str,
     Used where Newton from the linear response fails (strong nonlinearity):
     each step starts from the solution of the previous, smaller force.
     """
-    A = hb.force_amplitude
     x = hb.linear_guess(omega) * HOMOTOPY_START
     fraction, step, result = 0.0, HOMOTOPY_START, None
     while fraction < 1.0:
         trial = min(1.0, fraction + step)
-        sub = HarmonicBalance(hb.model, hb.harmonics, trial * A, hb.basis.samples)
+        sub = HarmonicBalance(hb.model, hb.harmonics, hb.load.scaled(trial), hb.basis.samples)
         result = solve_points(sub, omega, x, solver, tol)
         if result.success[0]:
             fraction, x = trial, result.x

@@ -13,12 +13,13 @@ from ..analysis.frequency_response import FrequencyResponse, frequency_response,
 from ..analysis.steady_state import SteadyStateComparison
 from ..errors import ParameterError
 from ..models import SMD
+from ..models.multitone import MultiTone
 from .messages import CliError, fmt, handle_errors
 from .options import build_params, make_model, model_options, output_options, params_options
 from .output import prepare_output, prepare_table_and_figure, write_columns, write_figure
 from .progress import progress_option
 
-__all__ = ["frf", "omega_grid", "harmonics_order"]
+__all__ = ["frf", "omega_grid", "harmonics_order", "number_list", "periodic_force"]
 
 
 def omega_grid(text: str) -> np.ndarray:
@@ -48,6 +49,33 @@ def harmonics_order(text: str) -> int | str:
         raise CliError(f"--harmonics must be a positive integer or 'auto', got {text!r}") from None
 
 
+def number_list(text: str, option: str) -> tuple[float, ...]:
+    """A comma-separated list of numbers (``--tones``, ``--phases``)."""
+    try:
+        return tuple(float(v) for v in text.split(","))
+    except ValueError:
+        raise CliError(f"{option} must be a comma-separated list of numbers, got {text!r}") from None
+
+
+def periodic_force(force: float, force_given: bool, tones: str | None, phases: str | None
+                   ) -> float | MultiTone:
+    """The force of ``frf``: ``--force A`` (A cos(ω t)) or ``--tones A1,A2,.. [--phases ..]``."""
+    if tones is None:
+        if phases is not None:
+            raise CliError("--phases gives the phases of --tones; give --tones too")
+        return force
+    if force_given:
+        raise CliError("--force and --tones both give the force (A cos(ω t) is --tones A): "
+                       "give one")
+    return MultiTone(number_list(tones, "--tones"),
+                     None if phases is None else number_list(phases, "--phases"))
+
+
+def _describe(load: float | MultiTone) -> str:
+    """The force as a formula for a title."""
+    return load.describe() if isinstance(load, MultiTone) else f"{load:g} cos(ω t)"
+
+
 def _rk4_check(curve: FrequencyResponse, points: int,
                progress: bool | None) -> SteadyStateComparison:
     """Steady states of long RK4 runs at ``points`` frequencies across the curve (Fig. 8).
@@ -72,6 +100,11 @@ def _rk4_check(curve: FrequencyResponse, points: int,
                    "curve from the first to the last (it sets its own points).")
 @click.option("--force", "force", type=float, default=2.0, show_default=True,
               help="Force amplitude A of F = A cos(omega t).")
+@click.option("--tones", "tones_text", default=None, metavar="A1,A2,...",
+              help="A multi-tone force F = sum_k A_k cos(k omega t + phi_k) instead of --force "
+                   "(harmonics k = 1..K of omega; --harmonics must be >= K, or auto).")
+@click.option("--phases", "phases_text", default=None, metavar="P1,P2,...",
+              help="Phases phi_k (rad) of --tones, one per tone [default: zeros].")
 @click.option("--harmonics", "harmonics_text", default="auto", show_default=True,
               help="HB order N (1 is the paper's method), or 'auto': the smallest order whose "
                    "amplitudes change by less than 1e-6 when two harmonics are added.")
@@ -96,11 +129,14 @@ def _rk4_check(curve: FrequencyResponse, points: int,
 @progress_option
 @handle_errors
 def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
-        force: float, harmonics_text: str, stability: str, strategy: str | None,
+        force: float, tones_text: str | None, phases_text: str | None, harmonics_text: str, stability: str, strategy: str | None,
         old_method: str | None, solver: str, compare_smd: bool, in_db: bool,
         rk4_points: int, as_json: bool, csv_path: str | None,
         plot_path: str | None, overwrite: bool, progress: bool | None, **flags: Any) -> None:
-    """Frequency response to F = A cos(ω t) by harmonic balance (Sections 3.2, 4.1-4.5)."""
+    """Frequency response to F = A cos(ω t) (or --tones) by harmonic balance (Sections 3.2, 4.1-4.5)."""
+    given = click.get_current_context().get_parameter_source("force")
+    load = periodic_force(force, given is not click.core.ParameterSource.DEFAULT, tones_text,
+                          phases_text)
     if old_method is not None:
         if strategy is not None and strategy != old_method:
             raise CliError(f"--method {old_method} contradicts --strategy {strategy} "
@@ -131,11 +167,11 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
     harmonics = harmonics_order(harmonics_text)
     method = None if stability == "none" else stability
     model = make_model(p, isolator, form)
-    curves = {isolator: frequency_response(model, omega, force, harmonics, strategy=strategy,
+    curves = {isolator: frequency_response(model, omega, load, harmonics, strategy=strategy,
                                            solver=solver, stability=method, progress=progress)}
     if compare_smd:
         # on the same points as the BIQS (the continuation path, if that was asked for)
-        curves["smd"] = frequency_response(SMD.equivalent(p), curves[isolator].omega, force,
+        curves["smd"] = frequency_response(SMD.equivalent(p), curves[isolator].omega, load,
                                            harmonics, strategy="sweep", stability=method,
                                            progress=progress)
     check = _rk4_check(curves[isolator], rk4_points, progress) if rk4_points else None
@@ -156,7 +192,7 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
         with plotting.style():
             axes = plotting.frequency_response_panels(
                 list(curves.values()), labels=[n.upper() for n in curves],
-                title=f"F = {force:g} cos(ω t), HB{curves[isolator].harmonics} ({strategy})")
+                title=f"F = {_describe(load)}, HB{curves[isolator].harmonics} ({strategy})")
             if check is not None:
                 plotting.steady_state_markers(axes, check.steady)
             write_figure(axes[0].figure, plot_out)
@@ -166,7 +202,10 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
             for summary in summaries.values():
                 summary["max_transmissibility_db"] = float(
                     transmissibility_db(summary["max_transmissibility"]["value"]))
-        click.echo(json.dumps({"force": force, "params": p.as_dict(), "curves": summaries,
+        tones = None if not isinstance(load, MultiTone) else \
+            {"amplitudes": list(load.amplitudes), "phases": list(load.phases)}
+        click.echo(json.dumps({"force": curves[isolator].force_amplitude, "tones": tones,
+                               "params": p.as_dict(), "curves": summaries,
                                "rk4_check": None if check is None else check.summary()},
                               indent=2))
         return

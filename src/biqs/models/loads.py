@@ -45,8 +45,9 @@ from ._load_checks import MASSES
 from ._load_checks import check_on as _check_on
 from ._load_checks import finite as _finite
 from .force_history import ForceHistory
+from .multitone import MultiTone  # noqa: F401  (re-exported: biqs.loads.MultiTone)
 
-__all__ = ["Impulse", "Pulse", "HalfSine", "Rectangular", "Triangular", "Sawtooth", "Haversine",
+__all__ = ["MultiTone", "Impulse", "Pulse", "HalfSine", "Rectangular", "Triangular", "Sawtooth", "Haversine",
            "ForceHistory", "Load", "PULSES", "MASSES", "pulse"]
 
 @dataclass(frozen=True)

@@ -27,10 +27,11 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_real, check_positive_integer
+from .._validation import check_positive_integer
 from ..errors import GeometryLimitError, ParameterError
 from ..models.base import Isolator
 from ..models.equations import dynamic_stiffness
+from ..models.multitone import MultiTone, balance_tones
 
 __all__ = ["HarmonicBasis", "HarmonicBalance", "Evaluation", "default_samples", "half_peak_to_peak"]
 
@@ -188,7 +189,7 @@ def half_peak_to_peak(coefficients: np.ndarray, harmonics: int) -> np.ndarray:
 
 
 class HarmonicBalance:
-    """HB equations of an isolator under ``F(t) = A cos(w t)``.
+    """HB equations of an isolator under ``F(t) = A cos(w t)`` or a multi-tone force.
 
     Parameters
     ----------
@@ -196,8 +197,11 @@ class HarmonicBalance:
         One design (the batch axis of the HB is the frequency).
     harmonics : int
         Order ``N >= 1``.
-    force_amplitude : float
-        ``A``.
+    force_amplitude : float or MultiTone
+        ``A`` of ``A cos(w t)``, or the tones ``sum_k A_k cos(k w t + phi_k)``
+        (:class:`~biqs.models.multitone.MultiTone`, on ``m1``, ``K <= N``); ``w``
+        is the HB's base frequency.  Then ``force_amplitude`` is ``max |A_k|``
+        and ``load`` the tones (``MultiTone((A,))`` for a float).
     samples : int, optional
         AFT samples per period (default :func:`default_samples`).
 
@@ -218,7 +222,11 @@ class HarmonicBalance:
                                  f"{model.batch_size}")
         self.model = model
         N = check_positive_integer("harmonics", harmonics)
-        self.force_amplitude = as_real("force_amplitude", force_amplitude)
+        self.load = balance_tones(force_amplitude)
+        self.force_amplitude = (self.load.scale if isinstance(force_amplitude, MultiTone)
+                                else self.load.amplitudes[0])
+        self._forcing = self.load.spectrum(N)
+        self._forcing.setflags(write=False)
         self.basis = HarmonicBasis(N, default_samples(model, N) if samples is None
                                    else check_positive_integer("samples", samples))
         self.harmonics = N
@@ -240,10 +248,8 @@ class HarmonicBalance:
         return x[..., :n], x[..., n:]
 
     def forcing(self) -> np.ndarray:
-        """Coefficients of ``F = A cos(w t)``."""
-        f = np.zeros(self.basis.size)
-        f[1] = self.force_amplitude
-        return f
+        """Coefficients (2N+1,) of ``F`` (read-only): ``A`` on ``cos(w t)``, or the tones' spectrum."""
+        return self._forcing
 
     def evaluate(self, x: np.ndarray, omega: ArrayLike, *, jacobian: bool = True,
                  omega_derivative: bool = False) -> Evaluation:
@@ -327,18 +333,23 @@ class HarmonicBalance:
         return ev.residual[0], ev.jacobian[0], ev.d_omega[0]
 
     def linear_guess(self, omega: ArrayLike) -> np.ndarray:
-        """Exact HB solution of the linearised isolator (first harmonic only)."""
+        """Exact HB solution of the linearised isolator: each tone ``k`` through ``Z(i k w)``."""
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
-        # complex amplitudes: [-w^2 M + i w C + K] Y = [A, 0]
-        Z11, Z12, Z22 = dynamic_stiffness(self.model, 1j * omega, float(self.model.linear_stiffness),
-                                          float(self.model.linear_damping))
-        det = Z11 * Z22 - Z12 * Z12
-        Y1 = self.force_amplitude * Z22 / det
-        Y2 = -self.force_amplitude * Z12 / det
         x = np.zeros((omega.size, self.size))
         n = self.basis.size
-        x[:, 1], x[:, 2] = Y1.real, -Y1.imag      # Re(Y e^{iwt}) = Re Y cos - Im Y sin
-        x[:, n + 1], x[:, n + 2] = Y2.real, -Y2.imag
+        for k, F in enumerate(self.load.complex_amplitudes(), start=1):
+            if F == 0:
+                continue
+            # complex amplitudes: [-(kw)^2 M + i kw C + K] Y = [F, 0]
+            Z11, Z12, Z22 = dynamic_stiffness(self.model, 1j * k * omega,
+                                              float(self.model.linear_stiffness),
+                                              float(self.model.linear_damping))
+            det = Z11 * Z22 - Z12 * Z12
+            F = F.real if F.imag == 0 else F
+            Y1, Y2 = F * Z22 / det, -F * Z12 / det
+            c, s = 2 * k - 1, 2 * k              # Re(Y e^{ikwt}) = Re Y cos - Im Y sin
+            x[:, c], x[:, s] = Y1.real, -Y1.imag
+            x[:, n + c], x[:, n + s] = Y2.real, -Y2.imag
         return x
 
     def scales(self, omega: ArrayLike, guess: np.ndarray | None = None
