@@ -40,6 +40,7 @@ from .curves import Peak, peaks, response_quantities
 from .frequency_result import FrequencyResponse, transmissibility_db
 from .harmonic_order import AUTO_TOLERANCE, select_order
 from .path_strategy import follow_path
+from .period_doubling import period_doubled_branches
 from .steady_state import SteadyState, SteadyStateComparison, steady_state_amplitudes
 from .sweep import sweep
 
@@ -65,8 +66,8 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
                        stability: str | bool | None = "hill", ds: float = 0.02,
                        ds_max: float = 0.2, max_points: int = 20000,
                        harmonics_tolerance: float = AUTO_TOLERANCE,
-                       progress: bool | None = None, method: str | None = None
-                       ) -> FrequencyResponse:
+                       progress: bool | None = None, method: str | None = None,
+                       branch_switching: bool = False) -> FrequencyResponse:
     """Periodic response of an isolator to ``F = A cos(w t)`` (or a multi-tone force) by HB.
 
     Parameters
@@ -113,6 +114,11 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         long (:data:`~biqs.solvers.progress.LONG_RUN_SECONDS`).
     method : str, optional
         Deprecated alias of ``strategy`` (DeprecationWarning).
+    branch_switching : bool
+        Also compute the period-2 branch born at every period doubling (HB at
+        ``w / 2``, followed by continuation within the curve's frequency range,
+        with stability; :mod:`.period_doubling`): the result's ``branches``.
+        Needs ``stability``.
 
     Raises
     ------
@@ -138,6 +144,10 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
     if solver not in SOLVERS:
         raise ParameterError(f"solver must be one of {', '.join(SOLVERS)}, got {solver!r}")
     check_positive("tol", tol)
+    if branch_switching and stability is None:
+        raise ParameterError("branch_switching needs the period doublings, hence stability "
+                             "('hill' or 'floquet'), got stability=None", field="stability",
+                             value=None)
     check_positive("harmonics_tolerance", harmonics_tolerance)
     stability = ("hill" if stability else None) if isinstance(stability, bool) else stability
     if stability is not None and stability not in STABILITY_METHODS:
@@ -183,6 +193,9 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
     folds, bifurcations = curve_bifurcations(hb, X, w, mu, folds, strategy == "continuation",
                                              stability)
     q = response_quantities(hb, X)
+    branches = () if not branch_switching else period_doubled_branches(
+        hb, bifurcations, (float(w.min()), float(w.max())), stability=stability, tol=tol, ds=ds,
+        ds_max=ds_max, max_points=max_points)
     return FrequencyResponse(
         omega=w, amplitude_y1=q["amplitude_y1"], amplitude_y2=q["amplitude_y2"],
         first_harmonic_y1=np.hypot(a[:, 1], a[:, 2]), first_harmonic_y2=np.hypot(b[:, 1], b[:, 2]),
@@ -192,5 +205,6 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         iterations=np.asarray(iters), harmonics=hb.harmonics, samples=hb.basis.samples,
         force_amplitude=A, strategy=strategy, solver=solver if strategy == "sweep" else "newton",
         message=message, model=model, bifurcations=bifurcations, stability_method=stability,
-        order_selection=selection, load=tones if isinstance(force, MultiTone) else None)
+        order_selection=selection, load=tones if isinstance(force, MultiTone) else None,
+        branches=branches)
 

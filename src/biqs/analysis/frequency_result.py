@@ -26,6 +26,7 @@ from ..solvers.continuation import Fold
 from ..solvers.harmonic_balance import HarmonicBalance
 from .curves import QUANTITIES, CurveRefiner, Peak, local_maxima
 from .harmonic_order import OrderSelection
+from .period_doubling import PeriodDoubledBranch, period_doubled_branches
 from .steady_state import SteadyStateComparison, steady_state_amplitudes
 
 __all__ = ["FrequencyResponse", "transmissibility_db"]
@@ -60,6 +61,9 @@ class FrequencyResponse:
         the curve (:class:`~biqs.solvers.bifurcations.Bifurcation`), in path order
     stability_method : ``"hill"``, ``"floquet"`` or None (how ``stable`` was computed)
     order_selection : what ``harmonics="auto"`` tried (None for an explicit order)
+    branches : the period-2 branches born at the period doublings
+        (:class:`~biqs.analysis.period_doubling.PeriodDoubledBranch`), when asked for
+        (``branch_switching=True``; else see :meth:`period_doubled_branches`)
     load : the multi-tone force (:class:`~biqs.models.multitone.MultiTone`; None for
         ``A cos(w t)``, whose ``A`` is ``force_amplitude``; else that is ``max |A_k|``)
     """
@@ -89,6 +93,7 @@ class FrequencyResponse:
     stability_method: str | None = None
     order_selection: OrderSelection | None = None
     load: MultiTone | None = None
+    branches: tuple[PeriodDoubledBranch, ...] = ()
     _refined: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @property
@@ -100,6 +105,22 @@ class FrequencyResponse:
     def force(self) -> float | MultiTone:
         """The force solved for: ``A`` of ``A cos(w t)``, or the :attr:`load`'s tones."""
         return self.force_amplitude if self.load is None else self.load
+
+    def period_doubled_branches(self) -> tuple[PeriodDoubledBranch, ...]:
+        """The period-2 branch of every period doubling of the curve (branch switching).
+
+        :attr:`branches` when ``frequency_response(..., branch_switching=True)``
+        computed them, else computed now (once) as it would have
+        (:func:`~biqs.analysis.period_doubling.period_doubled_branches`).
+        """
+        if self.branches or self.stability_method is None:
+            return self.branches
+        if "branches" not in self._refined:
+            self._refined["branches"] = period_doubled_branches(
+                self._refiner().hb, self.bifurcations,
+                (float(self.omega.min()), float(self.omega.max())),
+                stability=self.stability_method)
+        return self._refined["branches"]
 
     @property
     def method(self) -> str:
@@ -202,6 +223,7 @@ class FrequencyResponse:
             "order_selection": (None if self.order_selection is None
                                 else self.order_selection.as_dict()),
             "strategy": self.strategy, "solver": self.solver, "message": self.message,
+            "period_doubled_branches": [br.summary() for br in self.branches],
         }
 
     def summary_lines(self, label: str = "") -> list[str]:
@@ -236,6 +258,12 @@ class FrequencyResponse:
                 mu = bf.critical_multiplier
                 lines.append(f"  {bf.kind} at omega = {bf.omega:.10g}, A_y1 = "
                              f"{bf.amplitude_y1:.6g} (multiplier {mu.real:.6g}{mu.imag:+.6g}j)")
+        for br in self.branches:
+            stable = "" if br.stable is None else f", {int(np.sum(br.stable))} stable"
+            lines.append(f"  period-2 branch from omega = {br.source.omega:.10g}: "
+                         f"{br.omega.size} points{stable}, omega {br.omega.min():.6g} to "
+                         f"{br.omega.max():.6g}, max A_y1 = {np.max(br.amplitude_y1):.6g} "
+                         f"({br.message})")
         return lines
 
     def compare_steady_state(self, points: int, **options) -> SteadyStateComparison:

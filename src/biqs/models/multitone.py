@@ -106,6 +106,20 @@ class MultiTone:
         """The same tones with every amplitude multiplied by ``factor`` (a force homotopy)."""
         return MultiTone(tuple(factor * a for a in self.amplitudes), self.phases, self.on)
 
+    def subharmonic(self, divisor: int) -> "MultiTone":
+        """The same force on the base frequency ``w / divisor``: tone ``k`` on harmonic ``divisor k``.
+
+        ``MultiTone((A,)).subharmonic(2)`` is ``MultiTone((0, A))``: the force an
+        orbit of period ``divisor T`` sees (a period-doubled branch has ``divisor = 2``).
+        """
+        m = int(divisor)
+        if m < 1 or m != divisor:
+            raise ParameterError(f"divisor must be a positive integer, got {plain(divisor)}",
+                                 field="divisor", value=divisor, limit=1)
+        amplitudes, phases = [0.0] * (m * self.harmonics), [0.0] * (m * self.harmonics)
+        amplitudes[m - 1::m], phases[m - 1::m] = self.amplitudes, self.phases
+        return MultiTone(tuple(amplitudes), tuple(phases), self.on)
+
     def complex_amplitudes(self) -> np.ndarray:
         """``A_k e^{i phi_k}`` (K,): ``F = Re sum_k (A_k e^{i phi_k}) e^{i k w t}``."""
         A, phi = np.array(self.amplitudes), np.array(self.phases)

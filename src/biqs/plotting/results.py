@@ -16,11 +16,15 @@ from ..analysis.impulse import IMPULSE_PANELS, ImpulseResponse
 from .draw import new_figure, response_curve
 
 __all__ = ["impulse_panels", "frequency_response_panels", "steady_state_markers",
-           "shock_spectrum_panels", "bifurcation_markers", "BIFURCATION_MARKERS",
+           "shock_spectrum_panels", "bifurcation_markers", "BIFURCATION_MARKERS", "branch_curves",
+           "PERIOD_TWO_LABEL", "PERIOD_TWO_COLOR",
            "design_density"]
 
 #: The marker of each kind of bifurcation on a frequency-response plot.
 BIFURCATION_MARKERS = {"fold": "o", "period-doubling": "s", "neimark-sacker": "D"}
+#: The legend entry and colour of period-2 branches (:func:`branch_curves`).
+PERIOD_TWO_LABEL = "period 2"
+PERIOD_TWO_COLOR = "C3"
 #: Above this many points, :func:`design_density` bins them (hexagons) instead of marking each.
 DENSITY_POINTS = 20_000
 
@@ -74,7 +78,8 @@ def frequency_response_panels(responses, labels: Sequence[str] | None = None,
     """Amplitudes of ``y1``, ``y2`` and ``T_d`` against ω (unstable stretches dashed).
 
     ``responses`` is one :class:`~biqs.analysis.frequency_response.FrequencyResponse`
-    or a sequence of them; their bifurcations are marked (:func:`bifurcation_markers`).
+    or a sequence of them; their bifurcations are marked (:func:`bifurcation_markers`),
+    and their period-2 branches (``branches``) drawn beside them (:func:`branch_curves`).
     Returns the three Axes, shape (3,).
     """
     if not isinstance(responses, (list, tuple)):
@@ -88,6 +93,8 @@ def frequency_response_panels(responses, labels: Sequence[str] | None = None,
     kinds = {b.kind for f in responses for b in getattr(f, "bifurcations", ())}
     for f in responses:
         bifurcation_markers(axes, f)
+        branch_curves(axes, getattr(f, "branches", ()))
+        kinds |= {"period 2"} if getattr(f, "branches", ()) else set()
     for ax, ylabel, tag in zip(axes, (r"$A_{y_1}$ (m)", r"$A_{y_2}$ (m)", r"$T_d = A_{y_2}/A_{y_1}$"),
                                ("(a)", "(b)", "(c)")):
         ax.set_xlabel(r"$\omega$ (rad/s)")
@@ -111,6 +118,21 @@ def bifurcation_markers(axes: Sequence, response) -> None:
             ax.plot([b.omega], [v], BIFURCATION_MARKERS[b.kind], color="k", markersize=4,
                     markerfacecolor="none", label=label, zorder=4.0)
         labelled.add(b.kind)
+
+
+def branch_curves(axes: Sequence, branches) -> None:
+    """Draw period-2 branches (:class:`~biqs.analysis.period_doubling.PeriodDoubledBranch`)
+    on the three panels of :func:`frequency_response_panels`: amplitudes over ``2T``,
+    unstable stretches dashed, labelled "period 2" once, their bifurcations marked."""
+    labelled = {line.get_label() for line in axes[0].get_lines()}
+    for br in branches:
+        for k, (ax, values) in enumerate(zip(axes, (br.amplitude_y1, br.amplitude_y2,
+                                                    br.transmissibility))):
+            label = PERIOD_TWO_LABEL if k == 0 and PERIOD_TWO_LABEL not in labelled else None
+            response_curve(ax, br.omega, values, br.stable, label, color=PERIOD_TWO_COLOR,
+                           zorder=2.5)
+        labelled.add(PERIOD_TWO_LABEL)
+        bifurcation_markers(axes, br)
 
 
 def steady_state_markers(axes: Sequence, steady) -> None:
