@@ -42,3 +42,15 @@ def test_frf_tones_json_is_the_library_curve(tmp_path, capsys):
 def test_frf_tones_bad_input(args, pattern, capsys):
     code, _, err = run(["frf", "--omega", "2:12:5"] + args, capsys)
     assert code == 2 and pattern in err and err.count("\n") == 1
+
+
+def test_frf_branch_switching_reports_the_period_2_branch(capsys):
+    # the reference BIQS has no period doubling on this range: the list is there, empty
+    # (the branches themselves are tested in tests/validation/test_period_doubling.py)
+    code, out, err = run(["frf", "--omega", "4:9:11", "--harmonics", "3", "--branch-switching",
+                          "--json"], capsys)
+    assert code == 0, err
+    assert json.loads(out)["curves"]["biqs"]["period_doubled_branches"] == []
+    code, _, err = run(["frf", "--omega", "4:9:11", "--stability", "none",
+                        "--branch-switching"], capsys)
+    assert code == 2 and "branch_switching needs" in err

@@ -118,6 +118,9 @@ def _rk4_check(curve: FrequencyResponse, points: int,
 @click.option("--method", "old_method", type=click.Choice(["sweep", "continuation"]),
               default=None, hidden=True, help="Deprecated name of --strategy.")
 @click.option("--solver", type=click.Choice(["newton", "oia"]), default="newton", show_default=True)
+@click.option("--branch-switching", is_flag=True,
+              help="Also follow the period-2 branch born at each period doubling (HB at "
+                   "omega/2, continuation, stability): in the JSON, text and plot.")
 @click.option("--compare-smd", is_flag=True, help="Also solve the equivalent SMD (Fig. 17).")
 @click.option("--db", "in_db", is_flag=True,
               help="Transmissibility also in dB (20 log10 T_d): CSV column, JSON, text.")
@@ -129,11 +132,11 @@ def _rk4_check(curve: FrequencyResponse, points: int,
 @progress_option
 @handle_errors
 def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
-        force: float, tones_text: str | None, phases_text: str | None, harmonics_text: str, stability: str, strategy: str | None,
-        old_method: str | None, solver: str, compare_smd: bool, in_db: bool,
-        rk4_points: int, as_json: bool, csv_path: str | None,
+        force: float, tones_text: str | None, phases_text: str | None, harmonics_text: str,
+        stability: str, strategy: str | None, old_method: str | None, solver: str,
+        branch_switching: bool, compare_smd: bool, in_db: bool, rk4_points: int, as_json: bool, csv_path: str | None,
         plot_path: str | None, overwrite: bool, progress: bool | None, **flags: Any) -> None:
-    """Frequency response to F = A cos(ω t) (or --tones) by harmonic balance (Sections 3.2, 4.1-4.5)."""
+    """Frequency response to F = A cos(ω t) or --tones by harmonic balance (Sections 3.2, 4.1-4.5)."""
     given = click.get_current_context().get_parameter_source("force")
     load = periodic_force(force, given is not click.core.ParameterSource.DEFAULT, tones_text,
                           phases_text)
@@ -168,7 +171,8 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
     method = None if stability == "none" else stability
     model = make_model(p, isolator, form)
     curves = {isolator: frequency_response(model, omega, load, harmonics, strategy=strategy,
-                                           solver=solver, stability=method, progress=progress)}
+                                           solver=solver, stability=method, progress=progress,
+                                           branch_switching=branch_switching)}
     if compare_smd:
         # on the same points as the BIQS (the continuation path, if that was asked for)
         curves["smd"] = frequency_response(SMD.equivalent(p), curves[isolator].omega, load,
