@@ -25,6 +25,7 @@ from biqs.models.multitone import MultiTone
 from biqs.models.polynomial import PolynomialIsolator
 from biqs.solvers.harmonic_balance import HarmonicBalance
 from biqs.solvers.integrate import integrate
+from biqs.solvers.stability import _hill_matrices
 
 # the Helmholtz oscillator of tests/validation/test_bifurcations.py: u'' + 0.1 u' + u - u^2 =
 # F cos(w t) (m2 >> m1), period doubling at w = 0.797653374 for F = 0.08
@@ -83,6 +84,29 @@ def test_the_period_2_orbit_closes_after_two_periods_and_not_after_one(helmholtz
     assert np.max(np.abs(u[0::2] - u_hb[0])) < 1e-6
     assert np.max(np.abs(u[1::2] - u_hb[1])) < 1e-6
     assert abs(u_hb[0] - u_hb[1]) > 0.1
+
+
+def test_the_critical_direction_is_the_hill_eigenvector_of_multiplier_minus_one(helmholtz):
+    """Hill's exponent ``i w / 2`` at the period doubling, its perturbation ``e^{i w t/2} p(t)``
+    (``p`` of period ``T``), is a complex multiple of the odd-harmonic null vector at ``w / 2``."""
+    pd = helmholtz.branches[0].source
+    hb, w = HarmonicBalance(HELMHOLTZ, 9, 0.08), pd.omega
+    L0, L1, m = _hill_matrices(hb, pd.x[None], np.array([w]))
+    d = L0.shape[1]
+    companion = np.zeros((2 * d, 2 * d))
+    companion[:d, d:] = np.eye(d)
+    companion[d:, :d], companion[d:, d:] = -L0[0] / m[:, None], -L1[0] / m[:, None]
+    lam, vectors = np.linalg.eig(companion)
+    k = int(np.argmin(np.abs(lam - 0.5j * w)))
+    assert abs(lam[k] - 0.5j * w) < 1e-10                   # the multiplier -1
+    t = np.linspace(0.0, 4 * np.pi / w, 200)
+    hill = np.exp(0.5j * w * t) * (hb.basis.synthesis_at(w * t) @ vectors[:d, k])
+    sub = subharmonic_balance(hb)
+    v, _ = critical_direction(sub, embed_coefficients(pd.x, 9), 0.5 * w)
+    n = sub.basis.size
+    ours = sub.basis.synthesis_at(0.5 * w * t) @ (v[:n] - v[n:])   # the relative motion
+    c = (ours @ hill) / (ours @ ours)
+    assert np.linalg.norm(hill - c * ours) < 1e-5 * np.linalg.norm(hill)
 
 
 def _mathieu_tongue() -> list[float]:
