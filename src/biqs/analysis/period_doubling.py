@@ -252,7 +252,8 @@ def _until_rejoined(sub: HarmonicBalance, X: np.ndarray, nus: np.ndarray, messag
 
 
 def period_doubled_branches(hb: HarmonicBalance, bifurcations: tuple[Bifurcation, ...],
-                            window: tuple[float, float], **options) -> tuple[PeriodDoubledBranch, ...]:
+                            window: tuple[float, float], **options
+                            ) -> tuple[PeriodDoubledBranch, ...]:
     """The period-2 branch of every period doubling in ``bifurcations`` (:func:`switch_branch`).
 
     A branch already found (one that ended at another period doubling of the

@@ -54,12 +54,13 @@ def number_list(text: str, option: str) -> tuple[float, ...]:
     try:
         return tuple(float(v) for v in text.split(","))
     except ValueError:
-        raise CliError(f"{option} must be a comma-separated list of numbers, got {text!r}") from None
+        raise CliError(f"{option} must be a comma-separated list of numbers, "
+                       f"got {text!r}") from None
 
 
 def periodic_force(force: float, force_given: bool, tones: str | None, phases: str | None
                    ) -> float | MultiTone:
-    """The force of ``frf``: ``--force A`` (A cos(ω t)) or ``--tones A1,A2,.. [--phases ..]``."""
+    """The force of ``frf``: ``--force`` (``A cos(ω t)``), or ``--tones`` with ``--phases``."""
     if tones is None:
         if phases is not None:
             raise CliError("--phases gives the phases of --tones; give --tones too")
@@ -134,9 +135,10 @@ def _rk4_check(curve: FrequencyResponse, points: int,
 def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
         force: float, tones_text: str | None, phases_text: str | None, harmonics_text: str,
         stability: str, strategy: str | None, old_method: str | None, solver: str,
-        branch_switching: bool, compare_smd: bool, in_db: bool, rk4_points: int, as_json: bool, csv_path: str | None,
-        plot_path: str | None, overwrite: bool, progress: bool | None, **flags: Any) -> None:
-    """Frequency response to F = A cos(ω t) or --tones by harmonic balance (Sections 3.2, 4.1-4.5)."""
+        branch_switching: bool, compare_smd: bool, in_db: bool, rk4_points: int, as_json: bool,
+        csv_path: str | None, plot_path: str | None, overwrite: bool, progress: bool | None,
+        **flags: Any) -> None:
+    """Frequency response to F = A cos(ω t), or --tones, by HB (Sections 3.2, 4.1-4.5)."""
     given = click.get_current_context().get_parameter_source("force")
     load = periodic_force(force, given is not click.core.ParameterSource.DEFAULT, tones_text,
                           phases_text)

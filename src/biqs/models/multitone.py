@@ -107,10 +107,10 @@ class MultiTone:
         return MultiTone(tuple(factor * a for a in self.amplitudes), self.phases, self.on)
 
     def subharmonic(self, divisor: int) -> "MultiTone":
-        """The same force on the base frequency ``w / divisor``: tone ``k`` on harmonic ``divisor k``.
+        """The same force on the base frequency ``w / m``: tone ``k`` on harmonic ``m k``.
 
-        ``MultiTone((A,)).subharmonic(2)`` is ``MultiTone((0, A))``: the force an
-        orbit of period ``divisor T`` sees (a period-doubled branch has ``divisor = 2``).
+        ``m = divisor``; ``MultiTone((A,)).subharmonic(2)`` is ``MultiTone((0, A))``,
+        the force an orbit of period ``m T`` sees (a period-doubled branch has ``m = 2``).
         """
         m = int(divisor)
         if m < 1 or m != divisor:

@@ -248,7 +248,7 @@ class HarmonicBalance:
         return x[..., :n], x[..., n:]
 
     def forcing(self) -> np.ndarray:
-        """Coefficients (2N+1,) of ``F`` (read-only): ``A`` on ``cos(w t)``, or the tones' spectrum."""
+        """Coefficients (2N+1,) of ``F`` (read-only): ``A`` on ``cos(w t)``, or the tones'."""
         return self._forcing
 
     def evaluate(self, x: np.ndarray, omega: ArrayLike, *, jacobian: bool = True,
