@@ -17,12 +17,13 @@ import pytest
 from scipy.optimize import brentq
 
 from biqs.analysis.frequency_response import frequency_response
-from biqs.analysis.period_doubling import (critical_direction, embed_coefficients,
+from biqs.analysis.period_doubling import (RejoinRule, critical_direction, embed_coefficients,
                                            subharmonic_balance)
 from biqs.errors import ParameterError
 from biqs.models.forcing import Harmonic
 from biqs.models.multitone import MultiTone
 from biqs.models.polynomial import PolynomialIsolator
+from biqs.solvers.continuation import continue_curve
 from biqs.solvers.harmonic_balance import HarmonicBalance
 from biqs.solvers.integrate import integrate
 from biqs.solvers.stability import _hill_matrices
@@ -187,3 +188,18 @@ def test_branch_switching_needs_stability_and_subharmonic_tones_are_checked():
     with pytest.raises(ParameterError) as info:
         MultiTone((1.0,)).subharmonic(0)
     assert info.value.field == "divisor"
+
+
+def test_a_branch_stops_once_it_has_rejoined_the_primary_branch():
+    odd = np.array([False, True, True, False])
+    rule = RejoinRule(odd, np.array([9.0, 0.01, 0.0, 9.0]))
+    # the subharmonic content grows past 4x the first point's, then shrinks back below it
+    said = [rule(np.array([0.0, s, 0.0, 0.0]), 0.4) for s in (0.005, 0.02, 0.05, 0.02, 0.009)]
+    assert said[:4] == [None] * 4 and said[4] == "rejoined the primary branch near omega = 0.8"
+    # and the continuation ends where its stop rule says so
+    def line(x, w):
+        return x - w, np.eye(1), -np.ones(1)
+    path = continue_curve(line, np.zeros(1), 0.0, 1.0, x_scale=np.ones(1), f_scale=1.0,
+                          stop=lambda x, w: "far enough" if w > 0.5 else None)
+    assert path.message == "far enough" and 0.5 < path.omega[-1] < 1.0
+    assert np.all(path.omega[:-1] <= 0.5)

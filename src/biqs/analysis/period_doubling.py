@@ -43,8 +43,12 @@ from .bifurcation_search import curve_bifurcations
 from .curves import curve_scaling
 
 __all__ = ["PeriodDoubledBranch", "period_doubled_branches", "switch_branch",
-           "subharmonic_balance", "embed_coefficients", "critical_direction", "BRANCH_OFFSET"]
+           "subharmonic_balance", "embed_coefficients", "critical_direction", "RejoinRule",
+           "BRANCH_OFFSET", "REJOIN_GROWTH"]
 
+#: A branch has left the primary one once its subharmonic content is this many times
+#: its first point's (:class:`RejoinRule`).
+REJOIN_GROWTH = 4.0
 #: The first point of a period-2 branch: this far from the period doubling along the
 #: critical direction, relative to the size of the orbit there (scaled unknowns).
 BRANCH_OFFSET = 1e-2
@@ -216,12 +220,11 @@ def switch_branch(hb: HarmonicBalance, pd: Bifurcation, window: tuple[float, flo
         path = continue_curve(sub.curve_equations, curve.x(z1), nu1, end, x_scale=curve.x_scale,
                               w_scale=curve.w_scale, f_scale=curve.f_scale, tol=tol, ds=ds,
                               ds_max=ds_max, max_points=max_points, check=lambda x, w_: (
-                                  sub.check_orbit(x[None], np.array([w_]))))
+                                  sub.check_orbit(x[None], np.array([w_]))),
+                              stop=RejoinRule(_odd(sub), curve.x(z1)))
         X, nus, message = path.x, path.omega, path.message
         folds = tuple(replace(fd, index=fd.index + 1) for fd in path.folds)
     X, nus = np.vstack([x0[None], X]), np.concatenate([[nu0], nus])
-    X, nus, message = _until_rejoined(sub, X, nus, message)
-    folds = tuple(fd for fd in folds if fd.index < nus.size - 1)
     mu = stable = mult = None
     if stability is not None:
         mu = multipliers(sub, X, nus, stability)
@@ -236,19 +239,36 @@ def switch_branch(hb: HarmonicBalance, pd: Bifurcation, window: tuple[float, flo
         source=pd, harmonics=sub.harmonics, samples=sub.basis.samples, message=message)
 
 
-def _until_rejoined(sub: HarmonicBalance, X: np.ndarray, nus: np.ndarray, message: str):
-    """The path up to where its subharmonic content shrinks back below its first step's."""
-    odd = np.linalg.norm(X[:, _odd(sub)], axis=1)
-    if odd.size < 3:
-        return X, nus, message
-    grown = np.flatnonzero(odd > 4 * odd[1])
-    if grown.size:
-        back = np.flatnonzero((np.arange(odd.size) > grown[0]) & (odd < odd[1]))
-        if back.size:
-            k = int(back[0]) + 1
-            return X[:k], nus[:k], (f"rejoined the primary branch near omega = "
-                                    f"{2 * float(nus[k - 1]):.6g}")
-    return X, nus, message
+class RejoinRule:
+    """The stop rule of a period-2 branch: it has rejoined the primary branch.
+
+    The subharmonic content ``s = |x[odd]|`` of the branch's first point (one
+    :data:`BRANCH_OFFSET` off the period doubling) is the reference ``s1``; once
+    ``s`` has grown past :data:`REJOIN_GROWTH` ``s1``, a point with ``s < s1`` is
+    back next to the primary branch (at another period doubling: a bubble),
+    where the continuation would pass through the pitchfork onto the mirror
+    image of the branch (its shift by ``T``) and go round again.
+
+    Parameters
+    ----------
+    odd : ndarray of bool (n,)
+        The unknowns on odd harmonics of ``w / 2``.
+    x1 : ndarray (n,)
+        The branch's first point.
+    """
+
+    def __init__(self, odd: np.ndarray, x1: np.ndarray) -> None:
+        self.odd = odd
+        self.first = float(np.linalg.norm(x1[odd]))
+        self.grown = False
+
+    def __call__(self, x: np.ndarray, nu: float) -> str | None:
+        """None while the branch goes on; the message once it has rejoined (``nu = w / 2``)."""
+        s = float(np.linalg.norm(x[self.odd]))
+        self.grown = self.grown or s > REJOIN_GROWTH * self.first
+        if self.grown and s < self.first:
+            return f"rejoined the primary branch near omega = {2 * nu:.6g}"
+        return None
 
 
 def period_doubled_branches(hb: HarmonicBalance, bifurcations: tuple[Bifurcation, ...],
@@ -256,16 +276,22 @@ def period_doubled_branches(hb: HarmonicBalance, bifurcations: tuple[Bifurcation
                             ) -> tuple[PeriodDoubledBranch, ...]:
     """The period-2 branch of every period doubling in ``bifurcations`` (:func:`switch_branch`).
 
-    A branch already found (one that ended at another period doubling of the
-    list, a bubble) is not followed twice.
+    A branch that rejoined the primary one (a bubble, :class:`RejoinRule`) is
+    not followed again from the period doubling nearest its end.
     """
+    pds = [b for b in bifurcations if b.kind == "period-doubling"]
     out: list[PeriodDoubledBranch] = []
-    for pd in (b for b in bifurcations if b.kind == "period-doubling"):
-        if any(abs(br.omega[-1] - pd.omega) <= 1e-6 * pd.omega and
-               br.message.startswith("rejoined") for br in out):
+    done: set[int] = set()
+    for i, pd in enumerate(pds):
+        if i in done:
             continue
+        done.add(i)
         try:
-            out.append(switch_branch(hb, pd, window, **options))
+            branch = switch_branch(hb, pd, window, **options)
         except GeometryLimitError:
             continue                          # the period-2 orbits leave the valid range at once
+        out.append(branch)
+        rest = [j for j in range(len(pds)) if j not in done]
+        if branch.message.startswith("rejoined") and rest:
+            done.add(min(rest, key=lambda j: abs(pds[j].omega - branch.omega[-1])))
     return tuple(out)

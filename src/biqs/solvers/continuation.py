@@ -244,7 +244,9 @@ def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega
                    ds: float = 0.05, ds_min: float = 1e-6, ds_max: float = 0.5,
                    max_points: int = 20000,
                    check: Callable[[np.ndarray, float], None] | None = None,
-                   on_point: Callable[[float], None] | None = None) -> ContinuationResult:
+                   on_point: Callable[[float], None] | None = None,
+                   stop: Callable[[np.ndarray, float], str | None] | None = None
+                   ) -> ContinuationResult:
     """Follow the solution curve from ``(x0, omega_start)`` until it reaches ``omega_end``.
 
     The last point lies exactly on ``omega_end`` (or on ``omega_start``, if
@@ -264,6 +266,8 @@ def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega
     check : callable, optional
         ``check(x, w)`` raises (e.g. :class:`GeometryLimitError`) when a point is
         not admissible; continuation then stops there with a message.
+    stop : callable, optional
+        ``stop(x, w)`` after every accepted point: a message ends the path there.
     on_point : callable, optional
         Called with ``w`` after every accepted point (progress).
     """
@@ -332,6 +336,10 @@ def continue_curve(evaluate: Evaluate, x0: np.ndarray, omega_start: float, omega
         norms.append(norm)
         if on_point is not None:
             on_point(float(curve.omega(z)))
+        reason = None if stop is None or edge is not None else stop(curve.x(z), float(curve.omega(z)))
+        if reason:
+            message = reason
+            break
         if edge is not None:
             break
         rule.after_success(it, angle)
