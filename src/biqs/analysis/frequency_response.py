@@ -1,5 +1,9 @@
 """Periodic response to ``F = A cos(w t)`` by harmonic balance (paper Sections 3.2, 4.1-4.5).
 
+The force may also be a multi-tone :class:`~biqs.models.multitone.MultiTone`
+``sum_k A_k cos(k w t + phi_k)`` (issue 10), and ``branch_switching=True`` adds
+the period-2 branches born at period doublings (:mod:`.period_doubling`).
+
 :func:`frequency_response` solves the HB equations of any order for any
 isolator with one of two strategies: ``strategy="sweep"`` solves at each given
 frequency, each point warm-started from the previous one as a slow
