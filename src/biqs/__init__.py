@@ -11,6 +11,7 @@ system", Mech. Syst. Signal Process. 105 (2018) 214-240.
 """
 
 from . import errors
+from .analysis.backbone import Backbone, backbone
 from .analysis.frequency_response import (FrequencyResponse, frequency_response,
                                           steady_state_amplitudes)
 from .analysis.impulse import ImpulseMetrics, ImpulseResponse, impulse_response
@@ -30,4 +31,5 @@ __all__ = [
     "loads", "transient_response", "TransientResponse", "srs", "response_srs", "ShockSpectrum",
     "frequency_response", "FrequencyResponse", "steady_state_amplitudes",
     "ParameterError", "GeometryLimitError", "ConvergenceError", "errors", "DesignSpace", "optimize",
+    "backbone", "Backbone",
 ]
