@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
+from scipy.interpolate import CubicSpline
 
 from .._validation import check_positive, check_positive_integer
 from ..errors import ConvergenceError, GeometryLimitError, ParameterError
@@ -172,7 +173,7 @@ class Backbone:
     harmonics_change: float | None = None
 
     def frequency_at(self, amplitude: ArrayLike, quantity: str = "amplitude_u") -> np.ndarray:
-        """The backbone's ``omega`` at given amplitudes of ``quantity`` (interpolated).
+        """The backbone's ``omega`` at given amplitudes of ``quantity`` (a cubic spline).
 
         ``quantity`` is ``"amplitude_u"``, ``"amplitude_y1"`` or ``"amplitude_y2"``;
         the amplitudes must lie within the curve's range (else :class:`ParameterError`).
@@ -193,7 +194,7 @@ class Backbone:
             raise ParameterError(f"{quantity} = {bad:.6g} is outside the backbone's range "
                                  f"[{lo:.6g}, {hi:.6g}]", field=quantity, value=bad,
                                  limit=(lo, hi))
-        return np.interp(a, values, self.omega)
+        return CubicSpline(values, self.omega)(a)
 
     def summary(self) -> dict:
         """Plain numbers for JSON: the curve (lists), its order, ``w0`` and why it stops."""
