@@ -17,6 +17,7 @@ from .messages import CliError, fmt, handle_errors
 from .options import build_params, make_model, model_options, output_options, params_options
 from .output import prepare_output, prepare_table_and_figure, write_columns, write_figure
 from .progress import progress_option
+from .frf_nonlinear import draw_extras, extra_json, extra_lines, extras
 
 __all__ = ["frf", "omega_grid", "harmonics_order"]
 
@@ -91,6 +92,12 @@ def _rk4_check(curve: FrequencyResponse, points: int,
 @click.option("--rk4-points", type=int, default=0, show_default=True,
               help="Check against the steady state of long RK4 runs at this many frequencies "
                    "(Fig. 8); written to FILE_rk4.csv beside --csv.")
+@click.option("--backbone", "with_backbone", is_flag=True,
+              help="Also the backbone (free undamped oscillation of u) up to the linkage limit: "
+                   "printed, in the JSON and drawn over the curves.")
+@click.option("--fold-curve", "fold_text", default=None, metavar="F_LO:F_HI",
+              help="Also the fold pair against the force from F_HI down, and the cusp (the force "
+                   "where the jumps begin); with --plot, FILE_fold_curve.png beside it.")
 @output_options("Print a JSON summary (peaks, folds).", "Write every point.",
                 "Write a PNG of A_y1, A_y2 and T_d against omega.")
 @progress_option
@@ -98,7 +105,7 @@ def _rk4_check(curve: FrequencyResponse, points: int,
 def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
         force: float, harmonics_text: str, stability: str, strategy: str | None,
         old_method: str | None, solver: str, compare_smd: bool, in_db: bool,
-        rk4_points: int, as_json: bool, csv_path: str | None,
+        rk4_points: int, with_backbone: bool, fold_text: str | None, as_json: bool, csv_path: str | None,
         plot_path: str | None, overwrite: bool, progress: bool | None, **flags: Any) -> None:
     """Frequency response to F = A cos(ω t) by harmonic balance (Sections 3.2, 4.1-4.5)."""
     if old_method is not None:
@@ -110,7 +117,9 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
     strategy = strategy or old_method or "sweep"
     csv_out, plot_out = prepare_table_and_figure(csv_path, plot_path, overwrite, as_json)
     to_stdout = csv_out is not None and csv_out.is_stdout
-    rk4_out = None
+    rk4_out = folds_out = None
+    if plot_out and fold_text is not None:
+        folds_out = prepare_output(str(plot_out.sibling("_fold_curve.png")), "--plot", overwrite)
     if csv_out and rk4_points:
         if to_stdout:
             raise CliError("--rk4-points writes its table beside the --csv file; "
@@ -139,6 +148,7 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
                                            harmonics, strategy="sweep", stability=method,
                                            progress=progress)
     check = _rk4_check(curves[isolator], rk4_points, progress) if rk4_points else None
+    found = extras(model, curves[isolator], harmonics, with_backbone, fold_text)
     if rk4_out and check is not None:
         write_columns(rk4_out, check.as_columns())
     if csv_out:
@@ -159,7 +169,10 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
                 title=f"F = {force:g} cos(ω t), HB{curves[isolator].harmonics} ({strategy})")
             if check is not None:
                 plotting.steady_state_markers(axes, check.steady)
+            folds_figure = draw_extras(axes, found)
             write_figure(axes[0].figure, plot_out)
+            if folds_figure is not None and folds_out is not None:
+                write_figure(folds_figure, folds_out)
     if as_json:
         summaries = {n: f.summary() for n, f in curves.items()}
         if in_db:
@@ -167,7 +180,8 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
                 summary["max_transmissibility_db"] = float(
                     transmissibility_db(summary["max_transmissibility"]["value"]))
         click.echo(json.dumps({"force": force, "params": p.as_dict(), "curves": summaries,
-                               "rk4_check": None if check is None else check.summary()},
+                               "rk4_check": None if check is None else check.summary(),
+                               **extra_json(found)},
                               indent=2))
         return
     if not to_stdout:       # else standard output carries the CSV only
@@ -176,4 +190,4 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
             lines += f.summary_lines(label=name)
             if in_db:
                 lines.append(f"  max T_d: {float(transmissibility_db(f.maximum().value)):.4g} dB")
-        click.echo("\n".join(lines))
+        click.echo("\n".join(lines + extra_lines(found)))

@@ -7,6 +7,8 @@
 * :mod:`biqs.plotting.results` — :func:`impulse_panels`,
   :func:`frequency_response_panels`, :func:`steady_state_markers` for result
   objects, :func:`design_density` for the designs of a study.
+* :mod:`biqs.plotting.nonlinear_modes` — :func:`backbone_lines`, :func:`isola_lines`,
+  :func:`fold_curve_panel` (backbones, isolas and fold curves, issue 11).
 
 The drawing names are imported on first use, so ``from biqs.plotting import
 FigureSpec`` (as :mod:`biqs.paper` does to compute figures) does not import
@@ -21,13 +23,16 @@ from .spec import Curve, FigureSpec, Panel
 
 __all__ = ["Curve", "Panel", "FigureSpec", "style", "new_figure", "save", "render",
            "draw_panel", "response_curve", "impulse_panels", "frequency_response_panels",
-           "steady_state_markers", "shock_spectrum_panels", "design_density"]
+           "steady_state_markers", "shock_spectrum_panels", "design_density",
+           "backbone_lines", "isola_lines", "fold_curve_panel"]
 
 _DRAWING = {"style": "draw", "new_figure": "draw", "save": "draw", "render": "draw",
             "draw_panel": "draw", "response_curve": "draw",
             "impulse_panels": "results", "frequency_response_panels": "results",
             "steady_state_markers": "results", "shock_spectrum_panels": "results",
-            "design_density": "results"}
+            "design_density": "results",
+            "backbone_lines": "nonlinear_modes", "isola_lines": "nonlinear_modes",
+            "fold_curve_panel": "nonlinear_modes"}
 
 
 def __getattr__(name: str):
