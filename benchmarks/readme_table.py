@@ -107,6 +107,19 @@ def render(results: dict[str, dict]) -> str:
                 f"sweep alone | RK4 Floquet: {st['hb1_floquet_cost_ratio']:.3g}× / "
                 f"{st['hb5_floquet_cost_ratio']:.3g}× | | multipliers within "
                 f"{st['hill_vs_floquet_max_multiplier_difference_hb9']:.2g} (HB9) |")
+    if "fold_curve" in results:
+        r = results["fold_curve"]
+        rows.append(
+            f"| fold curve in (ω, F) of a lightly damped design ({r['design']}, HB"
+            f"{r['harmonics']}, F = {r['force_range'][0]:g}–{r['force_range'][1]:g}), cusp "
+            f"refined | `biqs.fold_curve`: {_s(r['fold_curve_s'])} for "
+            f"{r['fold_curve_points']} folds ({r['fold_curve_points_per_s']:.3g} per second) | "
+            f"up- and down-sweeps of {r['brute_force_points_per_sweep']:,} frequencies at "
+            f"{r['brute_force_sweeps'] // 2} forces: {_s(r['brute_force_s'])} | "
+            f"{r['speed_ratio']:.3g}× | the sweeps' jumps within "
+            f"{r['brute_force_max_fold_error']:.2g} rad/s of the folds (half their spacing), "
+            f"their onset {r['brute_force_onset_error']:.2g} above the cusp "
+            f"F = {r['cusp_force']:.6g} |")
     if "reproduce" in results:
         r = results["reproduce"]
         figures = {k: v for k, v in r["seconds"].items() if k.startswith("fig")}

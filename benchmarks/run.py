@@ -15,6 +15,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 
+import bench_fold_curve  # noqa: E402
 import bench_frf  # noqa: E402
 import bench_impulse  # noqa: E402
 import bench_kernel  # noqa: E402
@@ -26,7 +27,8 @@ import readme_table  # noqa: E402
 
 BENCHMARKS = {"impulse": bench_impulse.run, "kernel": bench_kernel.run, "frf": bench_frf.run,
               "periodic": bench_periodic.run, "reproduce": bench_reproduce.run,
-              "study": bench_study.run, "optimize": bench_optimize.run}
+              "study": bench_study.run, "optimize": bench_optimize.run,
+              "fold_curve": bench_fold_curve.run}
 
 
 def main(names: list[str]) -> None:
