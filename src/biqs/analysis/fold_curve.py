@@ -223,14 +223,14 @@ class FoldCurve:
         return lines
 
 
-def _start_folds(model: Isolator, omega_range, force: float, harmonics, samples, tol):
+def _start_folds(model: Isolator, omega_range, force: float, harmonics, samples, tol, progress):
     """The folds of the primary response at ``force`` to start from, by frequency.
 
     The pair of the largest amplitude (the fold of the largest ``A_y1`` and its
     neighbour on the path), or the only one.
     """
     f = frequency_response(model, list(omega_range), force, harmonics, strategy="continuation",
-                           samples=samples, tol=tol, stability=None)
+                           samples=samples, tol=tol, stability=None, progress=progress)
     folds = list(f.folds)
     if not folds:
         raise ParameterError(f"the response at the highest force {force:g} has no fold in omega "
@@ -249,7 +249,8 @@ def _start_folds(model: Isolator, omega_range, force: float, harmonics, samples,
 def fold_curve(model: Isolator, force_range: tuple[float, float],
                omega_range: tuple[float, float] | None = None, harmonics: int | str = "auto", *,
                samples: int | None = None, tol: float = 1e-10, ds: float = 0.02,
-               ds_max: float = 0.1, max_points: int = 2000) -> FoldCurve:
+               ds_max: float = 0.1, max_points: int = 2000, progress: bool | None = None
+               ) -> FoldCurve:
     """The two folds of the primary resonance against the force amplitude, and the cusp.
 
     Parameters
@@ -271,6 +272,9 @@ def fold_curve(model: Isolator, force_range: tuple[float, float],
         Residual tolerance (relative to the force).
     ds, ds_max, max_points
         Continuation: first and largest step, most points per path.
+    progress : bool or None
+        The progress bar of the primary response at ``A_hi`` (the long part with
+        ``harmonics="auto"``), as in :func:`~.frequency_response.frequency_response`.
 
     Returns
     -------
@@ -290,7 +294,7 @@ def fold_curve(model: Isolator, force_range: tuple[float, float],
         omega_range = (0.3 * w0, 2.0 * w0)
     w_lo, w_hi = (float(v) for v in as_positive_array("omega_range", omega_range))
     check_positive("tol", tol)
-    hb, pair = _start_folds(model, (w_lo, w_hi), hi, harmonics, samples, tol)
+    hb, pair = _start_folds(model, (w_lo, w_hi), hi, harmonics, samples, tol, progress)
     system = FoldSystem(hb, (w_lo, w_hi))
     n = hb.size + 1
     pieces, sides, cusp, messages = [], [], None, []

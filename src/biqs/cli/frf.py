@@ -148,7 +148,7 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
                                            harmonics, strategy="sweep", stability=method,
                                            progress=progress)
     check = _rk4_check(curves[isolator], rk4_points, progress) if rk4_points else None
-    found = extras(model, curves[isolator], harmonics, with_backbone, fold_text)
+    found = extras(model, curves[isolator], harmonics, with_backbone, fold_text, progress)
     if rk4_out and check is not None:
         write_columns(rk4_out, check.as_columns())
     if csv_out:

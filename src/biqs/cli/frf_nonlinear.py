@@ -40,7 +40,7 @@ def force_range(text: str) -> tuple[float, float]:
 
 
 def extras(model: Isolator, curve: FrequencyResponse, harmonics: int | str, with_backbone: bool,
-           fold_text: str | None) -> Extras:
+           fold_text: str | None, progress: bool | None = None) -> Extras:
     """The backbone (up to the linkage limit, or twice the curve's largest ``u`` for a model
     without one) and the fold curve over ``--fold-curve`` in the curve's frequency window."""
     bb = folds = None
@@ -54,7 +54,8 @@ def extras(model: Isolator, curve: FrequencyResponse, harmonics: int | str, with
         bb = backbone(model, amplitude_max, harmonics)
     if fold_text is not None:
         folds = fold_curve(model, force_range(fold_text),
-                           (float(curve.omega.min()), float(curve.omega.max())), harmonics)
+                           (float(curve.omega.min()), float(curve.omega.max())), harmonics,
+                           progress=progress)
     return Extras(bb, folds)
 
 
