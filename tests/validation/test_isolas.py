@@ -107,3 +107,21 @@ def test_bad_input_is_refused():
         find_isolas(MODEL, -1.0, (0.5, 3.0), amplitude_max=2.0)
     with pytest.raises(ParameterError, match="omega_range"):
         find_isolas(MODEL, FORCE, (3.0, 0.5), amplitude_max=2.0)
+
+
+def test_the_fold_curve_finds_the_same_isola(search):
+    # at F = 0.12 the isola has merged with the primary branch; its folds, followed down in
+    # the force, are the isola's ends at F = 0.04
+    from biqs.analysis.fold_curve import fold_curve
+
+    folds = fold_curve(MODEL, (0.03, 0.12), (0.5, 3.0), harmonics=1)
+    assert len(folds.cusps) >= 1
+    found = find_isolas(MODEL, FORCE, (0.5, 3.0), harmonics=1, fold_curve=folds,
+                        from_backbone=False, primary=search.primary)
+    assert found.backbone is None and len(found.isolas) == 1
+    assert found.isolas[0].seed == "fold curve"
+    assert np.any(found.fold_points[:, 2] == 0.0)
+    a, b = found.isolas[0], search.isolas[0]
+    assert a.omega.min() == pytest.approx(b.omega.min(), rel=1e-6)
+    assert a.omega.max() == pytest.approx(b.omega.max(), rel=1e-6)
+    assert a.amplitude_y1.max() == pytest.approx(b.amplitude_y1.max(), rel=1e-6)

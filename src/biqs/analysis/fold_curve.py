@@ -35,63 +35,14 @@ from .._validation import as_positive_array, check_positive
 from ..errors import ParameterError
 from ..models.base import Isolator
 from ..models.linear import natural_frequencies
-from ..solvers.bifurcations import _fold_function, refine_fold
+from ..solvers.bifurcations import refine_fold
 from ..solvers.continuation import ScaledCurve, continue_curve, correct
+from ..solvers.fold_system import FoldSystem
 from ..solvers.harmonic_balance import HarmonicBalance
 from .curves import curve_scaling, response_quantities
 from .frequency_response import frequency_response
 
-__all__ = ["FoldCurve", "Cusp", "FoldSystem", "fold_curve"]
-
-
-class FoldSystem:
-    """The extended fold system with the force amplitude free, in scaled HB variables.
-
-    Parameters
-    ----------
-    hb : HarmonicBalance
-        The HB equations at a reference force ``A_ref = hb.force_amplitude``.
-    omega_range : (float, float)
-        The frequency window (it sets the scaling, :func:`~.curves.curve_scaling`).
-
-    Notes
-    -----
-    Unknowns ``y = [x / x_scale, w / w_scale]`` (n+1,); :meth:`evaluate` gives
-    ``([R; g], d[R; g]/dy, d[R; g]/dA)`` of shapes (n+1,), (n+1, n+1), (n+1,),
-    ``R`` scaled by the force.
-    """
-
-    def __init__(self, hb: HarmonicBalance, omega_range: tuple[float, float]) -> None:
-        self.hb = hb
-        self.curve = ScaledCurve(hb.curve_equations, *curve_scaling(hb, *omega_range))
-        forcing = np.concatenate([hb.forcing(), np.zeros(hb.basis.size)])
-        self.unit = forcing / (hb.force_amplitude * self.curve.f_scale)    # -dR/dA, scaled
-        self.b = self.c = None
-        self.last = None
-
-    def reborder(self, y: np.ndarray) -> None:
-        """Bordering vectors from the singular vectors of ``dR/dx`` at ``y`` (its null vectors at a fold)."""
-        n = y.size - 1
-        U, _, Vt = np.linalg.svd(self.curve.equations(y)[1][:, :n])
-        self.b, self.c = U[:, -1], Vt[-1]
-
-    def evaluate(self, y: np.ndarray, force: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``([R; g], d/dy, d/dA)`` at the scaled point ``y`` (n+1,) and force ``A``."""
-        if self.b is None:
-            self.reborder(y)
-        R, J, g, g_y = _fold_function(self.curve, y, self.b, self.c)
-        R = R - (force - self.hb.force_amplitude) * self.unit
-        self.last = y
-        return (np.concatenate([R, [g]]), np.vstack([J, g_y[None]]),
-                np.concatenate([-self.unit, [0.0]]))
-
-    def coefficients(self, y: np.ndarray) -> np.ndarray:
-        """HB coefficients ``x`` (..., n) of scaled points ``y`` (..., n+1)."""
-        return self.curve.x(y)
-
-    def omega(self, y: np.ndarray) -> np.ndarray:
-        """Frequencies of scaled points ``y``."""
-        return self.curve.omega(y)
+__all__ = ["FoldCurve", "Cusp", "fold_curve"]
 
 
 @dataclass(frozen=True)
@@ -134,13 +85,22 @@ class FoldCurve:
     coefficients : ndarray (P, n)
         HB coefficients of the folds.
     cusp : Cusp or None
-        Where the two folds merge, when that happens within ``force_range``.
+        Where the two folds merge, when that happens within ``force_range`` (the
+        lowest-force one of :attr:`cusps`: where the jump phenomenon begins).
     harmonics, samples : int
         HB order and AFT samples.
     force_range : (float, float)
         The forces asked for.
     message : str
         How the path(s) ended.
+    system : FoldSystem
+        The equations (for :meth:`folds_at` and :meth:`crossings`).
+    cusps : tuple of Cusp
+        Every turning point of the path(s) in the force, by force (a fold pair
+        is born or dies at each).
+    path : ndarray of int (P,)
+        Which continuation path each point belongs to (0, or 1 for the second fold's
+        when the first path does not come back through a cusp).
     """
 
     force: np.ndarray
@@ -155,6 +115,8 @@ class FoldCurve:
     force_range: tuple[float, float]
     message: str
     system: FoldSystem = field(repr=False, compare=False)
+    cusps: tuple[Cusp, ...] = ()
+    path: np.ndarray | None = None
 
     def branch(self, side: str) -> tuple[np.ndarray, np.ndarray]:
         """``(force, omega)`` of the folds on one side, sorted by force."""
@@ -194,12 +156,38 @@ class FoldCurve:
                        float(np.interp(force, self.force[order], self.omega[order])))
         return out[0], out[1]
 
+    def crossings(self, force: float) -> list[tuple[np.ndarray, float]]:
+        """Every fold of the path(s) at ``force``: ``[(x (n,), omega), ...]``, solved there.
+
+        Each crossing of ``force`` between two points of one path is interpolated
+        and corrected by Newton on the fold system at that fixed force (kept only
+        when it converges).  Unlike :meth:`folds_at`, this finds every fold the
+        curve passes through, e.g. those of a detached branch (:mod:`.isolas`).
+        """
+        force = float(force)
+        ids = np.zeros(self.force.size, dtype=int) if self.path is None else self.path
+        out = []
+        F = self.force
+        for i in np.flatnonzero((ids[:-1] == ids[1:]) & ((F[:-1] - force) * (F[1:] - force) <= 0)
+                                & (F[:-1] != F[1:])):
+            s = (force - F[i]) / (F[i + 1] - F[i])
+            ya, yb = (self.system.curve.z(self.coefficients[j], self.omega[j]) for j in (i, i + 1))
+            y0 = ya + s * (yb - ya)
+            self.system.reborder(y0)
+            fs = ScaledCurve(self.system.evaluate, np.ones(y0.size), 1.0, 1.0)
+            zc = correct(fs, np.concatenate([y0, [force]]), np.eye(y0.size + 1)[-1], 1e-12,
+                         max_iter=30)
+            if zc.converged:
+                out.append((self.system.coefficients(zc.z[:-1]), float(self.system.omega(zc.z[:-1]))))
+        return out
+
     def summary(self) -> dict:
         """Plain numbers for JSON: the branches, the cusp, the order and how it ended."""
         def side(s: str) -> dict:
             F, w = self.branch(s)
             return {"force": F.tolist(), "omega": w.tolist()}
         return {"cusp": None if self.cusp is None else self.cusp.as_dict(),
+                "cusps": [c.as_dict() for c in self.cusps],
                 "left": side("left"), "right": side("right"), "harmonics": self.harmonics,
                 "force_range": list(self.force_range), "points": int(self.force.size),
                 "message": self.message}
@@ -295,9 +283,8 @@ def fold_curve(model: Isolator, force_range: tuple[float, float],
     w_lo, w_hi = (float(v) for v in as_positive_array("omega_range", omega_range))
     check_positive("tol", tol)
     hb, pair = _start_folds(model, (w_lo, w_hi), hi, harmonics, samples, tol, progress)
-    system = FoldSystem(hb, (w_lo, w_hi))
+    system = FoldSystem(hb, *curve_scaling(hb, w_lo, w_hi))
     n = hb.size + 1
-    pieces, sides, cusp, messages = [], [], None, []
 
     def follow(fold):
         y0 = system.curve.z(fold.x, fold.omega)
@@ -311,34 +298,38 @@ def fold_curve(model: Isolator, force_range: tuple[float, float],
 
     first, other = ("right", "left") if pair[-1].kind == "right" or len(pair) == 2 else \
         ("left", "right")
-    path = follow(pair[-1])
-    messages.append(_in_force_words(path.message))
-    Y, F = path.x, path.omega
-    label = np.full(F.size, first, dtype=object)
-    if path.folds:
-        turn = path.folds[0]
-        label[turn.index + 1:] = other
-        cusp, y_cusp = _refine_cusp(system, hb, turn, hi - lo)
-        # the cusp ends one branch and begins the other
-        at = turn.index + 1
-        Y = np.concatenate([Y[:at], [y_cusp, y_cusp], Y[at:]])
-        F = np.concatenate([F[:at], [cusp.force, cusp.force], F[at:]])
-        label = np.concatenate([label[:at], [first, other], label[at:]])
-    pieces.append((Y, F))
-    sides.append(label)
-    if not path.folds and len(pair) == 2:
-        second = follow(pair[0])
-        messages.append(_in_force_words(second.message))
-        pieces.append((second.x, second.omega))
-        sides.append(np.full(second.omega.size, other, dtype=object))
+    paths = [follow(pair[-1])]
+    if not paths[0].folds and len(pair) == 2:
+        paths.append(follow(pair[0]))
+    pieces, cusps = [], []
+    for k, path in enumerate(paths):
+        Y, F = path.x, path.omega
+        label = np.full(F.size, first if k == 0 else other, dtype=object)
+        # every turning point in the force is a cusp; the first of the first path joins the pair
+        for m, turn in enumerate(reversed(path.folds)):
+            c, y_cusp = _refine_cusp(system, hb, turn, hi - lo)
+            cusps.append(c)
+            at = turn.index + 1
+            if k == 0 and m == len(path.folds) - 1:
+                label[at:] = other
+                tail = [first, other]
+            else:
+                tail = [label[at - 1], label[at - 1]]
+            Y = np.concatenate([Y[:at], [y_cusp, y_cusp], Y[at:]])
+            F = np.concatenate([F[:at], [c.force, c.force], F[at:]])
+            label = np.concatenate([label[:at], tail, label[at:]])
+        pieces.append((Y, F, label, np.full(F.size, k)))
     Y = np.concatenate([p[0] for p in pieces])
     X = system.coefficients(Y)
     q = response_quantities(hb, X)
+    cusps.sort(key=lambda c: c.force)
     return FoldCurve(force=np.concatenate([p[1] for p in pieces]), omega=system.omega(Y),
                      amplitude_y1=q["amplitude_y1"], amplitude_y2=q["amplitude_y2"],
-                     side=np.concatenate(sides).astype(str), coefficients=X, cusp=cusp,
-                     harmonics=hb.harmonics, samples=hb.basis.samples, force_range=(lo, hi),
-                     message="; ".join(messages), system=system)
+                     side=np.concatenate([p[2] for p in pieces]).astype(str), coefficients=X,
+                     cusp=cusps[0] if cusps else None, harmonics=hb.harmonics,
+                     samples=hb.basis.samples, force_range=(lo, hi),
+                     message="; ".join(_in_force_words(p.message) for p in paths), system=system,
+                     cusps=tuple(cusps), path=np.concatenate([p[3] for p in pieces]))
 
 
 def _refine_cusp(system: FoldSystem, hb: HarmonicBalance, turn, force_scale: float

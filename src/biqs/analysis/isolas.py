@@ -1,4 +1,4 @@
-"""Detached branches (isolas) of the frequency response, found from the backbone (issue 11).
+"""Detached branches (isolas) of the response, found from the backbone or a fold curve (issue 11).
 
 A sweep or a continuation started from the linear response follows the
 primary branch only: a closed loop of periodic solutions detached from it, an
@@ -23,6 +23,12 @@ Newton solves at the backbone's frequency; a solution not on the primary
 branch is followed by pseudo-arclength continuation until the path closes on
 itself (an isola) or leaves the frequency window (a branch that is not detached).
 
+A second route is the fold curve (:mod:`.fold_curve`): followed in the force,
+the folds of the primary branch at a high force can continue onto a detached
+branch at a lower one (the isola merged with the primary branch in between);
+every fold of the curve at the force searched that is not on the primary
+branch seeds the same loop continuation (``fold_curve=``).
+
 The BIQS designs of the paper have a damping ``D(u)`` that grows with ``|u|``
 (Eq. 23), so ``F_b`` grows along the backbone and they have no isola there;
 the search is tested on a Duffing isolator with a damping that dips.
@@ -30,7 +36,7 @@ the search is tested on a Duffing isolator with a damping that dips.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -43,14 +49,15 @@ from ..solvers.harmonic_balance import HarmonicBalance, HarmonicBasis
 from ..solvers.stability import is_stable, multipliers
 from .backbone import Backbone, backbone as compute_backbone
 from .curves import curve_scaling, response_quantities
+from .fold_curve import FoldCurve
 from .frequency_response import FrequencyResponse, frequency_response
 from .sweep import solve_points
 
 __all__ = ["Isola", "IsolaSearch", "find_isolas", "resonance_force"]
 
-#: A candidate solution within this relative distance of the primary branch's amplitude
-#: (at the same frequency) lies on that branch.
-SAME_BRANCH = 1e-3
+#: A candidate solution this close to a branch's polyline (in frequency over the branch's
+#: span and amplitude over its largest, :func:`_on_curve`) lies on that branch.
+SAME_BRANCH = 5e-3
 
 
 def resonance_force(model: Isolator, bb: Backbone) -> np.ndarray:
@@ -80,8 +87,11 @@ class Isola:
         HB coefficients.
     stable : ndarray of bool (P,) or None
         Floquet stability (None when not computed).
-    seed_omega, seed_amplitude_u : float
-        The backbone point it was found from.
+    seed_omega, seed_amplitude_y1 : float
+        The point it was followed from.
+    seed : str
+        Where that point came from: ``"backbone"`` (a resonance there) or
+        ``"fold curve"`` (a fold of the fold curve at this force).
     """
 
     omega: np.ndarray
@@ -90,7 +100,8 @@ class Isola:
     coefficients: np.ndarray
     stable: np.ndarray | None
     seed_omega: float
-    seed_amplitude_u: float
+    seed_amplitude_y1: float
+    seed: str
 
     def as_dict(self) -> dict:
         """Plain numbers for JSON: its frequency span, largest amplitude and the loop."""
@@ -115,25 +126,31 @@ class IsolaSearch:
         not (an isola was followed from it), NaN when Newton did not converge there.
     force_amplitude : float
     harmonics : int
-    backbone : Backbone
+    backbone : Backbone or None
+        None when the backbone was not searched (``from_backbone=False``).
     primary : FrequencyResponse
+    fold_points : ndarray (S, 3)
+        The folds of the given fold curve at this force: ``(w, A_y1, on_primary)``.
     """
 
     isolas: tuple[Isola, ...]
     resonances: np.ndarray
     force_amplitude: float
     harmonics: int
-    backbone: Backbone
+    backbone: Backbone | None
     primary: FrequencyResponse
+    fold_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
 
     def summary_lines(self) -> list[str]:
         """Text lines: each isola's frequency span and peak, or that there is none."""
         if not self.isolas:
             return [f"ISOLAS: none at F = {self.force_amplitude:g} ({len(self.resonances)} "
-                    "resonance(s) on the backbone, all on the primary branch)"]
+                    f"resonance(s) on the backbone, {len(self.fold_points)} fold(s) of the fold "
+                    "curve: none off the primary branch)"]
         return [f"ISOLAS: {len(self.isolas)} at F = {self.force_amplitude:g}"] + [
             f"  isola {i}: omega {s.omega.min():.6g} to {s.omega.max():.6g}, max A_y1 = "
-            f"{s.amplitude_y1.max():.6g}" for i, s in enumerate(self.isolas)]
+            f"{s.amplitude_y1.max():.6g} (found from the {s.seed})"
+            for i, s in enumerate(self.isolas)]
 
 
 def _quadrature_guess(hb: HarmonicBalance, bb: Backbone, k: int, force: float) -> np.ndarray:
@@ -153,14 +170,19 @@ def _quadrature_guess(hb: HarmonicBalance, bb: Backbone, k: int, force: float) -
 
 
 def _on_curve(omega: np.ndarray, amplitude: np.ndarray, w: float, a: float) -> bool:
-    """Does some segment of the curve ``(omega, amplitude)`` pass through ``(w, a)``?"""
-    lo, hi = omega[:-1], omega[1:]
-    seg = np.flatnonzero((np.minimum(lo, hi) <= w) & (w <= np.maximum(lo, hi)))
-    for j in seg:
-        s = 0.0 if hi[j] == lo[j] else (w - lo[j]) / (hi[j] - lo[j])
-        if abs(amplitude[j] + s * (amplitude[j + 1] - amplitude[j]) - a) <= SAME_BRANCH * a:
-            return True
-    return False
+    """Does the polyline ``(omega, amplitude)`` pass within :data:`SAME_BRANCH` of ``(w, a)``?
+
+    Distances in ``omega`` over the curve's span and in amplitude over its largest,
+    point to segment (so a fold, where the curve is vertical in ``omega``, is no exception).
+    """
+    ws = max(float(np.ptp(omega)), 1e-300)
+    As = max(float(np.max(amplitude)), a, 1e-300)
+    P = np.stack([omega / ws, amplitude / As], axis=1)
+    q = np.array([w / ws, a / As])
+    d = np.diff(P, axis=0)
+    length2 = np.maximum(np.sum(d**2, axis=1), 1e-300)
+    s = np.clip(np.sum((q - P[:-1]) * d, axis=1) / length2, 0.0, 1.0)
+    return bool(np.min(np.linalg.norm(P[:-1] + s[:, None] * d - q, axis=1)) <= SAME_BRANCH)
 
 
 def _follow_loop(hb: HarmonicBalance, x0: np.ndarray, w0: float, window: tuple[float, float],
@@ -208,7 +230,8 @@ def find_isolas(model: Isolator, force_amplitude: float, omega_range: tuple[floa
                 harmonics: int = 1, *, amplitude_max: float | None = None,
                 primary: FrequencyResponse | None = None, backbone: Backbone | None = None,
                 samples: int | None = None, tol: float = 1e-10, ds_max: float = 0.05,
-                max_points: int = 5000, stability: str | None = "hill") -> IsolaSearch:
+                max_points: int = 5000, stability: str | None = "hill",
+                fold_curve: FoldCurve | None = None, from_backbone: bool = True) -> IsolaSearch:
     """The isolas of the response to ``F = A cos(w t)`` in a frequency window (module docstring).
 
     Parameters
@@ -233,6 +256,12 @@ def find_isolas(model: Isolator, force_amplitude: float, omega_range: tuple[floa
         Residual tolerance, largest continuation step, most points per loop.
     stability : {"hill", "floquet"} or None
         Stability along the isolas.
+    fold_curve : FoldCurve, optional
+        Also seed from every fold this fold curve has at ``A``
+        (:meth:`FoldCurve.crossings <biqs.analysis.fold_curve.FoldCurve.crossings>`):
+        a fold not on the primary branch lies on a detached one.  Same ``harmonics``.
+    from_backbone : bool
+        Seed from the backbone's resonances (default); False to use the fold curve only.
 
     Returns
     -------
@@ -246,38 +275,53 @@ def find_isolas(model: Isolator, force_amplitude: float, omega_range: tuple[floa
     if not lo < hi:
         raise ParameterError(f"omega_range must be (low, high) with low < high, got "
                              f"({lo:g}, {hi:g})", field="omega_range", value=(lo, hi))
-    bb = backbone if backbone is not None else compute_backbone(model, amplitude_max, harmonics,
-                                                                samples=samples)
+    bb = None
+    if from_backbone:
+        bb = backbone if backbone is not None else compute_backbone(model, amplitude_max,
+                                                                    harmonics, samples=samples)
     hb = HarmonicBalance(model, harmonics, A, samples)
     if primary is None:
         primary = frequency_response(model, [lo, hi], A, harmonics, strategy="continuation",
                                      samples=samples, tol=tol, stability=None)
-    excess = resonance_force(model, bb) - A
-    roots = np.flatnonzero(excess[:-1] * excess[1:] < 0)
+    seeds, resonances = [], []
+    if bb is not None:
+        excess = resonance_force(model, bb) - A
+        for k in np.flatnonzero(excess[:-1] * excess[1:] < 0):
+            j = k if abs(excess[k]) <= abs(excess[k + 1]) else k + 1
+            w = float(bb.omega[j])
+            if not lo <= w <= hi:
+                continue
+            solved = solve_points(hb, np.array([w]), _quadrature_guess(hb, bb, j, A)[None],
+                                  "newton", tol)
+            resonances.append([float(bb.amplitude_u[j]), w, np.nan])
+            if solved.success[0]:
+                seeds.append((solved.x[0], w, "backbone", resonances[-1]))
+    fold_points = []
+    if fold_curve is not None:
+        if fold_curve.harmonics != hb.harmonics:
+            raise ParameterError(f"the fold curve is of order {fold_curve.harmonics}, the search "
+                                 f"of order {hb.harmonics}: give the same harmonics",
+                                 field="harmonics", value=hb.harmonics, limit=fold_curve.harmonics)
+        for x, w in fold_curve.crossings(A):
+            if lo <= w <= hi:
+                fold_points.append([w, float(response_quantities(hb, x[None])["amplitude_y1"][0]),
+                                    np.nan])
+                seeds.append((x, w, "fold curve", fold_points[-1]))
     isolas: list[Isola] = []
-    resonances = []
-    for k in roots:
-        j = k if abs(excess[k]) <= abs(excess[k + 1]) else k + 1
-        w = float(bb.omega[j])
-        if not lo <= w <= hi:
-            continue
-        solved = solve_points(hb, np.array([w]), _quadrature_guess(hb, bb, j, A)[None], "newton",
-                              tol)
-        if not solved.success[0]:
-            resonances.append((float(bb.amplitude_u[j]), w, np.nan))
-            continue
-        amp = float(response_quantities(hb, solved.x)["amplitude_y1"][0])
+    for x, w, origin, record in seeds:
+        amp = float(response_quantities(hb, x[None])["amplitude_y1"][0])
         on_primary = _on_curve(primary.omega, primary.amplitude_y1, w, amp)
-        resonances.append((float(bb.amplitude_u[j]), w, float(on_primary)))
+        record[2] = float(on_primary)
         if on_primary or any(_on_curve(s.omega, s.amplitude_y1, w, amp) for s in isolas):
             continue
-        X, omega, closed = _follow_loop(hb, solved.x[0], w, (lo, hi), tol, ds_max, max_points)
+        X, omega, closed = _follow_loop(hb, x, w, (lo, hi), tol, ds_max, max_points)
         if not closed:
             continue
         q = response_quantities(hb, X)
         stable = None if stability is None else is_stable(multipliers(hb, X, omega, stability))
         isolas.append(Isola(omega=omega, amplitude_y1=q["amplitude_y1"],
-                            amplitude_y2=q["amplitude_y2"], coefficients=X,
-                            stable=stable, seed_omega=w, seed_amplitude_u=float(bb.amplitude_u[j])))
+                            amplitude_y2=q["amplitude_y2"], coefficients=X, stable=stable,
+                            seed_omega=w, seed_amplitude_y1=amp, seed=origin))
     return IsolaSearch(isolas=tuple(isolas), resonances=np.array(resonances).reshape(-1, 3),
-                       force_amplitude=A, harmonics=hb.harmonics, backbone=bb, primary=primary)
+                       force_amplitude=A, harmonics=hb.harmonics, backbone=bb, primary=primary,
+                       fold_points=np.array(fold_points).reshape(-1, 3))
