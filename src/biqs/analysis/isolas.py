@@ -29,8 +29,9 @@ branch at a lower one (the isola merged with the primary branch in between);
 every fold of the curve at the force searched that is not on the primary
 branch seeds the same loop continuation (``fold_curve=``).
 
-The BIQS designs of the paper have a damping ``D(u)`` that grows with ``|u|``
-(Eq. 23), so ``F_b`` grows along the backbone and they have no isola there;
+The BIQS damping ``D(u)`` (Eq. 23) rises steeply as the rods fold (``u < 0``),
+so the dissipation over a backbone orbit, and ``F_b``, grow along the backbone
+of the designs tried (up to next to the linkage limit): they show no isola, and
 the search is tested on a Duffing isolator with a damping that dips.
 """
 
