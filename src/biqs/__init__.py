@@ -11,6 +11,9 @@ system", Mech. Syst. Signal Process. 105 (2018) 214-240.
 """
 
 from . import errors
+from .analysis.backbone import Backbone, backbone
+from .analysis.fold_curve import FoldCurve, fold_curve
+from .analysis.isolas import IsolaSearch, find_isolas
 from .analysis.frequency_response import (FrequencyResponse, frequency_response,
                                           steady_state_amplitudes)
 from .analysis.impulse import ImpulseMetrics, ImpulseResponse, impulse_response
@@ -31,5 +34,8 @@ __all__ = [
     "loads", "transient_response", "TransientResponse", "srs", "response_srs", "ShockSpectrum",
     "frequency_response", "FrequencyResponse", "steady_state_amplitudes",
     "ParameterError", "GeometryLimitError", "ConvergenceError", "errors", "DesignSpace", "optimize",
+    "backbone", "Backbone",
+    "fold_curve", "FoldCurve",
+    "find_isolas", "IsolaSearch",
 ]
 __all__ += ["random_response", "RandomResponse"]
