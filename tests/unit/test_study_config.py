@@ -83,7 +83,7 @@ def test_defaults_are_the_metric_functions_and_a_table_is_found_beside_the_file(
     ("[space]\nsamples = 0\n[space.ranges]\nk = [1.0, 2.0]\n", "samples must be"),
     ("[space]\nranges = 3\n", "ranges in"),
     ("[fixed]\nm1 = 2.0\n", "no \\[space\\] table"),
-    ("[space.ranges]\nk = [1.0, 2.0]\n[load]\nkind = 'half-sine'\n", r"\[load\] table"),
+    ("[space.ranges]\nk = [1.0, 2.0]\n[load]\nkind = 'half-sine'\n", "needs load.duration"),
     ("[space.ranges\n", "not valid TOML"),
 ])
 def test_bad_configs_name_the_key_and_the_file(tmp_path, text, match):

@@ -30,7 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validation import as_real_array
-from ..errors import ParameterError
+from ..errors import GeometryLimitError, ParameterError
 from ..models.base import Isolator
 from ..models.loads import ForceHistory, Impulse, Load, Pulse
 from ..solvers.integrate import TimeResponse, integrate
@@ -177,8 +177,16 @@ def transient_response(model: Isolator, load: Load, t_end: ArrayLike = 10.0,
         y0 = None
         for a, b in zip(edges[:-1], edges[1:]):
             side[key] = _on_its_side(load, a, b)
-            part = integrate(model, b - a, dt, method=method, progress=progress, y0=y0,
-                             **side, **options)
+            try:
+                part = integrate(model, b - a, dt, method=method, progress=progress, y0=y0,
+                                 **side, **options)
+            except GeometryLimitError as exc:     # its time is the segment's: from t = a
+                if not a:
+                    raise
+                raise model.limit_error(exc.u, design=exc.design, t=exc.t + a, upper=exc.bound
+                                        == model.bounds(exc.design)[1],
+                                        context=f" (after the force's jump at t = {a:g} s); "
+                                                "integration stopped") from None
             last = part.y1[-1], part.y2[-1], part.v1[-1], part.v2[-1]
             y0 = np.stack(np.broadcast_arrays(*last))
             parts.append(part)

@@ -93,12 +93,13 @@ def _summary(path: str, best: str | None, largest: bool) -> dict[str, Any]:
                                       for code, name in sorted(codes.items(),
                                                                key=lambda c: int(c[0]) < 0)}}
     ok = status == 0
-    metrics = [name for name in METRICS if name in ds.data_vars]
+    metrics = [name for name in METRICS if name in ds.data_vars] + \
+        sorted(name for name in ds.data_vars if name.startswith("srs_"))    # [metrics] srs
     ranges = {}
     for name in metrics:
         values = ds[name].values[ok]
         finite = values[np.isfinite(values)]
-        ranges[name] = {"units": METRICS[name].units,
+        ranges[name] = {"units": ds[name].attrs.get("units", ""),
                         "min": float(finite.min()) if finite.size else None,
                         "max": float(finite.max()) if finite.size else None}
     out["ranges"] = ranges

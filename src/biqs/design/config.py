@@ -26,12 +26,22 @@ optional::
     force_amplitude = 2.0
     harmonics = 3
     backend = "loop"           # optional: periodic_metrics' default otherwise
+    [load]                     # optional: a finite load instead of the ideal impulse
+    kind = "half-sine"         # impulse | half-sine | rectangular | triangular
+    impulse = 0.6              #   | sawtooth | haversine | csv (with file = "F.csv")
+    duration = 0.05
+    on = "m1"
+    [metrics]                  # optional: SRS values of each design's a1 or a2
+    srs = { of = "a2", q = 10, frequencies_hz = [5, 10, 50] }
 
 A study without ``[impulse]`` and ``[frequency]`` computes the impulse
-metrics with the defaults.  The ``[load]`` table of general loads is reserved
-(refused for now).  Every error — an unknown key or table, a value of the
-wrong type or out of range — is one :class:`~biqs.errors.ParameterError`
-naming the key and the file.
+metrics with the defaults.  With ``[load]`` (:mod:`biqs.design.load_config`)
+the transient metrics are those of that load (``[impulse]`` then keeps
+``t_end``, ``dt`` and ``backend``; the load's ``impulse`` and ``duration``
+may instead be ranged or chosen in ``[space]``); ``[metrics] srs``
+(:mod:`biqs.design.srs_metrics`) adds SRS metrics.  Every error — an unknown
+key or table, a value of the wrong type or out of range — is one
+:class:`~biqs.errors.ParameterError` naming the key and the file.
 """
 
 from __future__ import annotations
@@ -47,6 +57,8 @@ from .._validation import plain
 from ..errors import ParameterError
 from ..models import FORMS
 from .impulse_metrics import ISOLATORS, impulse_metrics
+from .load_config import LOAD_PARAMETERS, LoadSettings, parse_load
+from .srs_metrics import SrsSettings, parse_metrics
 from .periodic_metrics import periodic_metrics
 from .space import DesignSpace
 
@@ -90,6 +102,11 @@ class ImpulseSettings:
     on : {"m1", "m2"}
     backend : str or None
         None: the function's default backend.
+    load : LoadSettings or None
+        A finite load (``[load]``); None: the ideal impulse ``impulse`` on ``on``.
+        Its ``impulse`` and ``on`` are then this object's.
+    srs : SrsSettings or None
+        SRS metrics (``[metrics] srs``); None: none.
     """
 
     impulse: float = _IMPULSE_DEFAULTS["impulse"]
@@ -97,6 +114,8 @@ class ImpulseSettings:
     dt: float = _IMPULSE_DEFAULTS["dt"]
     on: str = _IMPULSE_DEFAULTS["on"]
     backend: str | None = None
+    load: LoadSettings | None = None
+    srs: SrsSettings | None = None
 
     def __post_init__(self) -> None:
         _real("impulse.impulse", self.impulse)
@@ -109,10 +128,26 @@ class ImpulseSettings:
             raise ParameterError(f"impulse.on must be 'm1' or 'm2', got {plain(self.on)}",
                                  field="impulse.on", value=self.on, limit=("m1", "m2"))
         _backend("impulse.backend", self.backend)
+        if self.load is not None:
+            if not isinstance(self.load, LoadSettings):
+                raise ParameterError("impulse.load must be a LoadSettings", field="load")
+            object.__setattr__(self, "impulse", self.load.impulse)
+            object.__setattr__(self, "on", self.load.on)
+        if self.srs is not None and not isinstance(self.srs, SrsSettings):
+            raise ParameterError("impulse.srs must be an SrsSettings", field="metrics.srs")
 
     def kwargs(self) -> dict[str, Any]:
         """Keyword arguments of :func:`~biqs.design.impulse_metrics` (backend only if given)."""
         out = {"impulse": self.impulse, "t_end": self.t_end, "dt": self.dt, "on": self.on}
+        load = self.load
+        if load is not None and load.kind != "impulse":
+            out["kind"] = load.kind
+            if load.kind == "csv":
+                out["history"] = load.history
+            else:
+                out["duration"] = load.duration
+        if self.srs is not None:
+            out["srs"] = self.srs
         return out | ({"backend": self.backend} if self.backend is not None else {})
 
 
@@ -212,12 +247,19 @@ class StudyConfig:
         for name in ("impulse", "frequency"):
             settings = getattr(self, name)
             if settings is not None:
-                values = {k: v for k, v in vars(settings).items() if v is not None}
+                values = {k: v for k, v in vars(settings).items()
+                          if v is not None and k not in ("load", "srs")}
                 out[name] = {k: list(v) if isinstance(v, tuple) else v for k, v in values.items()}
+        if self.impulse is not None and self.impulse.load is not None:
+            for key in ("impulse", "on"):
+                out["impulse"].pop(key)
+            out["load"] = self.impulse.load.as_dict()
+        if self.impulse is not None and self.impulse.srs is not None:
+            out["metrics"] = {"srs": self.impulse.srs.as_dict()}
         return out
 
 
-_TOP = {"isolator", "form", "space", "fixed", "impulse", "frequency"}
+_TOP = {"isolator", "form", "space", "fixed", "impulse", "frequency", "load", "metrics"}
 _SPACE = {"sampling", "samples", "seed", "table", "ranges", "choices"}
 _IMPULSE = {"impulse", "t_end", "dt", "on", "backend"}
 _FREQUENCY = {"omega", "force_amplitude", "harmonics", "backend"}
@@ -264,9 +306,6 @@ def parse_config(data: dict[str, Any], source: str = "python",
 
 
 def _parse(data: dict[str, Any], source: str, folder: Path | None) -> StudyConfig:
-    if "load" in data:
-        raise ParameterError(f"the [load] table in {source} is not supported yet; use [impulse]",
-                             field="load")
     unknown = sorted(set(data) - _TOP)
     if unknown:
         raise ParameterError(f"unknown key {unknown[0]} in {source}; the keys are "
@@ -292,8 +331,8 @@ def _parse(data: dict[str, Any], source: str, folder: Path | None) -> StudyConfi
             raise ParameterError(f"{key} in {source} must be a name, got {plain(data[key])}",
                                  field=key, value=data[key])
     impulse = frequency = None
-    if "impulse" in data or "frequency" not in data:
-        impulse = ImpulseSettings(**_table(data, "impulse", _IMPULSE, source))
+    if "impulse" in data or "frequency" not in data or "load" in data or "metrics" in data:
+        impulse = _impulse(data, source, folder, design_space)
     if "frequency" in data:
         values = dict(_table(data, "frequency", _FREQUENCY, source))
         if isinstance(values.get("omega"), list):
@@ -302,6 +341,37 @@ def _parse(data: dict[str, Any], source: str, folder: Path | None) -> StudyConfi
     return StudyConfig(space=design_space, isolator=data.get("isolator", "biqs"),
                        form=data.get("form", FORMS[0]), impulse=impulse, frequency=frequency,
                        source=source)
+
+
+def _impulse(data: dict[str, Any], source: str, folder: Path | None,
+             space: DesignSpace) -> ImpulseSettings:
+    """``[impulse]``, ``[load]`` and ``[metrics]``: what the transient metrics are of."""
+    values = dict(_table(data, "impulse", _IMPULSE, source))
+    varied = {name: tuple(space.ranges[name]) if name in space.ranges else
+              tuple(space.choices[name]) for name in LOAD_PARAMETERS
+              if name in space.ranges or name in space.choices}
+    if "load" in data:
+        given = sorted({"impulse", "on"} & set(values))
+        if given:
+            raise ParameterError(f"impulse.{given[0]} in {source}: with a [load] table the "
+                                 f"load's impulse and mass are given there", field=
+                                 f"impulse.{given[0]}", value=values[given[0]])
+        settings = ImpulseSettings(**values)       # t_end and dt checked first
+        load = parse_load(data["load"], source, folder, t_end=settings.t_end, dt=settings.dt,
+                          space_values=varied)
+        values["load"] = load
+    elif varied:
+        name = next(iter(varied))
+        if name == "duration":
+            raise ParameterError(f"[space] varies duration in {source}, which needs a pulse "
+                                 f"([load] kind = ...)", field="duration")
+        if "impulse" in values:
+            raise ParameterError(f"impulse is given in [impulse] and varied in [space] of "
+                                 f"{source}; give it once", field="impulse.impulse")
+        values["impulse"] = varied["impulse"][0]
+    if "metrics" in data:
+        values["srs"] = parse_metrics(data["metrics"], source)
+    return ImpulseSettings(**values)
 
 
 def read_toml(path: str | Path, what: str = "study config") -> dict[str, Any]:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .load_config import LOAD_PARAMETERS
 from .metrics import PARAMETERS, STATUS_OK
 from .objectives import OptimizationConfig
 from .space import _REFERENCE
@@ -87,6 +88,7 @@ class DesignEvaluator:
         out = {name: np.asarray(given[name], dtype=float) if name in given
                else np.full(size, float(_REFERENCE[name])) for name in PARAMETERS}
         out["n"] = np.round(out["n"]).astype(np.int64)
+        out.update({k: np.asarray(given[k], dtype=float) for k in LOAD_PARAMETERS if k in given})
         return out
 
     def evaluate(self, x: np.ndarray) -> dict[str, np.ndarray]:

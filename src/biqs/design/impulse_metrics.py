@@ -31,9 +31,11 @@ from .._validation import as_real_array, check_positive, plain
 from ..analysis.impulse import STANDARD_GRAVITY, impulse_response
 from ..errors import GeometryLimitError, ParameterError
 from ..models import BIQS, SMD
+from ..models.loads import ForceHistory
 from ..params import Params
 from ..solvers.integrate import check_step_size
 from ..solvers.rk import crossing_time
+from .srs_metrics import SrsSettings
 from .metrics import (IMPULSE_METRICS, PARAMETERS, STATUS_INVALID_DESIGN, STATUS_LINKAGE_LIMIT,
                       STATUS_OK, MetricBatch)
 
@@ -112,9 +114,11 @@ def _stroke_of_extremes(model, top: np.ndarray, bottom: np.ndarray
 
 def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
                     form: str = "exact", impulse: ArrayLike = 0.6, on: str = "m1",
-                    t_end: float = 10.0, dt: float = 0.005, backend: str = "auto"
+                    t_end: float = 10.0, dt: float = 0.005, backend: str = "auto",
+                    kind: str = "impulse", duration: ArrayLike | None = None,
+                    history: ForceHistory | None = None, srs: SrsSettings | None = None
                     ) -> MetricBatch:
-    """Impulse metrics (Section 4.6) and stroke of ``B`` designs.
+    """Impulse (or any load's) metrics (Section 4.6) and stroke of ``B`` designs.
 
     Parameters
     ----------
@@ -136,12 +140,29 @@ def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
         kernel of :mod:`biqs.design.kernels`, which streams the metrics on
         every numba thread (the same numbers to rounding, see its tests);
         ``"auto"``: numba when it is installed, else numpy.
+    kind : str
+        The load (:data:`~biqs.design.load_config.LOAD_KINDS`): ``"impulse"``,
+        the ideal impulse of Eq. (17) (the default, as before); a pulse
+        (``"half-sine"``, ``"rectangular"``, ``"triangular"``, ``"sawtooth"``,
+        ``"haversine"``) of impulse ``impulse`` and duration ``duration``, an
+        external force in Eq. (13) or (14) from rest
+        (:func:`biqs.transient_response`); ``"csv"``: the force ``history``.
+    duration : float or array_like (B,), optional
+        The pulse's duration ``T`` (s), one for all designs or one each; it
+        must last at least :data:`~biqs.analysis.transient.MIN_STEPS_PER_PULSE`
+        steps, end before ``t_end`` and, for the pulses that end on a jump,
+        on a multiple of ``dt``.
+    history : ForceHistory, optional
+        The force of ``kind="csv"`` (its ``on`` is replaced by ``on``).
+    srs : SrsSettings, optional
+        Also the SRS metrics (:mod:`biqs.design.srs_metrics`); they need the
+        histories, so the numpy path computes everything then.
 
     Returns
     -------
     MetricBatch
-        Every metric of :data:`~biqs.design.metrics.IMPULSE_METRICS`, a status
-        and a message per design.
+        Every metric of :data:`~biqs.design.metrics.IMPULSE_METRICS` (and of
+        ``srs``), a status and a message per design.
 
     Notes
     -----
@@ -183,8 +204,16 @@ def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
     if impulse.ndim == 1 and impulse.size != status.size:
         raise ParameterError(f"impulse has {impulse.size} values for {status.size} designs",
                              field="impulse", value=impulse.size, limit=status.size)
-    values = {m.name: np.full(status.size, np.nan) for m in IMPULSE_METRICS}
+    metrics = IMPULSE_METRICS + (srs.metrics if srs is not None else ())
+    values = {m.name: np.full(status.size, np.nan) for m in metrics}
     todo = [i for i in range(status.size) if status[i] == STATUS_OK]
+    if kind != "impulse" or srs is not None:
+        from .load_metrics import load_metrics
+
+        load_metrics(params, todo, values, status, message, isolator=isolator, form=form,
+                     impulse=impulse, on=on, t_end=t_end, dt=dt, kind=kind, duration=duration,
+                     history=history, srs=srs, backend=backend)
+        return MetricBatch(values=values, status=status, message=message.astype(str))
     run = _numba_metrics if backend == "numba" else _numpy_metrics
     if todo:
         run(params, todo, values, status, message, isolator=isolator, form=form,

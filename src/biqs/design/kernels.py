@@ -80,8 +80,11 @@ assert RK4.a[2] == (0.0, _RK_A2) and RK4.a[3][:2] == (0.0, 0.0)
 
 
 @numba.njit(inline="always", **_JIT)
-def _observe(tr, j, k, dt, x1, x2, v1, v2, a1, a2, drift):
+def _observe(tr, j, k, t, x1, x2, v1, v2, a1, a2, drift):
     """Fold sample ``k`` of lane ``j`` (raw ``y1, y2, y1', y2', y1'', y2''``) into its extremes.
+
+    ``t`` is the time the drift line ``drift * t`` is measured from (``k dt``
+    after an impulse, ``k dt - t_c`` after a load of centroid ``t_c``).
 
     ``tr[:, j]`` holds ``max|y1 - v_d t|, max|y2 - v_d t|, max|v1|, max|v2|,
     max|a1|, max|a2|, max u, min u`` and the decay state: the running maximum
@@ -89,7 +92,6 @@ def _observe(tr, j, k, dt, x1, x2, v1, v2, a1, a2, drift):
     there and at the sample after it, and whether that sample is still awaited.
     Written with selects, not branches, so that a loop over lanes vectorizes.
     """
-    t = k * dt
     e = abs(x1 - t * drift)
     tr[0, j] = e if e > tr[0, j] else tr[0, j]
     e = abs(x2 - t * drift)
@@ -276,7 +278,7 @@ def _block_relative(form, coef, state0, body, bounds, n_steps, dt, first, count,
         t = step * dt
         for j in range(LANES):       # the sample: y_i = y_c +- (m_other / M) u (CentreOfMass.join)
             yc = yc0[j] + vc[j] * t
-            _observe(tr, j, step, dt, u[j] * w1[j] + yc, u[j] * (-w2[j]) + yc,
+            _observe(tr, j, step, t, u[j] * w1[j] + yc, u[j] * (-w2[j]) + yc,
                      du[j] * w1[j] + vc[j], du[j] * (-w2[j]) + vc[j], q1[j] * w1[j] + 0.0,
                      q1[j] * (-w2[j]) + 0.0, vc[j])
         if step == n_steps:
@@ -328,8 +330,8 @@ def _block_full(form, coef, state0, body, bounds, n_steps, dt, first, count, out
     left = 0
     for step in range(n_steps + 1):
         for j in range(LANES):
-            _observe(tr, j, step, dt, z[0, j], z[1, j], z[2, j], z[3, j], k1[2, j], k1[3, j],
-                     0.0)
+            _observe(tr, j, step, step * dt, z[0, j], z[1, j], z[2, j], z[3, j], k1[2, j],
+                     k1[3, j], 0.0)
         if step == n_steps:
             break
         _full_stage(form, cf, mk, z, k1, a2, k2)

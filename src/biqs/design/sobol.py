@@ -35,6 +35,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..solvers.progress import Progress
+from .load_config import LOAD_PARAMETERS
 from .metrics import METRICS, PARAMETERS, STATUS, STATUS_OK
 from .space import DesignSpace
 from .study import MAX_CHUNK, PERIODIC_CHUNK, PERIODIC_DESIGN_SECONDS, _settings, compute_chunk, \
@@ -196,6 +197,7 @@ def design_table(space: DesignSpace, unit: np.ndarray) -> dict[str, np.ndarray]:
     out = {name: np.asarray(given[name], dtype=float) if name in given
            else np.full(size, reference[name][0], dtype=float) for name in PARAMETERS}
     out["n"] = np.round(out["n"]).astype(np.int64)
+    out.update({k: np.asarray(given[k], dtype=float) for k in LOAD_PARAMETERS if k in given})
     return out
 
 

@@ -38,21 +38,25 @@ from scipy.stats import qmc
 from .._validation import plain
 from ..errors import ParameterError
 from ..params import Params
+from .load_config import LOAD_PARAMETERS
 from .metrics import PARAMETERS
 
 __all__ = ["DesignSpace", "SAMPLINGS", "SPACE_PARAMETERS"]
 
 #: The sampling methods of a design space.
 SAMPLINGS = ("sobol", "lhs", "random", "grid", "table")
-#: What a space can vary or fix: every Params field and theta0_deg (degrees).
-SPACE_PARAMETERS = PARAMETERS + ("theta0_deg",)
+#: What a space can vary or fix: every Params field and theta0_deg (degrees); and vary
+#: (ranges, choices, table): the load's ``impulse`` (N s) and ``duration`` (s).
+SPACE_PARAMETERS = PARAMETERS + ("theta0_deg",) + LOAD_PARAMETERS
 
 #: Valid domain of each parameter: (low, high, low allowed, high allowed).
 _DOMAIN = {"m1": (0.0, math.inf, False, False), "m2": (0.0, math.inf, False, False),
            "k": (0.0, math.inf, False, False), "n": (1.0, math.inf, True, False),
            "theta0": (0.0, math.pi / 2, False, False), "theta0_deg": (0.0, 90.0, False, False),
            "l": (0.0, math.inf, False, False), "c": (0.0, math.inf, True, False),
-           "Cd": (0.0, math.inf, True, False), "kb": (0.0, math.inf, True, False)}
+           "Cd": (0.0, math.inf, True, False), "kb": (0.0, math.inf, True, False),
+           "impulse": (-math.inf, math.inf, False, False),
+           "duration": (0.0, math.inf, False, False)}
 _REFERENCE = Params().as_dict()
 
 
@@ -160,6 +164,9 @@ class DesignSpace:
         fixed = {}
         for k, v in dict(self.fixed).items():
             _check_name(k, "fixed")
+            if k in LOAD_PARAMETERS:
+                raise ParameterError(f"the load's {k} is not a design parameter to fix: give it "
+                                     f"in [load] (or [impulse])", field=k, value=v)
             fixed[k] = _check_value(k, v, "the fixed value")
         columns, table_names = self._read_table()
         seen: dict[str, str] = {}
@@ -319,6 +326,7 @@ class DesignSpace:
             Every field of :data:`~biqs.design.metrics.PARAMETERS` (``n`` as
             int64, ``theta0`` in radians) and ``theta0_deg``; the input of
             :func:`~biqs.design.impulse_metrics` after dropping ``theta0_deg``.
+            The load's ``impulse`` and ``duration`` too, when the space varies them.
         """
         stop = self.n if stop is None else stop
         if not 0 <= start <= stop <= self.n:
@@ -339,6 +347,8 @@ class DesignSpace:
                else np.full(size, float(_REFERENCE[name])) for name in PARAMETERS}
         out["n"] = np.round(out["n"]).astype(np.int64)
         out["theta0_deg"] = np.degrees(out["theta0"])
+        out.update({name: np.asarray(given[name], dtype=float) for name in LOAD_PARAMETERS
+                    if name in given})
         return out
 
     def chunks(self, size: int):

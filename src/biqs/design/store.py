@@ -26,7 +26,7 @@ from ..errors import ParameterError
 from .metrics import PARAMETERS, STATUS, Metric
 
 __all__ = ["STATUS_PENDING", "COORDINATES", "create_store", "write_chunk", "pending_chunks",
-           "open_study", "study_attrs", "export_netcdf", "remove_store", "store_arrays"]
+           "open_study", "study_attrs", "LOAD_COORDINATES", "export_netcdf", "remove_store", "store_arrays"]
 
 #: Status of a design not computed yet (only in an unfinished store).
 STATUS_PENDING = -1
@@ -38,11 +38,17 @@ COORDINATES = {"m1": ("kg", "capture-mechanism mass m1"), "m2": ("kg", "platform
                "kb": ("N/m", "spring to the ground kb"),
                "theta0_deg": ("degree", "assembly angle theta0 in degrees")}
 assert tuple(COORDINATES)[:len(PARAMETERS)] == PARAMETERS
+#: The load's quantities a study may vary, coordinates of its store when it does.
+LOAD_COORDINATES = {"impulse": ("N s", "impulse of the load I"),
+                    "duration": ("s", "duration of the pulse T")}
 
 
 def create_store(path: Path, n: int, chunk: int, metrics: tuple[Metric, ...],
-                 attrs: Mapping[str, Any]) -> None:
+                 attrs: Mapping[str, Any], load_parameters: tuple[str, ...] = ()) -> None:
     """Lay out an empty study of ``n`` designs in chunks of ``chunk`` (``path`` must not exist).
+
+    ``load_parameters`` (keys of :data:`LOAD_COORDINATES`) are the load's
+    quantities the study varies: coordinates too.
 
     The store is made beside ``path`` and renamed onto it when complete, so that
     a study killed while its store is being made leaves no store at all.
@@ -57,7 +63,8 @@ def create_store(path: Path, n: int, chunk: int, metrics: tuple[Metric, ...],
 
     coords = {name: ("design", da.zeros(n, dtype=np.int64 if name == "n" else float,
                                         chunks=chunk), {"units": u, "long_name": ln})
-              for name, (u, ln) in COORDINATES.items()}
+              for name, (u, ln) in (COORDINATES | {k: LOAD_COORDINATES[k]
+                                                   for k in load_parameters}).items()}
     data = {m.name: ("design", da.full(n, np.nan, chunks=chunk),
                      {"units": m.units, "long_name": m.long_name}) for m in metrics}
     data["status"] = ("design", np.full(n, STATUS_PENDING, dtype=np.int8),
@@ -84,6 +91,9 @@ def write_chunk(arrays: Mapping[str, Any], start: int, stop: int,
     """
     for name in COORDINATES:
         arrays[name][start:stop] = designs[name]
+    for name in LOAD_COORDINATES:
+        if name in designs and name in arrays:
+            arrays[name][start:stop] = designs[name]
     for name, array in values.items():
         if name not in ("status", "status_message"):
             arrays[name][start:stop] = array

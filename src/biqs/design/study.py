@@ -34,6 +34,7 @@ from ..errors import ParameterError
 from ..solvers.progress import Progress, estimated_seconds
 from .config import StudyConfig
 from .impulse_metrics import impulse_metrics, numba_available
+from .load_config import LOAD_PARAMETERS
 from .metrics import (IMPULSE_METRICS, PARAMETERS, PERIODIC_METRICS, STATUS, STATUS_OK, Metric)
 from .periodic_metrics import periodic_metrics
 from .store import (STATUS_PENDING, create_store, pending_chunks, remove_store, store_arrays,
@@ -57,7 +58,8 @@ PERIODIC_DESIGN_SECONDS = 0.007
 
 def study_metrics(config: StudyConfig) -> tuple[Metric, ...]:
     """The metrics a study computes: impulse, then periodic (as configured)."""
-    return (IMPULSE_METRICS if config.impulse else ()) + \
+    srs = config.impulse.srs.metrics if config.impulse and config.impulse.srs else ()
+    return (IMPULSE_METRICS + srs if config.impulse else ()) + \
         (PERIODIC_METRICS if config.frequency else ())
 
 
@@ -70,7 +72,8 @@ def default_chunk_size(config: StudyConfig, workers: int = 1) -> int:
     :data:`MAX_CHUNK`; the periodic path goes in chunks of :data:`PERIODIC_CHUNK`.
     """
     size = MAX_CHUNK
-    if config.impulse is not None and _keeps_histories(config.impulse.backend):
+    if config.impulse is not None and (_keeps_histories(config.impulse.backend)
+                                       or config.impulse.srs is not None):
         steps = math.ceil(config.impulse.t_end / config.impulse.dt) + 1
         size = min(size, max(1, CHUNK_MEMORY // (HISTORY_BYTES * steps)))
     if config.frequency is not None:
@@ -105,7 +108,8 @@ def compute_chunk(settings: Mapping[str, Any], designs: Mapping[str, np.ndarray]
         (:func:`~biqs.design.impulse_metrics`) and ``frequency``
         (:func:`~biqs.design.periodic_metrics`), each None when not computed.
     designs : mapping of str to ndarray (B,)
-        One array per :class:`~biqs.Params` field.
+        One array per :class:`~biqs.Params` field, and the load's ``impulse``
+        and ``duration`` where the study varies them (they replace the settings').
 
     Returns
     -------
@@ -115,9 +119,12 @@ def compute_chunk(settings: Mapping[str, Any], designs: Mapping[str, np.ndarray]
         (the failures, ``"impulse: ..."``/``"frequency: ..."`` when both are computed).
     """
     model = {"isolator": settings["isolator"], "form": settings["form"]}
+    load = {k: designs[k] for k in LOAD_PARAMETERS if k in designs}     # varied by [space]
+    designs = {k: v for k, v in designs.items() if k not in load}
     batches = []
     if settings["impulse"] is not None:
-        batches.append(("impulse", impulse_metrics(designs, **model, **settings["impulse"])))
+        batches.append(("impulse", impulse_metrics(designs, **model,
+                                                   **(settings["impulse"] | load))))
     if settings["frequency"] is not None:
         batches.append(("frequency", periodic_metrics(designs, **model,
                                                       **settings["frequency"])))
@@ -207,7 +214,9 @@ def _prepare(config: StudyConfig, out: Path, resume: bool, overwrite: bool,
              "biqs_status": json.dumps({str(STATUS_PENDING): "pending"}
                                        | {str(k): v for k, v in STATUS.items()})}
     try:
-        create_store(out, config.space.n, int(size), study_metrics(config), attrs)
+        create_store(out, config.space.n, int(size), study_metrics(config), attrs,
+                     load_parameters=tuple(p for p in LOAD_PARAMETERS
+                                           if p in config.space.dimensions))
     except OSError as exc:
         raise ParameterError(f"cannot write {out}: {exc.strerror or exc}", field="out",
                              value=str(out)) from None
@@ -246,7 +255,8 @@ def _results(client, settings: dict, space, chunks: list[tuple[int, int]]
     number of chunks in flight on the cluster (two per worker thread).
     """
     def params(designs: dict) -> dict:
-        return {k: designs[k] for k in PARAMETERS}          # theta0_deg is theta0
+        return {k: designs[k] for k in PARAMETERS + LOAD_PARAMETERS     # theta0_deg is theta0
+                if k in designs}
 
     if client is None:
         for start, stop in chunks:
