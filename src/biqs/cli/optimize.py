@@ -26,7 +26,7 @@ import numpy as np
 
 from ..design.objectives import load_optimization_config
 from ..design.optimize import OptimizationResult, optimize, reference_metrics
-from ..design.metrics import METRICS
+from ..design.metrics import metric
 from .messages import fmt, handle_errors
 from .options import PARAM_KEYS, overwrite_option
 from .output import _replacing, prepare_folder, prepare_output, write_columns, write_figure
@@ -58,8 +58,8 @@ def pareto_axes(pareto: dict[str, np.ndarray], names: tuple[str, str],
     ax.plot(pareto[x], pareto[y], "o-", ms=3, lw=1, label="Pareto front")
     for (label, values), marker in zip(references.items(), ("*", "s")):
         ax.plot([values[x]], [values[y]], marker, ms=10, label=label)
-    ax.set_xlabel(f"{x} ({METRICS[x].units})")
-    ax.set_ylabel(f"{y} ({METRICS[y].units})")
+    ax.set_xlabel(f"{x} ({metric(x).units})")
+    ax.set_ylabel(f"{y} ({metric(y).units})")
     ax.legend()
     return ax
 

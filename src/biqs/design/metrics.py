@@ -7,13 +7,14 @@ names, ``units`` and ``long_name`` attributes from here.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import numpy as np
 
 __all__ = ["Metric", "IMPULSE_METRICS", "PERIODIC_METRICS", "METRICS", "STATUS",
            "STATUS_OK", "STATUS_LINKAGE_LIMIT", "STATUS_NOT_CONVERGED", "STATUS_INVALID_DESIGN",
-           "MetricBatch", "PARAMETERS"]
+           "MetricBatch", "PARAMETERS", "metric"]
 
 
 @dataclass(frozen=True)
@@ -55,6 +56,26 @@ PERIODIC_METRICS = (
 
 #: Every metric by name.
 METRICS = {m.name: m for m in IMPULSE_METRICS + PERIODIC_METRICS}
+
+def metric(name: str) -> Metric:
+    """The metric called ``name``: one of :data:`METRICS`, or an SRS value ``srs_a2_5hz``.
+
+    The SRS metrics (:mod:`biqs.design.srs_metrics`) are named by their
+    acceleration and frequency (``2p5`` for 2.5 Hz), in m/s2.
+
+    Raises
+    ------
+    KeyError
+        Not a metric name.
+    """
+    if name in METRICS:
+        return METRICS[name]
+    match = re.fullmatch(r"srs_(a1|a2)_([0-9.pe+-]+)hz", name)
+    if match is None:
+        raise KeyError(name)
+    return Metric(name, "m/s2", f"maximax absolute-acceleration SRS of {match[1]} at "
+                                f"{match[2].replace('p', '.')} Hz")
+
 
 #: Design status codes: 0 ok; otherwise the design's metrics of that kind are NaN.
 STATUS_OK = 0

@@ -25,7 +25,7 @@ from typing import Any, Mapping
 import numpy as np
 from scipy.stats import norm
 
-from .metrics import METRICS, STATUS_OK
+from .metrics import STATUS_OK, metric
 from .sobol import design_table, evaluate
 from .study import study_metrics
 from .objectives import Constraint
@@ -78,7 +78,7 @@ class MetricDistribution:
         """Plain data (JSON: NaN as None)."""
         def num(x: float) -> float | None:
             return float(x) if math.isfinite(x) else None
-        return {"units": METRICS[self.metric].units, "count": self.count, "mean": num(self.mean),
+        return {"units": metric(self.metric).units, "count": self.count, "mean": num(self.mean),
                 "std": num(self.std),
                 "percentiles": {f"p{q:g}": num(v) for q, v in self.percentiles.items()}}
 
@@ -288,7 +288,7 @@ def plot_histograms(result: RobustnessResult, constraints: tuple[Constraint, ...
                 for limit in (c.min, c.max):
                     if limit is not None:
                         ax.axvline(limit, color="C3", linestyle="--")
-        ax.set_xlabel(f"{name} ({METRICS[name].units})")
+        ax.set_xlabel(f"{name} ({metric(name).units})")
     for ax in axes.flat[len(names):]:
         ax.set_visible(False)
     fig.suptitle(f"{result.samples} Monte Carlo samples ({result.failed} failed)")

@@ -204,7 +204,7 @@ class OptimizationConfig:
 
 
 def _check_metric(name: Any, key: str, computed: set[str], where: str) -> None:
-    if not isinstance(name, str) or name not in METRICS:
+    if not isinstance(name, str) or (name not in METRICS and name not in computed):
         raise ParameterError(f"unknown metric {plain(name)} in {key}{where}; the metrics are "
                              f"{', '.join(METRICS)}", field=key, value=name,
                              limit=tuple(METRICS))

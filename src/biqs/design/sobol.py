@@ -36,7 +36,7 @@ import numpy as np
 from ..errors import ParameterError
 from ..solvers.progress import Progress
 from .load_config import LOAD_PARAMETERS
-from .metrics import METRICS, PARAMETERS, STATUS, STATUS_OK
+from .metrics import PARAMETERS, STATUS, STATUS_OK, metric
 from .space import DesignSpace
 from .study import MAX_CHUNK, PERIODIC_CHUNK, PERIODIC_DESIGN_SECONDS, _settings, compute_chunk, \
     study_metrics
@@ -298,7 +298,7 @@ def sensitivity(config: SensitivityConfig | Mapping[str, Any],
         if np.all(np.isfinite(values[name])):
             metrics.append(name)
         elif settings.metrics:
-            raise ParameterError(f"{name} is NaN for valid designs ({METRICS[name].long_name}); "
+            raise ParameterError(f"{name} is NaN for valid designs ({metric(name).long_name}); "
                                  "it has no Sobol' indices", field="sensitivity.metrics",
                                  value=name)
         else:

@@ -182,7 +182,7 @@ def _constraints(own: dict, study: StudyConfig, source: str) -> tuple[Constraint
     constraints = parse_constraints(own.get("constraints", {}), source)
     for c in constraints:
         name = c.metric
-        if name not in METRICS:
+        if name not in METRICS and name not in computed:
             raise ParameterError(f"unknown metric {name!r} in [constraints]; the metrics are "
                                  f"{', '.join(METRICS)}", field=f"constraints.{name}")
         if name not in computed:
@@ -226,7 +226,7 @@ def parse_sensitivity_config(data: dict[str, Any], source: str = "python",
             raise ParameterError(f"sensitivity.metrics must be a list of metric names, got "
                                  f"{plain(metrics)}", field="sensitivity.metrics", value=metrics)
         for m in metrics:
-            if m not in METRICS:
+            if m not in METRICS and m not in computed:
                 raise ParameterError(f"unknown metric {m!r} in sensitivity.metrics; the metrics "
                                      f"are {', '.join(METRICS)}", field="sensitivity.metrics",
                                      value=m)
@@ -289,6 +289,11 @@ def parse_robustness_config(data: dict[str, Any], source: str = "python",
             if name == "impulse" and study.impulse is None:
                 raise ParameterError("uncertainty.impulse needs [impulse]",
                                      field="uncertainty.impulse")
+            if name == "impulse" and study.impulse.load is not None \
+                    and study.impulse.load.kind == "csv":
+                raise ParameterError("uncertainty.impulse: a csv load has the impulse of its "
+                                     "file, which has no tolerance", field="uncertainty.impulse",
+                                     value="csv")
             tolerances[name] = Tolerance.parse(f"uncertainty.{name}", spec)
         if {"theta0", "theta0_deg"} <= set(tolerances):
             raise ParameterError("give the tolerance of theta0 once (theta0 or theta0_deg)",
