@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from biqs.design import impulse_metrics
+from biqs.design.srs_metrics import SrsSettings
 from biqs.design.metrics import STATUS_LINKAGE_LIMIT, STATUS_OK
 from biqs.models.loads import PULSES, ForceHistory
 
@@ -78,3 +79,19 @@ def test_kernel_load_differs_from_the_ideal_impulse():
     ideal = impulse_metrics(d, backend="numba", impulse=0.6)
     ratio = pulse.values["max_abs_a1"] / ideal.values["max_abs_a1"]
     assert np.all(np.abs(ratio - 1.0) > 0.1)
+
+
+@pytest.mark.parametrize("kind", ["half-sine", "sawtooth", "csv"])
+@pytest.mark.parametrize("of", ["a1", "a2"])
+def test_streamed_srs_matches_biqs_srs_of_the_numpy_history(kind, of):
+    """The kernel's SRS filters against biqs.srs (pyyeti) of the reference's histories."""
+    size = 40
+    srs = SrsSettings(of=of, frequencies_hz=(0.5, 2.0, 7.5, 30.0))
+    kwargs = dict(kind=kind, t_end=3.0, dt=0.005, srs=srs)
+    kwargs.update(history=HISTORY) if kind == "csv" else kwargs.update(duration=0.05,
+                                                                        impulse=2.0)
+    reference = impulse_metrics(designs(size, 9), backend="numpy", **kwargs)
+    kernel = impulse_metrics(designs(size, 9), backend="numba", **kwargs)
+    assert compare(reference, kernel) < 1e-10
+    assert all(np.all(kernel.values[m.name][kernel.status == STATUS_OK] > 0)
+               for m in srs.metrics)

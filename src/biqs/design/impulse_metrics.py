@@ -155,8 +155,9 @@ def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str = "biqs",
     history : ForceHistory, optional
         The force of ``kind="csv"`` (its ``on`` is replaced by ``on``).
     srs : SrsSettings, optional
-        Also the SRS metrics (:mod:`biqs.design.srs_metrics`); they need the
-        histories, so the numpy path computes everything then.
+        Also the SRS metrics (:mod:`biqs.design.srs_metrics`): streamed by the
+        kernel under a finite load, from the histories on the numpy path (and
+        for the ideal impulse).
 
     Returns
     -------

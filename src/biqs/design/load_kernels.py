@@ -33,6 +33,7 @@ import numba
 import numpy as np
 
 from ..solvers.rk import RK4
+from .srs_kernel import srs_sample, srs_tail
 from .kernels import (LANES, _JIT, _NCOEF, _RK_A2, _RK_A3, _RK_B0, _RK_B1, _RK_B2, _RK_B3, _V1END,
                       _V2END, FORM_EXACT, _exact, _exact_full, _finish, _lanes, _left, _observe,
                       _polynomial, _start)
@@ -120,8 +121,15 @@ def _loads(load, first, count):
 
 
 @numba.njit(**_JIT)
-def _forces(code, lp, ts, fs, t, step, stage, fu, fc):
-    """``F_u`` (relative) and ``F_c`` (centre of mass) of every lane, as integrate_rk's forces."""
+def _forces(code, lp, ts, fs, t, step, stage, fu, fc, n_load):
+    """``F_u`` (relative) and ``F_c`` (centre of mass) of every lane, as integrate_rk's forces.
+
+    From step ``n_load`` on, every lane's load has ended: the forces are 0, not evaluated.
+    """
+    if step >= n_load:
+        fu[:] = 0.0
+        fc[:] = 0.0
+        return
     for j in range(fu.size):
         f = _force(code, lp, ts, fs, j, t, step, stage)
         on_m2 = lp[9, j] > 0.0
@@ -154,9 +162,9 @@ def _drift(code, lp, ts, fs, mass, n_load, dt, out):
     out[:] = 0.0
     for step in range(n_load):
         t = step * dt
-        _forces(code, lp, ts, fs, t, step, STAGE_START, fu, f1)
-        _forces(code, lp, ts, fs, t + c1, step, STAGE_MID, fu, f2)
-        _forces(code, lp, ts, fs, t + dt, step, STAGE_END, fu, f4)
+        _forces(code, lp, ts, fs, t, step, STAGE_START, fu, f1, n_load)
+        _forces(code, lp, ts, fs, t + c1, step, STAGE_MID, fu, f2, n_load)
+        _forces(code, lp, ts, fs, t + dt, step, STAGE_END, fu, f4, n_load)
         for j in range(lanes):
             k1, k2, k4 = f1[j] / mass[j], f2[j] / mass[j], f4[j] / mass[j]
             out[j] = (((out[j] + k1 * b0) + k2 * b1) + k2 * b2) + k4 * b3
@@ -164,8 +172,15 @@ def _drift(code, lp, ts, fs, mass, n_load, dt, out):
 
 @numba.njit(**_JIT)
 def _block_relative(form, coef, body, bounds, code, load, ts, fs, n_load, n_steps, dt, first,
-                    count, out):
-    """RK4 of ``[u, u', y_c, y_c']`` from rest under the load (``kb = 0``); ``coef`` unscaled."""
+                    count, out, srs, srs_out):
+    """RK4 of ``[u, u', y_c, y_c']`` from rest under the load (``kb = 0``); ``coef`` unscaled.
+
+    ``srs = (of, b, a, factor, zeros)``: the SRS filters fed with ``a1`` (of 0)
+    or ``a2`` (of 1) at every sample (no filter when ``b`` has no row).
+    """
+    of, sb, sa, factor, zeros = srs
+    st = np.zeros((3, sb.shape[0], LANES))
+    previous, xs = np.zeros(LANES), np.empty(LANES)
     a2, a3, c1 = _RK_A2 * dt, _RK_A3 * dt, _RK_C1 * dt
     b0, b1, b2, b3 = _RK_B0 * dt, _RK_B1 * dt, _RK_B2 * dt, _RK_B3 * dt
     cf, lo, hi, active = _lanes(coef, bounds, first, count)
@@ -186,22 +201,25 @@ def _block_relative(form, coef, body, bounds, code, load, ts, fs, n_load, n_step
     un, dn = np.empty(n), np.empty(n)
     tr = np.empty((13, n))
     _start(tr)
-    _forces(code, lp, ts, fs, 0.0, 0, STAGE_START, fu, f1)
+    _forces(code, lp, ts, fs, 0.0, 0, STAGE_START, fu, f1, n_load)
     _stage(form, cf, u, du, u, du, 0.0, fu, m1, meq, d2, q1)
     left = 0
     for step in range(n_steps + 1):
         t = step * dt
         for j in range(n):
             ac = f1[j] / mass[j]
+            acc1, acc2 = q1[j] * w1[j] + ac, q1[j] * (-w2[j]) + ac
             _observe(tr, j, step, t - lp[8, j], u[j] * w1[j] + yc[j], u[j] * (-w2[j]) + yc[j],
-                     du[j] * w1[j] + vc[j], du[j] * (-w2[j]) + vc[j], q1[j] * w1[j] + ac,
-                     q1[j] * (-w2[j]) + ac, drift[j])
+                     du[j] * w1[j] + vc[j], du[j] * (-w2[j]) + vc[j], acc1, acc2, drift[j])
+            xs[j] = acc1 if of == 0 else acc2
+        if sb.shape[0]:
+            srs_sample(st, sb, sa, previous, xs, step, factor)
         if step == n_steps:
             break
-        _forces(code, lp, ts, fs, t + c1, step, STAGE_MID, fu, f2)
+        _forces(code, lp, ts, fs, t + c1, step, STAGE_MID, fu, f2, n_load)
         _stage(form, cf, u, du, du, q1, a2, fu, m1, meq, d2, q2)
         _stage(form, cf, u, du, d2, q2, a2, fu, m1, meq, d3, q3)
-        _forces(code, lp, ts, fs, t + dt, step, STAGE_END, fu, f4)
+        _forces(code, lp, ts, fs, t + dt, step, STAGE_END, fu, f4, n_load)
         _stage(form, cf, u, du, d3, q3, a3, fu, m1, meq, d4, q4)
         for j in range(n):
             un[j] = (((u[j] + du[j] * b0) + d2[j] * b1) + d3[j] * b2) + d4[j] * b3
@@ -215,14 +233,18 @@ def _block_relative(form, coef, body, bounds, code, load, ts, fs, n_load, n_step
             break
         u[:] = un
         du[:] = dn
-        _forces(code, lp, ts, fs, t + dt, step + 1, STAGE_START, fu, f1)
+        _forces(code, lp, ts, fs, t + dt, step + 1, STAGE_START, fu, f1, n_load)
         _stage(form, cf, u, du, u, du, 0.0, fu, m1, meq, d2, q1)
+    if sb.shape[0]:
+        srs_tail(st, sb, sa, zeros)
     for j in range(count):
         if active[j]:
             i = first + j
             _finish(tr, j, out[i], n_steps, dt)
             out[i, _V1END] = du[j] * w1[j] + vc[j]
             out[i, _V2END] = du[j] * (-w2[j]) + vc[j]
+            for f in range(sb.shape[0]):
+                srs_out[i, f] = st[2, f, j]
 
 
 @numba.njit(**_JIT)
@@ -241,8 +263,12 @@ def _full_stage(form, cf, mk, lp, z, k, h, f, out):
 
 
 @numba.njit(**_JIT)
-def _block_full(form, coef, body, bounds, code, load, ts, fs, n_steps, dt, first, count, out):
+def _block_full(form, coef, body, bounds, code, load, ts, fs, n_load, n_steps, dt, first, count,
+                out, srs, srs_out):
     """RK4 of ``[y1, y2, y1', y2']`` from rest under the load (``kb > 0``); ``coef`` unscaled."""
+    of, sb, sa, factor, zeros = srs
+    st = np.zeros((3, sb.shape[0], LANES))
+    previous, xs = np.zeros(LANES), np.empty(LANES)
     a2, a3, c1 = _RK_A2 * dt, _RK_A3 * dt, _RK_C1 * dt
     b0, b1, b2, b3 = _RK_B0 * dt, _RK_B1 * dt, _RK_B2 * dt, _RK_B3 * dt
     cf, lo, hi, active = _lanes(coef, bounds, first, count)
@@ -259,20 +285,23 @@ def _block_full(form, coef, body, bounds, code, load, ts, fs, n_steps, dt, first
             mk[m, j] = body[i, m]
     tr = np.empty((13, n))
     _start(tr)
-    _forces(code, lp, ts, fs, 0.0, 0, STAGE_START, fu, f)
+    _forces(code, lp, ts, fs, 0.0, 0, STAGE_START, fu, f, n_load)
     _full_stage(form, cf, mk, lp, z, z, 0.0, f, k1)
     left = 0
     for step in range(n_steps + 1):
         for j in range(n):
             _observe(tr, j, step, step * dt - lp[8, j], z[0, j], z[1, j], z[2, j], z[3, j],
                      k1[2, j], k1[3, j], 0.0)
+            xs[j] = k1[2, j] if of == 0 else k1[3, j]
+        if sb.shape[0]:
+            srs_sample(st, sb, sa, previous, xs, step, factor)
         if step == n_steps:
             break
         t = step * dt
-        _forces(code, lp, ts, fs, t + c1, step, STAGE_MID, fu, f)
+        _forces(code, lp, ts, fs, t + c1, step, STAGE_MID, fu, f, n_load)
         _full_stage(form, cf, mk, lp, z, k1, a2, f, k2)
         _full_stage(form, cf, mk, lp, z, k2, a2, f, k3)
-        _forces(code, lp, ts, fs, t + dt, step, STAGE_END, fu, f)
+        _forces(code, lp, ts, fs, t + dt, step, STAGE_END, fu, f, n_load)
         _full_stage(form, cf, mk, lp, z, k3, a3, f, k4)
         for m in range(4):
             for j in range(n):
@@ -285,17 +314,22 @@ def _block_full(form, coef, body, bounds, code, load, ts, fs, n_steps, dt, first
         if left == count:
             break
         z[:, :] = zn
-        _forces(code, lp, ts, fs, t + dt, step + 1, STAGE_START, fu, f)
+        _forces(code, lp, ts, fs, t + dt, step + 1, STAGE_START, fu, f, n_load)
         _full_stage(form, cf, mk, lp, z, z, 0.0, f, k1)
+    if sb.shape[0]:
+        srs_tail(st, sb, sa, zeros)
     for j in range(count):
         if active[j]:
             i = first + j
             _finish(tr, j, out[i], n_steps, dt)
             out[i, _V1END], out[i, _V2END] = z[2, j], z[3, j]
+            for f in range(sb.shape[0]):
+                srs_out[i, f] = st[2, f, j]
 
 
 @numba.njit(parallel=True, **_JIT)
-def load_kernel(form, full, coef, body, bounds, code, load, ts, fs, n_load, n_steps, dt, out):
+def load_kernel(form, full, coef, body, bounds, code, load, ts, fs, n_load, n_steps, dt, out,
+                srs, srs_out):
     """The response of ``B`` designs at rest to a load by RK4, streamed into ``out`` (parallel).
 
     Parameters
@@ -322,6 +356,12 @@ def load_kernel(form, full, coef, body, bounds, code, load, ts, fs, n_load, n_st
     dt : float
     out : ndarray, shape (B, len(COLUMNS))
         As :func:`~biqs.design.kernels.impulse_kernel`'s.
+    srs : tuple
+        ``(of, b, a, factor, zeros)``: the SRS of ``a1`` (0) or ``a2`` (1) by
+        the filters ``b, a`` (F, 3) of :func:`~biqs.design.srs_kernel.filter_constants`
+        (F = 0: none).
+    srs_out : ndarray, shape (B, F)
+        The SRS of each design that stayed in range (NaN-filled by the caller).
     """
     size = body.shape[0]
     blocks = (size + LANES - 1) // LANES
@@ -329,8 +369,8 @@ def load_kernel(form, full, coef, body, bounds, code, load, ts, fs, n_load, n_st
         first = block * LANES
         count = min(LANES, size - first)
         if full:
-            _block_full(form, coef, body, bounds, code, load, ts, fs, n_steps, dt, first, count,
-                        out)
+            _block_full(form, coef, body, bounds, code, load, ts, fs, n_load, n_steps, dt, first,
+                        count, out, srs, srs_out)
         else:
             _block_relative(form, coef, body, bounds, code, load, ts, fs, n_load, n_steps, dt,
-                            first, count, out)
+                            first, count, out, srs, srs_out)

@@ -8,8 +8,9 @@ ideal impulse, or when SRS metrics are asked for:
   Section 4.6 and the stroke from the histories, and the SRS metrics
   (:mod:`biqs.design.srs_metrics`) from them;
 * the compiled kernel (:mod:`biqs.design.load_kernels`), the same RK4 with
-  the force in every stage, streaming the metrics without histories; not for
-  SRS metrics, which need the histories.
+  the force in every stage, streaming the metrics and the SRS
+  (:mod:`biqs.design.srs_kernel`) without histories; the ideal impulse with
+  SRS metrics goes by the numpy path (the impulse kernel has no SRS).
 
 The per-design load (impulse ``I_i`` and duration ``T_i`` of a pulse) is what
 lets a study sweep the load: the kernel takes one load per design, the numpy
@@ -93,10 +94,10 @@ def load_metrics(params: list[Params | None], todo: list[int], values: dict[str,
                           start=float(history.t[0]), key="history")
     if not todo:
         return
-    if backend == "numba" and srs is None and kind != "impulse":
+    if backend == "numba" and kind != "impulse":
         _numba(params, todo, values, status, message, isolator=isolator, form=form,
                impulses=impulses, durations=durations, on=on, t_end=t_end, dt=dt, kind=kind,
-               history=history)
+               history=history, srs=srs)
     else:
         _numpy(params, todo, values, status, message, isolator=isolator, form=form,
                impulses=impulses, durations=durations, on=on, t_end=t_end, dt=dt, kind=kind,
@@ -175,7 +176,7 @@ def _columns(kind: str, impulses: np.ndarray, durations: np.ndarray, on: str,
 
 
 def _numba(params, todo, values, status, message, *, isolator, form, impulses, durations, on,
-           t_end, dt, kind, history) -> None:
+           t_end, dt, kind, history, srs) -> None:
     """The compiled kernel on the designs ``todo`` (in place), metrics as the reference's."""
     from .impulse_metrics import _leave_error, _model, _steps, _stroke_of_extremes
     from .kernels import COLUMNS
@@ -196,6 +197,12 @@ def _numba(params, todo, values, status, message, *, isolator, form, impulses, d
     body = np.stack([m1, m2, kb, m2 / (m1 + m2), m1 / (m1 + m2)], axis=1)
     bounds = np.stack([lo, hi], axis=1)
     code, coef = force_coefficients(model, size, np.ones(size))
+    filters = (0, np.zeros((0, 3)), np.zeros((0, 3)), 1, 0)
+    if srs is not None:
+        from .srs_kernel import filter_constants
+
+        filters = (0 if srs.of == "a1" else 1,) + filter_constants(srs.frequencies_hz, srs.q, dt)
+    spectra = np.full((size, filters[1].shape[0]), np.nan)
     out = np.full((size, len(COLUMNS)), np.nan)
     out[:, COLUMNS.index("left_range")] = 0.0
     for full in (False, True):
@@ -204,11 +211,13 @@ def _numba(params, todo, values, status, message, *, isolator, form, impulses, d
             continue
         part = np.full((pick.size, len(COLUMNS)), np.nan)
         part[:, COLUMNS.index("left_range")] = 0.0
+        part_srs = np.full((pick.size, spectra.shape[1]), np.nan)
         load_kernel(code, full, np.ascontiguousarray(coef[pick]),
                     np.ascontiguousarray(body[pick]), np.ascontiguousarray(bounds[pick]),
                     LOAD_CODES[kind], np.ascontiguousarray(cols[pick]), ts, fs, n_load,
-                    int(n_steps), dt, part)
+                    int(n_steps), dt, part, filters, part_srs)
         out[pick] = part
+        spectra[pick] = part_srs
     left = out[:, COLUMNS.index("left_range")] > 0
     fields = {name: out[:, k] for k, name in enumerate(COLUMNS)}
     fields["left_range"] = left
@@ -224,6 +233,8 @@ def _numba(params, todo, values, status, message, *, isolator, form, impulses, d
                 max_abs_a1_mg=1e3 * s.max_abs_a1 / STANDARD_GRAVITY,
                 max_abs_a2_mg=1e3 * s.max_abs_a2 / STANDARD_GRAVITY,
                 drift_velocity=drift, decay_time=decay, max_abs_u=max_u, stroke_margin=margin)
+    if srs is not None:
+        rows.update({m.name: spectra[:, k] for k, m in enumerate(srs.metrics)})
     ok = ~left
     rows_ok = np.asarray(todo)[ok]
     for name, value in rows.items():

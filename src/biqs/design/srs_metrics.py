@@ -11,12 +11,13 @@ absolute-acceleration SRS (m/s²) of the chosen acceleration history, computed
 by :func:`biqs.srs` (pyyeti's ramp-invariant filters, the SDOF oscillators at
 rest at ``t = 0``, damping ``Q``).
 
-The SRS needs each design's acceleration history, which the compiled kernel
-does not keep: a study with SRS metrics computes its transient metrics by the
-numpy reference path (the batched RK4 of :func:`biqs.transient_response`, the
-histories of one chunk at a time), whatever its ``backend``.  The cost, measured
-against the kernel in ``tests/validation/test_load_kernel.py``'s set-up and
-reported in the README, is that of the reference path plus pyyeti's filters.
+The compiled kernel keeps no histories: under a finite load it streams the
+SRS, each oscillator's filter fed with the acceleration as it is computed
+(:mod:`biqs.design.srs_kernel`, the same filters and interpolation, agreeing
+with :func:`biqs.srs` of the numpy history to about 1e-12).  The numpy path
+(``backend = "numpy"``, and the ideal impulse, which the impulse kernel
+integrates without SRS) computes the histories of a chunk with
+:func:`biqs.transient_response` and calls :func:`biqs.srs` on them.
 """
 
 from __future__ import annotations
