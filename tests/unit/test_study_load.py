@@ -175,3 +175,49 @@ def test_crossing_time_after_a_force_jump_is_absolute():
 def test_load_settings_build_the_models_loads():
     assert LoadSettings("sawtooth", 0.5, 0.2, "m2").build() == biqs.loads.Sawtooth(0.5, 0.2, "m2")
     assert LoadSettings().build() == biqs.loads.Impulse(0.6)
+
+
+@pytest.mark.parametrize("command", [["study", "run"], ["optimize"], ["robustness"],
+                                     ["sensitivity"]])
+def test_every_command_refuses_a_bad_load_with_one_line(tmp_path, capsys, command):
+    from .test_cli import run
+
+    (tmp_path / "b.toml").write_text("[space.ranges]\nk = [800.0, 2000.0]\n[impulse]\n"
+                                     "t_end = 1.0\n[load]\nkind = 'sawtooth'\nduration = 2.0\n")
+    code, out, err = run(command + [str(tmp_path / "b.toml"), "--out", str(tmp_path / "o")],
+                         capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert "load.duration = 2 s" in err and "t_end = 1 s" in err and "b.toml" in err
+
+
+def test_study_show_lists_the_srs_metrics(tmp_path, capsys):
+    from .test_cli import run
+
+    (tmp_path / "s.toml").write_text(BASE + "[load]\nkind = 'half-sine'\nduration = 0.05\n"
+                                     "[metrics]\nsrs = { frequencies_hz = [2] }\n")
+    assert run(["study", "run", str(tmp_path / "s.toml"), "--out", str(tmp_path / "s.zarr"),
+                "--no-progress"], capsys)[0] == 0
+    code, out, err = run(["study", "show", str(tmp_path / "s.zarr"), "--best", "srs_a2_2hz"],
+                         capsys)
+    assert code == 0 and "srs_a2_2hz" in out and "m/s2" in out
+
+
+def test_optimize_over_the_pulse_duration():
+    """A duration axis in an optimisation: the best pulse is the longest (the softest load)."""
+    opt = parse_optimization_config(tomllib.loads(
+        "[space.ranges]\nduration = [0.02, 0.2]\n[fixed]\nk = 1200.0\n[impulse]\nt_end = 2.0\n"
+        'dt = 0.002\n[load]\nkind = "half-sine"\nimpulse = 0.6\n'
+        '[objective]\nminimize = ["max_abs_a1"]\n[optimizer]\npopulation = 8\n'
+        "generations = 4\nseed = 1\n"))
+    result = optimize(opt, progress=False)
+    assert result.best["duration"] > 0.18 and result.params == biqs.Params(k=1200.0)
+
+
+def test_an_ideal_impulse_axis_matches_impulse_metrics(tmp_path):
+    study = parse_config(tomllib.loads(BASE.replace("[space.ranges]",
+                                                    "[space.ranges]\nimpulse = [0.2, 1.0]")))
+    run_study(study, tmp_path / "s.zarr", progress=False)
+    ds = open_study(tmp_path / "s.zarr").load()
+    designs = {"k": ds.k.values}
+    truth = impulse_metrics(designs, impulse=ds.impulse.values, t_end=2.0, dt=0.005)
+    np.testing.assert_array_equal(ds.max_abs_a2.values, truth.values["max_abs_a2"])

@@ -36,6 +36,7 @@ from ..errors import ParameterError
 from ..params import Params
 from ..solvers.progress import wanted
 from .evaluator import FAILED_VIOLATION, DesignEvaluator
+from .metrics import PARAMETERS
 from .objectives import OptimizationConfig
 from .study import PERIODIC_DESIGN_SECONDS, compute_chunk
 
@@ -284,7 +285,8 @@ def optimize(config: OptimizationConfig, *, progress: bool | None = None
     metrics = evaluator.evaluate(best_x[None, :])
     values = {k: float(v[0]) for k, v in evaluator.values(best_x[None, :]).items()}
     designs = evaluator.designs({k: np.array([v]) for k, v in values.items()})
-    params = Params(**{k: (int(v[0]) if k == "n" else float(v[0])) for k, v in designs.items()})
+    params = Params(**{k: (int(v[0]) if k == "n" else float(v[0])) for k, v in designs.items()
+                       if k in PARAMETERS})          # not the load's impulse or duration
     violation = float(metrics["violation"][0])
     feasible = violation == 0
     if feasible:
