@@ -86,6 +86,13 @@ def test_csv_load_is_read_relative_to_the_config(tmp_path):
     (tmp_path / "g.csv").write_text("t,F\n0,0\n0.05,20\n0.04,0\n")
     with pytest.raises(ParameterError, match="does not increase"):
         config('[load]\nkind = "csv"\nfile = "g.csv"\n', folder=tmp_path)
+    (tmp_path / "h.csv").write_text("t,F\n0,0\n0.05,20\n0.1013,4\n")     # ends on a jump
+    with pytest.raises(ParameterError, match="jumps at t = 0.1013") as info:
+        config('[load]\nkind = "csv"\nfile = "h.csv"\n', folder=tmp_path)
+    assert info.value.field == "load.file" and info.value.limit == pytest.approx(0.1)
+    history = biqs.loads.ForceHistory.from_csv(tmp_path / "h.csv")
+    with pytest.raises(ParameterError, match="jumps at t = 0.1013"):
+        impulse_metrics({"k": np.array([1200.0])}, kind="csv", history=history, t_end=1.0)
 
 
 def test_a_load_axis_in_space_matches_each_design_alone(tmp_path):

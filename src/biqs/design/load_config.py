@@ -106,13 +106,6 @@ class LoadSettings:
             raise ParameterError(f"load.duration must be > 0 s, got {duration!r}",
                                  field="load.duration", value=duration, limit=0.0)
 
-    @property
-    def jumps(self) -> bool:
-        """Whether the force jumps inside the integration (the end of some pulses, a CSV's ends)."""
-        if self.kind == "csv":
-            return bool(self.history.jumps)
-        return self.kind in _JUMPING
-
     def build(self, impulse: float | None = None, duration: float | None = None,
               on: str | None = None) -> Load:
         """The :mod:`biqs.models.loads` object (optionally another impulse, duration or mass)."""
@@ -140,7 +133,8 @@ class LoadSettings:
 
 
 def check_load_timing(kind: str, durations: Iterable[float], t_end: float, dt: float,
-                      start: float = 0.0, key: str = "load.duration") -> None:
+                      start: float = 0.0, key: str = "load.duration",
+                      jumps: tuple[float, ...] = ()) -> None:
     """Refuse durations the fixed-step integration cannot take (transient.py's rule).
 
     Parameters
@@ -155,14 +149,23 @@ def check_load_timing(kind: str, durations: Iterable[float], t_end: float, dt: f
         When the load starts (a CSV's first sample), s.
     key : str
         Named in the message.
+    jumps : tuple of float
+        Other times where the force jumps (a history's ends), s.
 
     Raises
     ------
     ParameterError
         A load that ends after ``t_end``, is active for fewer than
         :data:`~biqs.analysis.transient.MIN_STEPS_PER_PULSE` steps, or (a
-        pulse that ends on a jump) does not end on a multiple of ``dt``.
+        pulse that ends on a jump) does not end on a multiple of ``dt``, or
+        another jump off the grid.
     """
+    for jump in jumps:
+        steps = jump / dt
+        if abs(steps - round(steps)) > 1e-9 * max(steps, 1.0):
+            raise ParameterError(f"the force of {key} jumps at t = {jump:g} s, not a multiple "
+                                 f"of dt = {dt:g} s, where a fixed step must land", field=key,
+                                 value=jump, limit=round(steps) * dt)
     for duration in durations:
         if duration > t_end:
             raise ParameterError(f"{key} = {duration:g} s: the load lasts longer than t_end = "
@@ -238,14 +241,8 @@ def parse_load(table: Any, source: str, folder: Path | None, *, t_end: float, dt
             raise ParameterError(f"load.on must be 'm1' or 'm2', got {plain(on)}",
                                  field="load.on", value=on, limit=MASSES)
         history = ForceHistory.from_csv(path, on=on)
-        check_load_timing(kind, [history.duration], t_end, dt, start=float(history.t[0]))
-        jumps = [j for j in history.jumps]
-        for jump in jumps:
-            steps = jump / dt
-            if abs(steps - round(steps)) > 1e-9 * max(steps, 1.0):
-                raise ParameterError(f"the force of {path} jumps at t = {jump:g} s, not a "
-                                     f"multiple of dt = {dt:g} s, where a fixed step must land",
-                                     field="load.file", value=jump, limit=round(steps) * dt)
+        check_load_timing(kind, [history.duration], t_end, dt, start=float(history.t[0]),
+                          key="load.file", jumps=history.jumps)
         return LoadSettings(kind=kind, on=on, history=history)
     if kind != "impulse" and "duration" not in table and "duration" not in space_values:
         raise ParameterError(f"a {kind} load needs load.duration (s) in {source}",

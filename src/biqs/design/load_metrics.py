@@ -91,7 +91,7 @@ def load_metrics(params: list[Params | None], todo: list[int], values: dict[str,
             raise ParameterError("a csv load has the impulse of its file; it cannot vary per "
                                  "design", field="impulse")
         check_load_timing(kind, [history.duration], float(t_end), float(dt),
-                          start=float(history.t[0]), key="history")
+                          start=float(history.t[0]), key="history", jumps=history.jumps)
     if not todo:
         return
     if backend == "numba" and kind != "impulse":
