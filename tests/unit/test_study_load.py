@@ -77,6 +77,18 @@ def test_load_and_impulse_given_twice_is_refused():
                                                 "[space.ranges]\nduration = [0.05, 0.1]")))
 
 
+def test_a_jumping_pulse_takes_durations_on_the_grid_only():
+    ranged = BASE.replace("[space.ranges]", "[space.ranges]\nduration = [0.05, 0.1]")
+    with pytest.raises(ParameterError, match="as \\[space.choices\\], multiples of dt"):
+        parse_config(tomllib.loads(ranged + '[load]\nkind = "rectangular"\n'))
+    chosen = BASE + "[space.choices]\nduration = [0.05, 0.1]\n"
+    parse_config(tomllib.loads(chosen + '[load]\nkind = "rectangular"\n'))
+    with pytest.raises(ParameterError, match="not a multiple of dt") as info:
+        parse_config(tomllib.loads(chosen.replace("0.1]", "0.1013]") +
+                                   '[load]\nkind = "sawtooth"\n'))
+    assert info.value.field == "load.duration" and info.value.value == 0.1013
+
+
 def test_csv_load_is_read_relative_to_the_config(tmp_path):
     (tmp_path / "f.csv").write_text("t,F\n0,0\n0.05,20\n0.1,0\n")
     c = config('[load]\nkind = "csv"\nfile = "f.csv"\non = "m2"\n', folder=tmp_path)

@@ -358,7 +358,8 @@ def _impulse(data: dict[str, Any], source: str, folder: Path | None,
                                  f"impulse.{given[0]}", value=values[given[0]])
         settings = ImpulseSettings(**values)       # t_end and dt checked first
         load = parse_load(data["load"], source, folder, t_end=settings.t_end, dt=settings.dt,
-                          space_values=varied)
+                          space_values=varied, ranged=tuple(n for n in varied
+                                                            if n in space.ranges))
         values["load"] = load
     elif varied:
         name = next(iter(varied))

@@ -186,7 +186,8 @@ def check_load_timing(kind: str, durations: Iterable[float], t_end: float, dt: f
 
 
 def parse_load(table: Any, source: str, folder: Path | None, *, t_end: float, dt: float,
-               space_values: dict[str, tuple[float, ...]] | None = None) -> LoadSettings:
+               space_values: dict[str, tuple[float, ...]] | None = None,
+               ranged: tuple[str, ...] = ()) -> LoadSettings:
     """The ``[load]`` table of a config, validated against the run's ``t_end`` and ``dt``.
 
     Parameters
@@ -203,6 +204,8 @@ def parse_load(table: Any, source: str, folder: Path | None, *, t_end: float, dt
         ``impulse`` and ``duration`` values a ``[space]`` gives the designs
         (the range ends, or the choices): checked as the table's own would be,
         and then the table must not give them too.
+    ranged : tuple of str
+        Which of them are continuous ranges (not choices).
 
     Raises
     ------
@@ -254,6 +257,11 @@ def parse_load(table: Any, source: str, folder: Path | None, *, t_end: float, dt
     settings = LoadSettings(kind=kind, impulse=impulse, on=on, duration=duration)
     for value in space_values.get("impulse", ()):
         LoadSettings(kind=kind, impulse=value, on=on, duration=settings.duration)
+    if kind in _JUMPING and "duration" in (ranged or ()):
+        raise ParameterError(f"[space.ranges] duration in {source}: a {kind} pulse's force jumps "
+                             f"at its end, which must fall on the time grid; give the durations "
+                             f"as [space.choices], multiples of dt = {dt:g} s", field="duration",
+                             value=list(space_values["duration"]))
     if kind != "impulse":
         durations = space_values.get("duration", (settings.duration,))
         for value in durations:
