@@ -29,7 +29,7 @@ def test_streamed_extremes_and_decay_time_equal_those_of_the_whole_history(u, dt
     track = np.empty((13, 1))
     kernels._start(track)
     for k, x in enumerate(u):
-        kernels._observe(track, 0, k, dt, x, 0.0, x, -x, 2 * x, 0.0, 0.5)
+        kernels._observe(track, 0, k, k * dt, x, 0.0, x, -x, 2 * x, 0.0, 0.5)
     out = np.full(kernels._NOUT, np.nan)
     kernels._finish(track, 0, out, u.size - 1, dt)
     t = np.arange(u.size) * dt
@@ -45,7 +45,7 @@ def test_late_maximum_moves_the_last_exceedance():
     track = np.empty((13, 1))
     kernels._start(track)
     for k, x in enumerate(u):
-        kernels._observe(track, 0, k, 0.1, x, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        kernels._observe(track, 0, k, k * 0.1, x, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     out = np.full(kernels._NOUT, np.nan)
     kernels._finish(track, 0, out, u.size - 1, 0.1)
     # last above 0.02: sample 6 (0.03); next 0.01: 0.6 + 0.1 * (0.03 - 0.02) / (0.03 - 0.01)
