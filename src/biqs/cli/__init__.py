@@ -27,7 +27,7 @@ import click
 
 from .. import __version__
 from ..errors import BiqsError
-from . import frf, impulse, info, optimize, reproduce, robustness, sensitivity, srs, study
+from . import explore, frf, impulse, info, optimize, reproduce, robustness, sensitivity, srs, study
 from .messages import CliError, one_line, warnings_as_lines
 from .options import PARAM_KEYS, build_params
 
@@ -46,6 +46,7 @@ for _command in (info.info, impulse.impulse, srs.srs, frf.frf, reproduce.reprodu
                  study.study, optimize.optimize_command, sensitivity.sensitivity,
                  robustness.robustness):
     cli.add_command(_command)
+cli.add_command(explore.explore)       # issue 12: the browser explorer (needs biqs[explore])
 del _command        # the one click group of this module is ``cli`` (docs find it by type)
 
 

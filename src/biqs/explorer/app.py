@@ -1,0 +1,231 @@
+"""The explorer's page: Panel controls bound to the compute layer, and the views.
+
+:func:`build_app` makes one page (one per browser session): a control for every
+design parameter (:data:`~biqs.explorer.design.PARAMETER_CONTROLS`), the
+isolator, the load and the HB order, each with a message beside it; the views
+of :class:`~biqs.explorer.figures.Figures`; the natural frequency, the metrics
+table and the valid range of ``u``; a player over the time response that
+animates the linkage; the downloads and the TOML import; and, with a study, its
+scatter (:mod:`~biqs.explorer.study_panel`).  Every change goes through
+:func:`~biqs.explorer.compute.design_from_controls` and
+:func:`~biqs.explorer.compute.compute_views`: invalid input shows its message
+beside its control and the last valid views stay.  Nothing from the page is
+executed: values reach Python as numbers, choices or TOML bytes only.
+"""
+
+from __future__ import annotations
+
+import io
+import traceback
+
+import panel as pn
+
+from ..design.metrics import IMPULSE_METRICS
+from ..params import Params
+from .compute import ViewCache, ViewError, Views, compute_views, design_from_controls
+from .design import ISOLATORS, LOADS, PARAMETER_CONTROLS, ExplorerDesign, read_design_toml
+from .export import frf_csv, srs_csv, time_csv, toml_bytes
+from .figures import Figures
+from .study_data import StudyData
+
+__all__ = ["Explorer", "build_app", "FRAMES"]
+
+#: Frames of the linkage animation along the time response.
+FRAMES = 200
+_HARMONICS = ["auto"] + [str(h) for h in range(1, 16)]
+_METRIC_ROWS = ("max_abs_y1", "max_abs_y2", "max_abs_v1", "max_abs_v2", "max_abs_a1",
+                "max_abs_a2", "max_abs_a1_mg", "max_abs_a2_mg", "drift_velocity", "decay_time")
+
+
+class Explorer:
+    """One page of the explorer: its controls, views and state.
+
+    Parameters
+    ----------
+    study : StudyData, optional
+        A study to show as a scatter.
+    design : ExplorerDesign, optional
+        The first design (default: the paper's reference, harmonics "auto").
+    """
+
+    def __init__(self, study: StudyData | None = None,
+                 design: ExplorerDesign | None = None) -> None:
+        design = design or ExplorerDesign()
+        self.cache = ViewCache()
+        self.figures = Figures()
+        self.views: Views | None = None
+        self._quiet = False
+        self.inputs: dict[str, pn.widgets.Widget] = {}
+        self.messages: dict[str, pn.pane.HTML] = {}
+        for c in PARAMETER_CONTROLS:
+            unit = f" ({c.unit}; {c.domain})" if c.unit else f" ({c.domain})"
+            kind = pn.widgets.IntInput if c.integer else pn.widgets.FloatInput
+            self.inputs[c.key] = kind(name=c.label + unit, value=c.value(design.params),
+                                      step=c.step, width=190, css_classes=[f"input-{c.key}"])
+        self.inputs["isolator"] = pn.widgets.Select(name="Isolator", options=list(ISOLATORS),
+                                                    value=design.isolator, width=190)
+        self.inputs["load"] = pn.widgets.Select(name="Load on m1", options=list(LOADS),
+                                                value=design.load, width=190)
+        self.inputs["impulse"] = pn.widgets.FloatInput(name="Impulse I (N s; > 0)",
+                                                       value=design.impulse, step=0.1, width=190,
+                                                       css_classes=["input-impulse"])
+        self.inputs["duration"] = pn.widgets.FloatInput(name="Pulse duration (s; > 0)",
+                                                        value=design.duration, step=0.01,
+                                                        width=190)
+        self.inputs["force_amplitude"] = pn.widgets.FloatInput(
+            name="Periodic force amplitude A (N; > 0)", value=design.force_amplitude, step=0.5,
+            width=190)
+        self.inputs["harmonics"] = pn.widgets.Select(name="HB order", options=_HARMONICS,
+                                                     value=str(design.harmonics), width=190)
+        for key, widget in self.inputs.items():
+            self.messages[key] = pn.pane.HTML("", css_classes=["message", f"message-{key}"],
+                                              styles={"color": "#b00020"}, width=260)
+            widget.param.watch(self._changed, "value")
+        self.status = pn.pane.HTML("", css_classes=["status"], sizing_mode="stretch_width")
+        self.natural = pn.pane.HTML("", css_classes=["natural-frequency"])
+        self.metrics = pn.pane.HTML("", css_classes=["metrics"])
+        self.player = pn.widgets.Player(name="Time", start=0, end=FRAMES - 1, value=0,
+                                        interval=60, loop_policy="once", width=420)
+        self.player.param.watch(lambda e: self._frame(e.new), "value")
+        self.importer = pn.widgets.FileInput(accept=".toml", css_classes=["import-toml"])
+        self.importer.param.watch(self._import, "value")
+        self.downloads = [
+            pn.widgets.FileDownload(callback=lambda: self._bytes(toml_bytes),
+                                    filename="design.toml", label="Design (TOML)",
+                                    css_classes=["download-toml"]),
+            pn.widgets.FileDownload(callback=lambda: self._bytes(frf_csv), filename="frf.csv",
+                                    label="Frequency response (CSV)"),
+            pn.widgets.FileDownload(callback=lambda: self._bytes(time_csv),
+                                    filename="response.csv", label="Time response (CSV)"),
+            pn.widgets.FileDownload(callback=lambda: self._bytes(srs_csv), filename="srs.csv",
+                                    label="SRS (CSV)"),
+        ]
+        self.study_panel = None
+        if study is not None:
+            from .study_panel import StudyPanel
+
+            self.study_panel = StudyPanel(study, self.load_params)
+        self.update()
+
+    # -- state -------------------------------------------------------------------------------
+    def control_values(self) -> dict:
+        """The controls' values as :func:`design_from_controls` takes them."""
+        values = {key: w.value for key, w in self.inputs.items()}
+        h = values["harmonics"]
+        values["harmonics"] = h if h == "auto" else int(h)
+        return values
+
+    def update(self) -> bool:
+        """Recompute and redraw every view; False (views kept) when the input is invalid."""
+        for pane in self.messages.values():
+            pane.object = ""
+        try:
+            design = design_from_controls(self.control_values())
+            views = compute_views(design, self.cache)
+        except ViewError as exc:
+            self._complain(exc.control, exc.message)
+            return False
+        except Exception as exc:        # the server keeps serving whatever goes wrong
+            traceback.print_exc()
+            self._complain("m1", f"unexpected error: {type(exc).__name__}: {exc}")
+            return False
+        self.views = views
+        self.figures.show(views)
+        self.player.value = 0
+        self.natural.object = (f"<b>Natural frequency</b> Ω = <span class='omega'>"
+                               f"{views.natural_frequency:.2f}</span> rad/s (Eq. 22); valid "
+                               f"range {views.u_range[0]:.4g} &lt; u &lt; {views.u_range[1]:.4g}"
+                               f" m; HB order {views.frf.harmonics}")
+        self.metrics.object = self._metrics_table(views)
+        self.status.object = ("Computed in " + ", ".join(f"{k} {v * 1e3:.0f} ms"
+                                                         for k, v in views.seconds.items()))
+        return True
+
+    def load_params(self, params: Params) -> None:
+        """Put ``params`` into the controls and recompute once."""
+        self._quiet = True
+        try:
+            for c in PARAMETER_CONTROLS:
+                self.inputs[c.key].value = c.value(params)
+        finally:
+            self._quiet = False
+        self.update()
+
+    # -- callbacks ---------------------------------------------------------------------------
+    def _changed(self, event) -> None:
+        if not self._quiet:
+            self.update()
+
+    def _complain(self, control: str, message: str) -> None:
+        pane = self.messages.get(control, self.messages["m1"])
+        pane.object = f"⚠ {pane_text(message)}"
+        self.status.object = "Invalid input: the views show the last valid design."
+
+    def _frame(self, frame: int) -> None:
+        if self.views is not None:
+            steps = self.views.response.t.size
+            self.figures.show_frame(round(frame * (steps - 1) / (FRAMES - 1)))
+
+    def _bytes(self, render) -> io.BytesIO:
+        return io.BytesIO(render(self.views) if self.views is not None else b"")
+
+    def _import(self, event) -> None:
+        if not event.new:
+            return
+        try:
+            params = read_design_toml(event.new, self.importer.filename or "imported.toml")
+        except Exception as exc:
+            self.messages["m1"].object = f"⚠ {pane_text(str(exc))}"
+            return
+        self.load_params(params)
+
+    @staticmethod
+    def _metrics_table(views: Views) -> str:
+        m = views.response.metrics.as_dict()
+        units = {metric.name: metric.units for metric in IMPULSE_METRICS}
+        rows = "".join(f"<tr><td>{name}</td><td>{float(m[name]):.4g}</td>"
+                       f"<td>{units.get(name, '')}</td></tr>" for name in _METRIC_ROWS
+                       if name in m)
+        return ("<table><tr><th>metric (Section 4.6)</th><th>value</th><th>unit</th></tr>"
+                f"{rows}</table>")
+
+    # -- layout ------------------------------------------------------------------------------
+    def panel(self) -> pn.viewable.Viewable:
+        """The page."""
+        controls = pn.Column(
+            "## Design", *[pn.Row(self.inputs[c.key], self.messages[c.key])
+                           for c in PARAMETER_CONTROLS],
+            "## Isolator, load, solver",
+            *[pn.Row(self.inputs[k], self.messages[k]) for k in
+              ("isolator", "load", "impulse", "duration", "force_amplitude", "harmonics")],
+            "## Import and export", "Import a design (TOML):", self.importer,
+            *self.downloads, "Figures: the save tool of each plot writes a PNG.", width=470)
+        f = self.figures
+        views = pn.Column(
+            self.status, self.natural,
+            pn.Row(*[pn.pane.Bokeh(fig, sizing_mode="stretch_width") for fig in f.frf],
+                   sizing_mode="stretch_width"),
+            pn.Row(pn.pane.Bokeh(f.displacement, sizing_mode="stretch_width"),
+                   pn.pane.Bokeh(f.acceleration, sizing_mode="stretch_width"),
+                   sizing_mode="stretch_width"),
+            pn.Row(pn.Column(pn.pane.Bokeh(f.linkage, sizing_mode="stretch_width"), self.player,
+                             sizing_mode="stretch_width"),
+                   pn.Column(self.metrics), sizing_mode="stretch_width"),
+            pn.Row(pn.pane.Bokeh(f.damping, sizing_mode="stretch_width"),
+                   pn.pane.Bokeh(f.srs, sizing_mode="stretch_width"), sizing_mode="stretch_width"),
+            sizing_mode="stretch_width")
+        if self.study_panel is not None:
+            views.append(self.study_panel.panel())
+        return pn.Row(controls, views, sizing_mode="stretch_width")
+
+
+def pane_text(message: str) -> str:
+    """``message`` escaped for an HTML pane (the page shows it, never runs it)."""
+    import html
+
+    return html.escape(message)
+
+
+def build_app(study: StudyData | None = None) -> pn.viewable.Viewable:
+    """A new page (Panel calls it once per browser session)."""
+    return Explorer(study).panel()

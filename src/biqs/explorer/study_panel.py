@@ -1,0 +1,111 @@
+"""A study on the page: a scatter of two of its columns, coloured by a third.
+
+Clicking a point (Bokeh's tap tool) loads that design into the controls; a box
+selection keeps the designs inside it, listed below the scatter with their
+count.  The columns are the study's parameters and metrics
+(:class:`~biqs.explorer.study_data.StudyData`).
+"""
+
+from __future__ import annotations
+
+import html
+from typing import Callable
+
+import numpy as np
+import panel as pn
+from bokeh.models import BoxSelectTool, ColorBar, ColumnDataSource, LinearColorMapper, TapTool
+from bokeh.plotting import figure
+
+from ..design.metrics import PARAMETERS
+from ..params import Params
+from .study_data import StudyData
+
+__all__ = ["StudyPanel", "LISTED"]
+
+#: Designs listed below the scatter at most.
+LISTED = 12
+
+
+class StudyPanel:
+    """The study's scatter, its choices of columns, and the designs selected.
+
+    Parameters
+    ----------
+    study : StudyData
+        The designs.
+    load : callable
+        Called with the :class:`~biqs.params.Params` of a clicked design.
+    """
+
+    def __init__(self, study: StudyData, load: Callable[[Params], None]) -> None:
+        self.study, self._load = study, load
+        names = list(study.columns)
+        metrics = list(study.metrics) or names
+        self.x = pn.widgets.Select(name="x", options=names, value=metrics[0], width=200)
+        self.y = pn.widgets.Select(name="y", options=names,
+                                   value=metrics[min(1, len(metrics) - 1)], width=200)
+        self.colour = pn.widgets.Select(name="colour", options=list(PARAMETERS),
+                                        value="k" if "k" in PARAMETERS else PARAMETERS[0],
+                                        width=200)
+        self.source = ColumnDataSource({"x": [], "y": [], "c": [], "design": []})
+        self.mapper = LinearColorMapper(palette="Viridis256")
+        self.figure = figure(title=f"Study {html.escape(study.path)}: {study.size} designs",
+                             height=360, sizing_mode="stretch_width", name="study-scatter",
+                             tools="pan,wheel_zoom,reset,save")
+        self.figure.toolbar.logo = None
+        self.figure.add_tools(TapTool(), BoxSelectTool())
+        self.figure.scatter("x", "y", source=self.source, size=9,
+                            color={"field": "c", "transform": self.mapper},
+                            nonselection_alpha=0.25)
+        self.figure.add_layout(ColorBar(color_mapper=self.mapper), "right")
+        self.listing = pn.pane.HTML("", css_classes=["study-selection"])
+        self.loaded = pn.pane.HTML("", css_classes=["study-loaded"])
+        for widget in (self.x, self.y, self.colour):
+            widget.param.watch(lambda e: self.redraw(), "value")
+        self.source.selected.on_change("indices", self._selected)
+        self.redraw()
+
+    def _label(self, name: str) -> str:
+        unit = self.study.units.get(name, "")
+        return f"{name} ({unit})" if unit and unit != "1" else name
+
+    def redraw(self) -> None:
+        """Draw the chosen columns (designs that failed have NaN metrics and are not drawn)."""
+        cols = self.study.columns
+        x, y, c = cols[self.x.value], cols[self.y.value], cols[self.colour.value]
+        self.source.data = {"x": x, "y": y, "c": c, "design": np.arange(self.study.size)}
+        finite = np.isfinite(c)
+        if finite.any():
+            self.mapper.low, self.mapper.high = float(c[finite].min()), float(c[finite].max())
+        self.figure.xaxis.axis_label = self._label(self.x.value)
+        self.figure.yaxis.axis_label = self._label(self.y.value)
+        self.figure.title.text = (f"Study: {self.study.size} designs, colour "
+                                  f"{self._label(self.colour.value)}")
+
+    def _selected(self, attr: str, old: list, new: list) -> None:
+        if len(new) == 1:
+            index = int(new[0])
+            self._load(self.study.params(index))
+            self.loaded.object = (f"Loaded design {index} of the study "
+                                  f"({html.escape(self.study.status_name(index))}).")
+        self.listing.object = self._listing(np.asarray(new, dtype=int))
+
+    def _listing(self, chosen: np.ndarray) -> str:
+        if chosen.size == 0:
+            return ""
+        names = [self.x.value, self.y.value, *PARAMETERS]
+        names = list(dict.fromkeys(names))
+        cols = self.study.columns
+        head = "".join(f"<th>{html.escape(n)}</th>" for n in ["design", *names])
+        rows = "".join("<tr>" + f"<td>{i}</td>" + "".join(
+            f"<td>{float(cols[n][i]):.4g}</td>" for n in names) + "</tr>"
+            for i in chosen[:LISTED])
+        more = f" (the first {LISTED} listed)" if chosen.size > LISTED else ""
+        return (f"<b>{chosen.size} of {self.study.size} designs selected</b>{more}"
+                f"<table><tr>{head}</tr>{rows}</table>")
+
+    def panel(self) -> pn.viewable.Viewable:
+        """The study's part of the page."""
+        return pn.Column("## Study", pn.Row(self.x, self.y, self.colour),
+                         pn.pane.Bokeh(self.figure, sizing_mode="stretch_width"),
+                         self.loaded, self.listing, sizing_mode="stretch_width")
