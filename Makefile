@@ -13,10 +13,21 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
+# The explorer's browser tests drive Debian's chromium (no browser download): installed
+# here when missing and we are root; otherwise those tests skip and say why.
+CHROMIUM := /usr/bin/chromium
+BROWSER  := $(VENV)/.browser
+
+$(BROWSER): $(STAMP)
+	@if [ ! -x $(CHROMIUM) ] && [ "$$(id -u)" = 0 ]; then \
+	    apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium; fi
+	@if [ -x $(CHROMIUM) ]; then touch $(BROWSER); else \
+	    echo "make: $(CHROMIUM) missing and not root: the browser tests will skip"; fi
+
 reproduce: $(STAMP)
 	$(VENV)/bin/biqs reproduce --out results
 
-test: $(STAMP)
+test: $(STAMP) $(BROWSER)
 	MPLBACKEND=Agg $(PY) -m pytest
 
 bench: $(STAMP)

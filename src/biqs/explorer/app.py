@@ -46,12 +46,14 @@ class Explorer:
         A study to show as a scatter.
     design : ExplorerDesign, optional
         The first design (default: the paper's reference, harmonics "auto").
+    cache : ViewCache, optional
+        Results shared with other pages (the server's).
     """
 
-    def __init__(self, study: StudyData | None = None,
-                 design: ExplorerDesign | None = None) -> None:
+    def __init__(self, study: StudyData | None = None, design: ExplorerDesign | None = None,
+                 cache: ViewCache | None = None) -> None:
         design = design or ExplorerDesign()
-        self.cache = ViewCache()
+        self.cache = cache if cache is not None else ViewCache()
         self.figures = Figures()
         self.views: Views | None = None
         self._quiet = False
@@ -76,7 +78,8 @@ class Explorer:
             name="Periodic force amplitude A (N; > 0)", value=design.force_amplitude, step=0.5,
             width=190)
         self.inputs["harmonics"] = pn.widgets.Select(name="HB order", options=_HARMONICS,
-                                                     value=str(design.harmonics), width=190)
+                                                     value=str(design.harmonics), width=190,
+                                                     css_classes=["input-harmonics"])
         for key, widget in self.inputs.items():
             self.messages[key] = pn.pane.HTML("", css_classes=["message", f"message-{key}"],
                                               styles={"color": "#b00020"}, width=260)
@@ -158,7 +161,7 @@ class Explorer:
 
     def _complain(self, control: str, message: str) -> None:
         pane = self.messages.get(control, self.messages["m1"])
-        pane.object = f"⚠ {pane_text(message)}"
+        pane.object = f"<span class='text'>⚠ {pane_text(message)}</span>"
         self.status.object = "Invalid input: the views show the last valid design."
 
     def _frame(self, frame: int) -> None:
@@ -175,14 +178,14 @@ class Explorer:
         try:
             params = read_design_toml(event.new, self.importer.filename or "imported.toml")
         except Exception as exc:
-            self.messages["m1"].object = f"⚠ {pane_text(str(exc))}"
+            self.messages["m1"].object = f"<span class='text'>⚠ {pane_text(str(exc))}</span>"
             return
         self.load_params(params)
 
     @staticmethod
     def _metrics_table(views: Views) -> str:
         m = views.response.metrics.as_dict()
-        units = {metric.name: metric.units for metric in IMPULSE_METRICS}
+        units = {metric.name: metric.units.replace("m/s2", "m/s²") for metric in IMPULSE_METRICS}
         rows = "".join(f"<tr><td>{name}</td><td>{float(m[name]):.4g}</td>"
                        f"<td>{units.get(name, '')}</td></tr>" for name in _METRIC_ROWS
                        if name in m)
@@ -226,6 +229,7 @@ def pane_text(message: str) -> str:
     return html.escape(message)
 
 
-def build_app(study: StudyData | None = None) -> pn.viewable.Viewable:
-    """A new page (Panel calls it once per browser session)."""
-    return Explorer(study).panel()
+def build_app(study: StudyData | None = None, cache: ViewCache | None = None
+              ) -> pn.viewable.Viewable:
+    """A new page (Panel calls it once per browser session; ``cache`` shared by them)."""
+    return Explorer(study, cache=cache).panel()

@@ -62,13 +62,14 @@ class Figures:
             fig.line("omega", "stable", source=src, line_width=2, legend_label="isolator")
             fig.line("omega", "unstable", source=src, line_width=2, line_dash="dashed",
                      legend_label="unstable")
-            fig.line("omega", "smd", source=src, color="gray", line_dash="dotted",
-                     legend_label="equivalent SMD")
+            fig.line("omega", "smd", source=src, color="gray", line_dash="dotdash",
+                     line_width=2, alpha=0.8, legend_label="equivalent SMD")
             marks = fig.scatter("omega", "value", source=bif, marker="triangle", size=10,
                                 color="red", legend_label="bifurcation")
             fig.add_tools(HoverTool(renderers=[marks], tooltips=[("kind", "@kind"),
                                                                  ("ω", "@omega")]))
-            fig.legend.location, fig.legend.label_text_font_size = "top_right", "8pt"
+            fig.legend.location, fig.legend.label_text_font_size = "bottom_left", "8pt"
+            fig.legend.click_policy, fig.legend.background_fill_alpha = "hide", 0.6
             self.frf.append(fig)
             self._frf_sources.append((name, src, bif))
         self._time = ColumnDataSource({k: [] for k in ("t", "y1", "y2", "a1", "a2")})

@@ -54,6 +54,7 @@ def serve(port: int = 5006, host: str = LOCAL_HOST, open_browser: bool = True,
     except ImportError:
         raise ImportError(PANEL_MISSING) from None
     from .app import build_app
+    from .compute import ViewCache
     from .study_data import load_study
 
     data = load_study(study) if study is not None else None
@@ -62,9 +63,10 @@ def serve(port: int = 5006, host: str = LOCAL_HOST, open_browser: bool = True,
               f"({LOCAL_HOST}): anyone who reaches {host}:{port} can use it", file=sys.stderr)
     pn.config.inline = True
     origins = [f"{host}:{port}"] + ([f"localhost:{port}"] if host == LOCAL_HOST else [])
-    server = pn.serve({"/": lambda: build_app(data)}, port=port, address=host,
+    cache = ViewCache(size=32)          # one server, one thread: the pages share the results
+    server = pn.serve({"/": lambda: build_app(data, cache)}, port=port, address=host,
                       websocket_origin=origins, show=False, start=False,
-                      title="biqs explore", print=False)
+                      title="biqs explore", verbose=False)
     url = address(host, port)
     print(f"biqs explore: serving {url}", flush=True)
     if open_browser:

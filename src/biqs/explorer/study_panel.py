@@ -86,8 +86,8 @@ class StudyPanel:
         if len(new) == 1:
             index = int(new[0])
             self._load(self.study.params(index))
-            self.loaded.object = (f"Loaded design {index} of the study "
-                                  f"({html.escape(self.study.status_name(index))}).")
+            self.loaded.object = (f"<span class='text'>Loaded design {index} of the study "
+                                  f"({html.escape(self.study.status_name(index))}).</span>")
         self.listing.object = self._listing(np.asarray(new, dtype=int))
 
     def _listing(self, chosen: np.ndarray) -> str:
