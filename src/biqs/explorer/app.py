@@ -132,6 +132,11 @@ class Explorer:
             traceback.print_exc()
             self._complain("m1", f"unexpected error: {type(exc).__name__}: {exc}")
             return False
+        with pn.io.hold():          # every view changes in one message to the browser
+            self._draw(views)
+        return True
+
+    def _draw(self, views: Views) -> None:
         self.views = views
         self.figures.show(views)
         self.player.value = 0
@@ -141,8 +146,8 @@ class Explorer:
                                f" m; HB order {views.frf.harmonics}")
         self.metrics.object = self._metrics_table(views)
         self.status.object = ("Computed in " + ", ".join(f"{k} {v * 1e3:.0f} ms"
-                                                         for k, v in views.seconds.items()))
-        return True
+                                                         for k, v in views.seconds.items())
+                              + " (0 ms: reused)")
 
     def load_params(self, params: Params) -> None:
         """Put ``params`` into the controls and recompute once."""
