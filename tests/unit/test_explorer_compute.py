@@ -86,6 +86,9 @@ def test_an_out_of_range_parameter_is_named_beside_its_control(key, value):
 def test_controls_give_the_design():
     d = design_from_controls(controls(n=3, theta0_deg=45.0, harmonics=5))
     assert d.params == biqs.Params(n=3, theta0=math.radians(45.0)) and d.harmonics == 5
+    base = ExplorerDesign(**FAST)
+    assert design_from_controls(controls(base, load="haversine"), base) == base.replace(
+        load="haversine")                            # what has no control comes from base
     with pytest.raises(ViewError) as info:
         design_from_controls(controls(impulse=-1.0))
     assert info.value.control == "impulse"

@@ -53,6 +53,7 @@ class Explorer:
     def __init__(self, study: StudyData | None = None, design: ExplorerDesign | None = None,
                  cache: ViewCache | None = None) -> None:
         design = design or ExplorerDesign()
+        self.base = design
         self.cache = cache if cache is not None else ViewCache()
         self.figures = Figures()
         self.views: Views | None = None
@@ -62,22 +63,22 @@ class Explorer:
         for c in PARAMETER_CONTROLS:
             unit = f" ({c.unit}; {c.domain})" if c.unit else f" ({c.domain})"
             kind = pn.widgets.IntInput if c.integer else pn.widgets.FloatInput
-            self.inputs[c.key] = kind(name=c.label + unit, value=c.value(design.params),
+            self.inputs[c.key] = kind(label=c.label + unit, value=c.value(design.params),
                                       step=c.step, width=190, css_classes=[f"input-{c.key}"])
-        self.inputs["isolator"] = pn.widgets.Select(name="Isolator", options=list(ISOLATORS),
+        self.inputs["isolator"] = pn.widgets.Select(label="Isolator", options=list(ISOLATORS),
                                                     value=design.isolator, width=190)
-        self.inputs["load"] = pn.widgets.Select(name="Load on m1", options=list(LOADS),
+        self.inputs["load"] = pn.widgets.Select(label="Load on m1", options=list(LOADS),
                                                 value=design.load, width=190)
-        self.inputs["impulse"] = pn.widgets.FloatInput(name="Impulse I (N s; > 0)",
+        self.inputs["impulse"] = pn.widgets.FloatInput(label="Impulse I (N s; > 0)",
                                                        value=design.impulse, step=0.1, width=190,
                                                        css_classes=["input-impulse"])
-        self.inputs["duration"] = pn.widgets.FloatInput(name="Pulse duration (s; > 0)",
+        self.inputs["duration"] = pn.widgets.FloatInput(label="Pulse duration (s; > 0)",
                                                         value=design.duration, step=0.01,
                                                         width=190)
         self.inputs["force_amplitude"] = pn.widgets.FloatInput(
-            name="Periodic force amplitude A (N; > 0)", value=design.force_amplitude, step=0.5,
+            label="Periodic force amplitude A (N; > 0)", value=design.force_amplitude, step=0.5,
             width=190)
-        self.inputs["harmonics"] = pn.widgets.Select(name="HB order", options=_HARMONICS,
+        self.inputs["harmonics"] = pn.widgets.Select(label="HB order", options=_HARMONICS,
                                                      value=str(design.harmonics), width=190,
                                                      css_classes=["input-harmonics"])
         for key, widget in self.inputs.items():
@@ -87,7 +88,7 @@ class Explorer:
         self.status = pn.pane.HTML("", css_classes=["status"], sizing_mode="stretch_width")
         self.natural = pn.pane.HTML("", css_classes=["natural-frequency"])
         self.metrics = pn.pane.HTML("", css_classes=["metrics"])
-        self.player = pn.widgets.Player(name="Time", start=0, end=FRAMES - 1, value=0,
+        self.player = pn.widgets.Player(label="Time", start=0, end=FRAMES - 1, value=0,
                                         interval=60, loop_policy="once", width=420)
         self.player.param.watch(lambda e: self._frame(e.new), "value")
         self.importer = pn.widgets.FileInput(accept=".toml", css_classes=["import-toml"])
@@ -123,7 +124,7 @@ class Explorer:
         for pane in self.messages.values():
             pane.object = ""
         try:
-            design = design_from_controls(self.control_values())
+            design = design_from_controls(self.control_values(), self.base)
             views = compute_views(design, self.cache)
         except ViewError as exc:
             self._complain(exc.control, exc.message)

@@ -158,15 +158,19 @@ class ViewCache:
         return value
 
 
-def design_from_controls(values: dict[str, Any]) -> ExplorerDesign:
+def design_from_controls(values: dict[str, Any],
+                         base: ExplorerDesign | None = None) -> ExplorerDesign:
     """The design the controls show, validated.
 
     Parameters
     ----------
     values : dict
         The ``--config`` keys of :data:`~biqs.explorer.design.PARAMETER_CONTROLS`
-        (``theta0_deg`` in degrees) and the fields of
+        (``theta0_deg`` in degrees) and fields of
         :class:`~biqs.explorer.design.ExplorerDesign` but ``params``.
+    base : ExplorerDesign, optional
+        Where the fields without a control come from (``omega``, ``t_end``, ...;
+        default: :class:`~biqs.explorer.design.ExplorerDesign`'s defaults).
 
     Raises
     ------
@@ -190,7 +194,7 @@ def design_from_controls(values: dict[str, Any]) -> ExplorerDesign:
         raise _blame(exc, "m1") from None
     rest = {k: v for k, v in values.items() if k not in _FIELD_TO_CONTROL.values()}
     try:
-        return ExplorerDesign(params=params, **rest)
+        return (base or ExplorerDesign()).replace(params=params, **rest)
     except ParameterError as exc:
         raise ViewError(exc.field or "impulse", str(exc)) from None
 

@@ -41,10 +41,10 @@ class StudyPanel:
         self.study, self._load = study, load
         names = list(study.columns)
         metrics = list(study.metrics) or names
-        self.x = pn.widgets.Select(name="x", options=names, value=metrics[0], width=200)
-        self.y = pn.widgets.Select(name="y", options=names,
+        self.x = pn.widgets.Select(label="x", options=names, value=metrics[0], width=200)
+        self.y = pn.widgets.Select(label="y", options=names,
                                    value=metrics[min(1, len(metrics) - 1)], width=200)
-        self.colour = pn.widgets.Select(name="colour", options=list(PARAMETERS),
+        self.colour = pn.widgets.Select(label="colour", options=list(PARAMETERS),
                                         value="k" if "k" in PARAMETERS else PARAMETERS[0],
                                         width=200)
         self.source = ColumnDataSource({"x": [], "y": [], "c": [], "design": []})
