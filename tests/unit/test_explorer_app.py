@@ -85,3 +85,25 @@ def test_a_study_selection_lists_and_a_click_loads(tmp_path):
     assert "design 4" in study.loaded.object
     study.colour.value = "n"
     np.testing.assert_array_equal(study.source.data["c"], designs["n"])
+
+
+def test_unstable_parts_are_a_second_line_joined_to_the_stable_one():
+    from biqs.explorer.figures import split_stable
+
+    values = np.arange(6.0)
+    stable, unstable = split_stable(values, np.array([1, 1, 0, 0, 1, 1], dtype=bool))
+    np.testing.assert_array_equal(stable, [0, 1, np.nan, np.nan, 4, 5])
+    np.testing.assert_array_equal(unstable, [np.nan, 1, 2, 3, 4, np.nan])
+    assert np.isnan(split_stable(values, None)[1]).all()
+
+
+def test_bifurcations_are_marked_on_the_curves():
+    page = Explorer(design=ExplorerDesign(params=biqs.Params(c=0.02, Cd=0.0), harmonics=5,
+                                          force_amplitude=0.5, omega=(5.0, 8.0, 80),
+                                          t_end=1.0, strategy="continuation"))
+    folds = [b for b in page.views.frf.bifurcations if b.kind == "fold"]
+    assert len(folds) == 2
+    name, _, marks = page.figures._frf_sources[0]
+    assert name == "amplitude_y1" and marks.data["kind"] == [b.kind for b in
+                                                              page.views.frf.bifurcations]
+    assert not np.isnan(np.asarray(page.figures._frf_sources[0][1].data["unstable"])).all()

@@ -25,7 +25,7 @@ def controls(design=ExplorerDesign(), **changes):
     values = {c.key: c.value(design.params) for c in PARAMETER_CONTROLS}
     values.update(isolator=design.isolator, load=design.load, impulse=design.impulse,
                   duration=design.duration, force_amplitude=design.force_amplitude,
-                  harmonics=design.harmonics)
+                  harmonics=design.harmonics, strategy=design.strategy)
     values.update(changes)
     return values
 

@@ -23,7 +23,8 @@ import panel as pn
 from ..design.metrics import IMPULSE_METRICS
 from ..params import Params
 from .compute import ViewCache, ViewError, Views, compute_views, design_from_controls
-from .design import ISOLATORS, LOADS, PARAMETER_CONTROLS, ExplorerDesign, read_design_toml
+from .design import (ISOLATORS, LOADS, PARAMETER_CONTROLS, STRATEGIES, ExplorerDesign,
+                     read_design_toml)
 from .export import frf_csv, srs_csv, time_csv, toml_bytes
 from .figures import Figures
 from .study_data import StudyData
@@ -81,6 +82,9 @@ class Explorer:
         self.inputs["harmonics"] = pn.widgets.Select(label="HB order", options=_HARMONICS,
                                                      value=str(design.harmonics), width=190,
                                                      css_classes=["input-harmonics"])
+        self.inputs["strategy"] = pn.widgets.Select(
+            label="HB strategy (continuation: unstable parts, folds)", options=list(STRATEGIES),
+            value=design.strategy, width=190, css_classes=["input-strategy"])
         for key, widget in self.inputs.items():
             self.messages[key] = pn.pane.HTML("", css_classes=["message", f"message-{key}"],
                                               styles={"color": "#b00020"}, width=260)
@@ -206,7 +210,8 @@ class Explorer:
                            for c in PARAMETER_CONTROLS],
             "## Isolator, load, solver",
             *[pn.Row(self.inputs[k], self.messages[k]) for k in
-              ("isolator", "load", "impulse", "duration", "force_amplitude", "harmonics")],
+              ("isolator", "load", "impulse", "duration", "force_amplitude", "harmonics",
+               "strategy")],
             "## Import and export", "Import a design (TOML):", self.importer,
             *self.downloads, "Figures: the save tool of each plot writes a PNG.", width=470)
         f = self.figures

@@ -237,12 +237,16 @@ def compute_views(design: ExplorerDesign, cache: ViewCache | None = None) -> Vie
         return value
 
     omega = np.linspace(*design.omega[:2], int(design.omega[2]))
+    path = omega if design.strategy == "sweep" else omega[[0, -1]]
     fkey = pkey + (design.force_amplitude, design.harmonics, design.omega)
     try:
-        frf = timed("frf", lambda: cache.get("frf", fkey, lambda: frequency_response(
-            model, omega, design.force_amplitude, harmonics=design.harmonics)))
+        frf = timed("frf", lambda: cache.get("frf", fkey + (design.strategy,), lambda:
+                    frequency_response(model, path, design.force_amplitude,
+                                       harmonics=design.harmonics, strategy=design.strategy,
+                                       progress=False)))
         smd_frf = timed("smd_frf", lambda: cache.get("smd", fkey, lambda: frequency_response(
-            SMD.equivalent(design.params), omega, design.force_amplitude, harmonics=1)))
+            SMD.equivalent(design.params), omega, design.force_amplitude, harmonics=1,
+            progress=False)))
     except GeometryLimitError as exc:
         raise ViewError("force_amplitude", str(exc)) from None
     except ConvergenceError as exc:

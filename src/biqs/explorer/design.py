@@ -21,7 +21,8 @@ from ..models import FORMS
 from ..models.loads import PULSES, Impulse, Load, pulse
 from ..params import Params
 
-__all__ = ["ParameterControl", "PARAMETER_CONTROLS", "ISOLATORS", "LOADS", "ExplorerDesign",
+__all__ = ["ParameterControl", "PARAMETER_CONTROLS", "ISOLATORS", "LOADS", "STRATEGIES",
+           "ExplorerDesign",
            "design_toml", "read_design_toml"]
 
 
@@ -80,6 +81,10 @@ ISOLATORS = tuple(f"biqs {form}" for form in FORMS) + ("equivalent smd",)
 #: The loads: the ideal impulse (Eq. 17) or a finite pulse of biqs.loads.
 LOADS = ("impulse",) + tuple(PULSES)
 
+#: How the frequency response is computed: a sweep of the given frequencies (it jumps at
+#: folds, so every point is stable) or continuation (unstable branches and folds too).
+STRATEGIES = ("sweep", "continuation")
+
 
 @dataclass(frozen=True)
 class ExplorerDesign:
@@ -101,8 +106,11 @@ class ExplorerDesign:
         Amplitude ``A`` of the periodic force ``A cos(w t)`` (N).
     harmonics : int or "auto"
         Order of harmonic balance.
+    strategy : str
+        One of :data:`STRATEGIES`.
     omega : tuple (start, stop, count)
-        The forcing frequencies (rad/s).
+        The forcing frequencies (rad/s); continuation follows the curve from
+        ``start`` to ``stop`` with its own steps.
     t_end, dt : float
         Duration and RK4 step of the time response (s).
     srs_hz : tuple (low, high, count)
@@ -116,6 +124,7 @@ class ExplorerDesign:
     duration: float = 0.05
     force_amplitude: float = 2.0
     harmonics: int | str = "auto"
+    strategy: str = STRATEGIES[0]
     omega: tuple[float, float, int] = (0.3, 30.0, 300)
     t_end: float = 10.0
     dt: float = 0.01
@@ -124,6 +133,7 @@ class ExplorerDesign:
     def __post_init__(self) -> None:
         _choice("isolator", self.isolator, ISOLATORS)
         _choice("load", self.load, LOADS)
+        _choice("strategy", self.strategy, STRATEGIES)
         for name in ("impulse", "duration", "force_amplitude", "t_end", "dt"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
