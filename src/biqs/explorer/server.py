@@ -1,9 +1,10 @@
 """Serving the explorer: one local Bokeh server (through Panel) with its own assets only.
 
 The server binds ``127.0.0.1`` unless another host is asked for; the page's
-JavaScript and CSS are inlined (Panel's inline resources), so the browser
-fetches nothing from any other site; websocket connections are accepted only
-from the served address.
+JavaScript and CSS come from this server itself (Panel's own resources, never a
+CDN), so the browser fetches nothing from any other site (the browser tests
+check every request); websocket connections are accepted only from the served
+address.
 """
 
 from __future__ import annotations
