@@ -130,6 +130,30 @@ def test_cli_writes_a_best_design_that_impulse_accepts(tmp_path):
                  "--overwrite"]) == 0
 
 
+def test_best_toml_says_how_to_apply_a_finite_load_and_that_command_scores_the_same(tmp_path):
+    data = _data(load={"kind": "half-sine", "impulse": 0.6, "duration": 0.05, "on": "m1"})
+    del data["impulse"]["impulse"]
+    data["optimizer"] = {"population": 8, "generations": 3, "seed": 1}
+    config = tmp_path / "opt.toml"
+    config.write_text(_toml(data))
+    out = tmp_path / "out"
+    runner = CliRunner()
+    res = runner.invoke(cli, ["optimize", str(config), "--out", str(out), "--no-progress"])
+    assert res.exit_code == 0, res.output
+    comment = [line for line in (out / "best.toml").read_text().splitlines()
+               if line.startswith("# under its load: biqs impulse --config best.toml ")]
+    assert len(comment) == 1
+    flags = comment[0].split("--config best.toml ")[1].split()
+    assert flags == ["--impulse", "0.6", "--pulse", "half-sine", "--duration", "0.05", "--on", "m1"]
+    document = json.loads((out / "result.json").read_text())
+    res = runner.invoke(cli, ["impulse", "--config", str(out / "best.toml"), *flags,
+                              "--dt", "0.004", "--t-end", "4", "--json"])
+    assert res.exit_code == 0, res.output
+    printed = json.loads(res.output)
+    a2 = printed["metrics"]["max_abs_a2"] if "metrics" in printed else printed["max_abs_a2"]
+    assert a2 == pytest.approx(document["objectives"]["max_abs_a2"], rel=1e-6)
+
+
 def test_cli_pareto_run_writes_the_front(tmp_path, capsys):
     data = _data(objective={"minimize": ["max_abs_a2", "max_abs_u"]},
                  constraints={"max_abs_u": {"max": 0.06}})

@@ -26,19 +26,44 @@ import numpy as np
 
 from ..design.objectives import load_optimization_config
 from ..design.optimize import OptimizationResult, optimize, reference_metrics
+from ..design.config import ImpulseSettings
 from ..design.metrics import metric
 from .messages import fmt, handle_errors
 from .options import PARAM_KEYS, overwrite_option
 from .output import _replacing, prepare_folder, prepare_output, write_columns, write_figure
 from .progress import progress_option
 
-__all__ = ["optimize_command", "best_toml", "pareto_axes"]
+__all__ = ["optimize_command", "best_toml", "load_command", "pareto_axes"]
 
 
-def best_toml(result: OptimizationResult) -> str:
-    """The best design as a ``--config`` TOML file (keys of :data:`PARAM_KEYS`)."""
+def load_command(settings: ImpulseSettings, best: dict[str, float]) -> str:
+    """The ``biqs impulse`` flags of the load the designs were scored under.
+
+    ``--config`` holds design parameters only, so ``best.toml`` says in a
+    comment how to apply the optimisation's load (a ``[space]`` axis over the
+    load's impulse or duration takes the best design's value).
+    """
+    load = settings.load
+    impulse = best.get("impulse", settings.impulse)
+    flags = f"--impulse {impulse!r}"
+    if load is not None and load.kind == "csv":
+        flags = "--force-csv FILE (the [load] file of the optimisation)"
+    elif load is not None and load.kind != "impulse":
+        flags += f" --pulse {load.kind} --duration {best.get('duration', load.duration)!r}"
+    return f"{flags} --on {settings.on}"
+
+
+def best_toml(result: OptimizationResult, settings: ImpulseSettings | None = None) -> str:
+    """The best design as a ``--config`` TOML file (keys of :data:`PARAM_KEYS`).
+
+    With ``settings`` (the optimisation's ``[impulse]``/``[load]``), a comment
+    line gives the ``biqs impulse`` command that applies the same load.
+    """
     values = result.params.as_dict()
     lines = [f"# biqs optimize: {result.message}"]
+    if settings is not None:
+        lines.append(f"# under its load: biqs impulse --config best.toml "
+                     f"{load_command(settings, result.best)}")
     for key, field in PARAM_KEYS.items():
         value = values[field]
         if key == "theta0_deg":
@@ -82,7 +107,7 @@ def optimize_command(config: str, out: str, overwrite: bool, progress: bool | No
     result = optimize(settings, progress=progress)
     references = reference_metrics(settings)
     with _replacing(outputs["best.toml"].path) as target:
-        target.write_text(best_toml(result))
+        target.write_text(best_toml(result, settings.study.impulse))
     document = result.as_dict() | {"config": settings.as_dict(), "references": references}
     with _replacing(outputs["result.json"].path) as target:
         target.write_text(json.dumps(document, indent=2, allow_nan=True) + "\n")
