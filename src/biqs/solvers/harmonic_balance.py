@@ -155,6 +155,62 @@ class HarmonicBasis:
         """``E D1``: values of ``dy/d(theta)`` on the grid."""
         return self.synthesis @ self.derivative
 
+    @cached_property
+    def product_analysis(self) -> np.ndarray:
+        """``G`` of shape ``(M, 4N+1)``: discrete Fourier sums of a weight up to order ``2N``.
+
+        ``(w G)_0 = mean(w)``, ``(w G)_{2k-1} = mean(w cos k theta)``,
+        ``(w G)_{2k} = mean(w sin k theta)`` for ``k = 1..2N``.
+        """
+        i = np.arange(1, 2 * self.harmonics + 1)
+        G = np.empty((self.samples, 4 * self.harmonics + 1))
+        G[:, 0] = 1.0
+        G[:, 1::2] = np.cos(np.outer(self.phases, i))
+        G[:, 2::2] = np.sin(np.outer(self.phases, i))
+        return G / self.samples
+
+    @cached_property
+    def product_tensor(self) -> np.ndarray:
+        """``T`` of shape ``(2 (4N+1), (2N+1)**2)``: the AFT Jacobian from Fourier sums.
+
+        ``P diag(w_u) E + P diag(w_v) E D1 = ([w_u G, w_v G] T)`` reshaped to
+        ``(2N+1, 2N+1)``, exactly (the product-to-sum identities of the
+        harmonics, e.g. ``cos a cos b = [cos(a-b) + cos(a+b)] / 2``, summed
+        over the grid): the Jacobian of Section 3.2's AFT in
+        ``O((4N+1) M + (4N+1) (2N+1)**2)`` per point instead of
+        ``O(M (2N+1)**2)``.
+        """
+        s, L = self.size, 4 * self.harmonics + 1
+        Tu = np.zeros((L, s, s))
+
+        def kind(i: int) -> tuple[str, int]:
+            return ("c", 0) if i == 0 else ("c" if i % 2 else "s", (i + 1) // 2)
+
+        def add(i: int, j: int, trig: str, n: int, coef: float) -> None:
+            if trig == "C":
+                Tu[0 if n == 0 else 2 * abs(n) - 1, i, j] += coef
+            elif n != 0:
+                Tu[2 * abs(n), i, j] += coef * np.sign(n)
+
+        rules = {("c", "c"): (("C", -1, 0.5), ("C", 1, 0.5)),
+                 ("s", "s"): (("C", -1, 0.5), ("C", 1, -0.5)),
+                 ("s", "c"): (("S", 1, 0.5), ("S", -1, 0.5)),
+                 ("c", "s"): (("S", 1, 0.5), ("S", -1, -0.5))}
+        for i in range(s):
+            ti, a = kind(i)
+            weight = 1.0 if i == 0 else 2.0          # the rows of P
+            for j in range(s):
+                tj, b = kind(j)
+                for trig, sign, coef in rules[ti, tj]:
+                    add(i, j, trig, a + sign * b, weight * coef)
+        Tv = Tu @ self.derivative
+        return np.concatenate([Tu.reshape(L, s * s), Tv.reshape(L, s * s)])
+
+    @cached_property
+    def derivative2_diagonal(self) -> np.ndarray:
+        """The diagonal of ``D1 @ D1``: ``[0, -1, -1, -4, -4, ...]``."""
+        return np.diag(self.derivative2).copy()
+
 
 def half_peak_to_peak(coefficients: np.ndarray, harmonics: int) -> np.ndarray:
     """``(max y - min y) / 2`` over a period of trigonometric polynomials.
@@ -284,19 +340,7 @@ class HarmonicBalance:
         R = np.concatenate([r1, r2], axis=1)
         J = Rw = None
         if jacobian:
-            # d qc / d cu = P diag(dQ/du) E + w P diag(dQ/du') E D1
-            weights = np.concatenate([dq_du, omega[:, None] * dq_ddu], axis=1)
-            dqc = (basis.projection_twice * weights[:, None, :]) @ basis.synthesis_stacked
-            J = np.empty((x.shape[0], 2 * n, 2 * n))
-            D2 = basis.derivative2
-            J[:, :n, :n] = self.m1 * omega[:, None, None] ** 2 * D2 + dqc
-            J[:, :n, n:] = -dqc
-            J[:, n:, :n] = -dqc
-            J[:, n:, n:] = self.m2 * omega[:, None, None] ** 2 * D2 + dqc + self.kb * np.eye(n)
-            if self.free:
-                J[:, n, :] = 0.0
-                J[:, n, 0] = self.gauge_scale * self.m1
-                J[:, n, n] = self.gauge_scale * self.m2
+            J = self._jacobian(a.shape[0], omega, dq_du, dq_ddu)
         if omega_derivative:
             dqc_dw = (dq_ddu * du_theta) @ P.T
             r1w = 2 * omega[:, None] * self.m1 * (a @ basis.derivative2.T) + dqc_dw
@@ -306,6 +350,32 @@ class HarmonicBalance:
                 r2w[:, 0] = 0.0
             Rw = np.concatenate([r1w, r2w], axis=1)
         return Evaluation(residual=R, jacobian=J, d_omega=Rw)
+
+    def _jacobian(self, K: int, omega: np.ndarray, dq_du: np.ndarray, dq_ddu: np.ndarray
+                  ) -> np.ndarray:
+        """``dR/dx`` (K, n, n) from ``dQ/du``, ``dQ/du'`` (K, M) on the grid (Section 3.2).
+
+        ``d qc / d cu = P diag(dQ/du) E + w P diag(dQ/du') E D1``, formed from
+        the Fourier sums of the two weights (:attr:`HarmonicBasis.product_tensor`).
+        """
+        basis, n = self.basis, self.basis.size
+        G = basis.product_analysis
+        sums = np.concatenate([dq_du @ G, (omega[:, None] * dq_ddu) @ G], axis=1)
+        dqc = (sums @ basis.product_tensor).reshape(K, n, n)
+        J = np.empty((K, 2 * n, 2 * n))
+        J[:, :n, :n] = dqc
+        J[:, n:, n:] = dqc
+        np.negative(dqc, out=J[:, :n, n:])
+        J[:, n:, :n] = J[:, :n, n:]
+        d = np.arange(n)
+        w2d2 = omega[:, None] ** 2 * basis.derivative2_diagonal
+        J[:, d, d] += self.m1 * w2d2
+        J[:, n + d, n + d] += self.m2 * w2d2 + self.kb
+        if self.free:
+            J[:, n, :] = 0.0
+            J[:, n, 0] = self.gauge_scale * self.m1
+            J[:, n, n] = self.gauge_scale * self.m2
+        return J
 
     def equations(self, omega: ArrayLike):
         """The HB equations at the frequencies ``omega`` (K,) in the form of :mod:`.nonlinear`.

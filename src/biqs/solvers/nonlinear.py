@@ -163,57 +163,48 @@ def newton(fun: Fun, x0: np.ndarray, *,
     n_eval = 1
     norm = _scaled_norm(F, fs)
     iterations = np.zeros(K, dtype=int)
-    active = norm > tol
-    for _ in range(int(max_iter)):
-        if not active.any():
+    idx = np.flatnonzero(norm > tol)          # the problems still iterating; B holds their rows
+    if idx.size < K:
+        B = B[idx]
+    for it in range(int(max_iter)):
+        if idx.size == 0:
             break
-        idx = np.flatnonzero(active)
+        Fi = F[idx]
         with np.errstate(invalid="ignore", over="ignore"):
             try:
-                step = np.linalg.solve(B[idx], F[idx][..., None])[..., 0]
+                step = np.linalg.solve(B, Fi[..., None])[..., 0]
             except np.linalg.LinAlgError:
-                step = np.stack([np.linalg.lstsq(b, f, rcond=None)[0] for b, f in zip(B[idx], F[idx])])
+                step = np.stack([np.linalg.lstsq(b, f, rcond=None)[0] for b, f in zip(B, Fi)])
         step = np.where(np.isfinite(step), step, 0.0)
-        # backtracking on the merit ||F||_2 of the scaled residual
-        merit0 = np.sum((F[idx] / fs[idx]) ** 2, axis=-1)
+        # backtracking on the merit ||F||_2 of the scaled residual; residuals only; the
+        # Jacobian is formed afterwards where another iteration follows
+        fsi = fs[idx]
+        merit0 = np.sum((Fi / fsi) ** 2, axis=-1)
         lam = np.ones(idx.size)
         pending = np.ones(idx.size, dtype=bool)
-        x_try = x[idx].copy()
-        F_new = F[idx].copy()
-        B_new = B[idx].copy()
-        needs_jacobian = np.zeros(idx.size, dtype=bool)
+        x_try = x[idx]
         for bt in range(max_backtracks):
             sub = np.flatnonzero(pending)
-            trial = x[idx[sub]] - lam[sub, None] * step[sub]
-            if bt == 0:          # the full step is usually accepted: get its Jacobian at once
-                Ft, Bt = fun(trial, idx[sub])
-            else:
-                Ft, Bt = fun(trial, idx[sub], jacobian=False), None
+            trial = x_try[sub] - lam[sub, None] * step[sub]
+            Ft = fun(trial, idx[sub], jacobian=False)
             n_eval += 1
             with np.errstate(invalid="ignore", over="ignore"):
-                merit = np.sum((Ft / fs[idx[sub]]) ** 2, axis=-1)
+                merit = np.sum((Ft / fsi[sub]) ** 2, axis=-1)
             ok = np.isfinite(merit) & (merit <= (1 - 1e-4 * lam[sub]) * merit0[sub])
             acc = sub[ok]
-            x_try[acc], F_new[acc] = trial[ok], Ft[ok]
-            if Bt is not None:
-                B_new[acc] = Bt[ok]
-            else:
-                needs_jacobian[acc] = True
+            x_try[acc], Fi[acc] = trial[ok], Ft[ok]
             pending[acc] = False
             if not pending.any():
                 break
             lam[pending] *= 0.5
-        x[idx], F[idx], B[idx] = x_try, F_new, B_new
-        late = np.flatnonzero(needs_jacobian)
-        if late.size:
-            B[idx[late]] = fun(x[idx[late]], idx[late])[1]
-            n_eval += 1
+        x[idx], F[idx] = x_try, Fi
         iterations[idx] += 1
-        norm[idx] = _scaled_norm(F[idx], fs[idx])
-        stalled = pending                         # no acceptable step found
-        active[idx] = (norm[idx] > tol) & ~stalled
-        if stalled.any():
-            active[idx[stalled]] = False
+        norm[idx] = _scaled_norm(Fi, fsi)
+        # stalled problems (no acceptable step: ``pending``) stop, as do converged ones
+        idx = idx[(norm[idx] > tol) & ~pending]
+        if idx.size and it + 1 < int(max_iter):
+            F[idx], B = fun(x[idx], idx)
+            n_eval += 1
     success = norm <= tol
     return _finish(x, success, iterations, norm, n_eval, "newton", raise_on_failure, tol)
 
