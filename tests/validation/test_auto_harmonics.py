@@ -98,3 +98,48 @@ def test_cli_defaults_to_auto_and_hill_and_prints_bifurcations(capsys):
     assert "order chosen" not in text
     assert main(["frf", "--harmonics", "many"]) == 2
     assert "--harmonics" in capsys.readouterr().err
+
+
+def _sweep_solver(omega):
+    from biqs.analysis.sweep import sweep
+
+    def solve(hb):
+        X, iters = sweep(hb, omega, "newton", 1e-10)
+        return X, omega, iters, (), "ok"
+    return solve
+
+
+@pytest.mark.parametrize("params,force,omega", [
+    (REF, 2.0, np.linspace(0.3, 30.0, 400)),                         # the reference curve
+    (REF.replace(n=3, c=0.1), 3.0, np.linspace(0.5, 20.0, 300)),
+    (SOFT, 0.5, np.linspace(4.0, 9.0, 200)),                         # folds: the sweep jumps
+    (SOFT, 0.5, np.linspace(9.0, 4.0, 200)),                         # and down
+])
+@pytest.mark.parametrize("form", ["taylor", "exact"])
+def test_fast_selection_is_the_exhaustive_one(params, force, omega, form):
+    from biqs.analysis.harmonic_order import select_order
+
+    iso = biqs.BIQS(params, form=form)
+    fast = select_order(iso, force, _sweep_solver(omega), False, 1e-10)
+    slow = select_order(iso, force, _sweep_solver(omega), False, 1e-10, fast=False)
+    assert (fast[0].harmonics, fast[0].basis.samples) == (slow[0].harmonics, slow[0].basis.samples)
+    assert fast[2].converged == slow[2].converged
+    np.testing.assert_array_equal(fast[1][0], slow[1][0])          # the same curve
+    # every order below the chosen one was found unconverged by both
+    below = [t.harmonics for t in fast[2].trials if t.against == "harmonics"]
+    assert below == [t.harmonics for t in slow[2].trials if t.against == "harmonics"]
+
+
+def test_fast_selection_on_a_continuation_path_is_the_exhaustive_one():
+    from biqs.analysis.harmonic_order import select_order
+    from biqs.analysis.path_strategy import follow_path
+
+    iso = biqs.BIQS(SOFT)
+    omega = np.array([8.0, 5.0])
+
+    def solve(hb):
+        return follow_path(hb, omega, 1e-10, 0.02, 0.2, 20000, None)
+    fast = select_order(iso, 0.5, solve, True, 1e-10)
+    slow = select_order(iso, 0.5, solve, True, 1e-10, fast=False)
+    assert (fast[0].harmonics, fast[0].basis.samples) == (slow[0].harmonics, slow[0].basis.samples)
+    np.testing.assert_array_equal(fast[1][0], slow[1][0])

@@ -22,7 +22,7 @@ identically zero, and is replaced by the gauge ``m1 a0 + m2 b0 = 0``
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -169,7 +169,7 @@ class HarmonicBasis:
         G[:, 2::2] = np.sin(np.outer(self.phases, i))
         return G / self.samples
 
-    @cached_property
+    @property
     def product_tensor(self) -> np.ndarray:
         """``T`` of shape ``(2 (4N+1), (2N+1)**2)``: the AFT Jacobian from Fourier sums.
 
@@ -180,36 +180,50 @@ class HarmonicBasis:
         ``O((4N+1) M + (4N+1) (2N+1)**2)`` per point instead of
         ``O(M (2N+1)**2)``.
         """
-        s, L = self.size, 4 * self.harmonics + 1
-        Tu = np.zeros((L, s, s))
-
-        def kind(i: int) -> tuple[str, int]:
-            return ("c", 0) if i == 0 else ("c" if i % 2 else "s", (i + 1) // 2)
-
-        def add(i: int, j: int, trig: str, n: int, coef: float) -> None:
-            if trig == "C":
-                Tu[0 if n == 0 else 2 * abs(n) - 1, i, j] += coef
-            elif n != 0:
-                Tu[2 * abs(n), i, j] += coef * np.sign(n)
-
-        rules = {("c", "c"): (("C", -1, 0.5), ("C", 1, 0.5)),
-                 ("s", "s"): (("C", -1, 0.5), ("C", 1, -0.5)),
-                 ("s", "c"): (("S", 1, 0.5), ("S", -1, 0.5)),
-                 ("c", "s"): (("S", 1, 0.5), ("S", -1, -0.5))}
-        for i in range(s):
-            ti, a = kind(i)
-            weight = 1.0 if i == 0 else 2.0          # the rows of P
-            for j in range(s):
-                tj, b = kind(j)
-                for trig, sign, coef in rules[ti, tj]:
-                    add(i, j, trig, a + sign * b, weight * coef)
-        Tv = Tu @ self.derivative
-        return np.concatenate([Tu.reshape(L, s * s), Tv.reshape(L, s * s)])
+        return _product_tensor(self.harmonics)
 
     @cached_property
     def derivative2_diagonal(self) -> np.ndarray:
         """The diagonal of ``D1 @ D1``: ``[0, -1, -1, -4, -4, ...]``."""
         return np.diag(self.derivative2).copy()
+
+
+@lru_cache(maxsize=64)
+def _product_tensor(harmonics: int) -> np.ndarray:
+    """:attr:`HarmonicBasis.product_tensor` of order ``N`` (it depends on ``N`` only)."""
+    s, L = 2 * harmonics + 1, 4 * harmonics + 1
+    Tu = np.zeros((L, s, s))
+
+    def kind(i: int) -> tuple[str, int]:
+        return ("c", 0) if i == 0 else ("c" if i % 2 else "s", (i + 1) // 2)
+
+    def add(i: int, j: int, trig: str, n: int, coef: float) -> None:
+        if trig == "C":
+            Tu[0 if n == 0 else 2 * abs(n) - 1, i, j] += coef
+        elif n != 0:
+            Tu[2 * abs(n), i, j] += coef * np.sign(n)
+
+    rules = {("c", "c"): (("C", -1, 0.5), ("C", 1, 0.5)),
+             ("s", "s"): (("C", -1, 0.5), ("C", 1, -0.5)),
+             ("s", "c"): (("S", 1, 0.5), ("S", -1, 0.5)),
+             ("c", "s"): (("S", 1, 0.5), ("S", -1, -0.5))}
+    for i in range(s):
+        ti, a = kind(i)
+        weight = 1.0 if i == 0 else 2.0          # the rows of P
+        for j in range(s):
+            tj, b = kind(j)
+            for trig, sign, coef in rules[ti, tj]:
+                add(i, j, trig, a + sign * b, weight * coef)
+    Tv = Tu @ HarmonicBasis(harmonics, 2 * harmonics + 1).derivative
+    T = np.concatenate([Tu.reshape(L, s * s), Tv.reshape(L, s * s)])
+    T.flags.writeable = False                  # shared by every basis of this order
+    return T
+
+
+@lru_cache(maxsize=64)
+def _fine_basis(harmonics: int) -> HarmonicBasis:
+    """The grid of :func:`half_peak_to_peak`: ``64 N + 1`` phases (built once per order)."""
+    return HarmonicBasis(harmonics, 64 * harmonics + 1)
 
 
 def half_peak_to_peak(coefficients: np.ndarray, harmonics: int) -> np.ndarray:
@@ -225,7 +239,7 @@ def half_peak_to_peak(coefficients: np.ndarray, harmonics: int) -> np.ndarray:
     c = np.asarray(coefficients, dtype=float)
     if harmonics == 1:
         return np.hypot(c[..., 1], c[..., 2])
-    basis = HarmonicBasis(harmonics, 64 * harmonics + 1)
+    basis = _fine_basis(harmonics)
     values = c @ basis.synthesis.T
     i = np.arange(1, harmonics + 1)
     out = []

@@ -159,13 +159,14 @@ def newton(fun: Fun, x0: np.ndarray, *,
         fun = _bordered(fun, border)
         fs = np.concatenate([fs, np.ones((x.shape[0], 1))], axis=1)
     K = x.shape[0]
-    F, B = fun(x, np.arange(K))
+    F = fun(x, np.arange(K), jacobian=False)
     n_eval = 1
     norm = _scaled_norm(F, fs)
     iterations = np.zeros(K, dtype=int)
     idx = np.flatnonzero(norm > tol)          # the problems still iterating; B holds their rows
-    if idx.size < K:
-        B = B[idx]
+    if idx.size:
+        F[idx], B = fun(x[idx], idx)
+        n_eval += 1
     for it in range(int(max_iter)):
         if idx.size == 0:
             break
