@@ -57,6 +57,8 @@ def solve_points(hb: HarmonicBalance, omega: np.ndarray, x0: np.ndarray, solver:
     """The HB solutions at the frequencies ``omega`` (K,) from the guesses ``x0`` (K, n)."""
     xs, fs = hb.scales(omega) if scales is None else scales
     options = {} if max_iter is None else {"max_iter": max_iter}
+    if solver == "newton":
+        options["linear_solve"] = hb.newton_step(omega)
     return SOLVERS[solver](hb.equations(omega), x0, tol=tol, x_scale=xs, f_scale=fs,
                            raise_on_failure=raise_on_failure, **options)
 

@@ -88,6 +88,7 @@ class ScaledCurve:
         self.x_scale = np.asarray(x_scale, dtype=float)
         self.w_scale = float(w_scale)
         self.f_scale = float(f_scale)
+        self._last: tuple | None = None      # (z, R, J) of the latest point evaluated
 
     def z(self, x: np.ndarray, w: float) -> np.ndarray:
         """The scaled point (n+1,) of ``(x, w)``."""
@@ -108,8 +109,17 @@ class ScaledCurve:
         return R / self.f_scale, J / self.f_scale
 
     def fun(self, Z: np.ndarray, idx: np.ndarray, jacobian: bool = True):
-        """The equations in the form of :func:`~biqs.solvers.nonlinear.newton` (one problem)."""
-        R, J = self.equations(Z[0])
+        """The equations in the form of :func:`~biqs.solvers.nonlinear.newton` (one problem).
+
+        Newton asks for the residual at a trial point, then for the Jacobian
+        at the point it accepted: the point's ``(R, J)`` is kept between the two.
+        """
+        z = Z[0]
+        if self._last is not None and np.array_equal(self._last[0], z):
+            R, J = self._last[1], self._last[2]
+        else:
+            R, J = self.equations(z)
+            self._last = (z.copy(), R, J)
         return (R[None], J[None]) if jacobian else R[None]
 
 

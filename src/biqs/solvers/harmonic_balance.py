@@ -22,6 +22,7 @@ identically zero, and is replaced by the gauge ``m1 a0 + m2 b0 = 0``
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 from functools import cached_property, lru_cache
 
 import numpy as np
@@ -403,6 +404,52 @@ class HarmonicBalance:
             ev = self.evaluate(X, omega[idx], jacobian=jacobian)
             return (ev.residual, ev.jacobian) if jacobian else ev.residual
         return fun
+
+    def newton_step(self, omega: ArrayLike) -> Callable[[np.ndarray, np.ndarray, np.ndarray],
+                                                         np.ndarray]:
+        """``step(B, F, idx) = B^-1 F`` for the Jacobians ``B`` (k, n, n) of :meth:`equations`.
+
+        The HB Jacobian is ``[[A1 + Q, -Q], [-Q, A2 + Q]]`` with ``Q = d qc/d cu``
+        and the diagonal ``A1 = m1 w**2 D2``, ``A2 = m2 w**2 D2 + kb`` (row
+        ``n`` the gauge when ``kb = 0``).  Eliminating the common motion leaves
+        one system of size ``2N + 1`` in the relative coefficients ``du``::
+
+            [Q + A1 A2 / (A1 + A2)] du = (A2 r1 - A1 r2) / (A1 + A2)
+            db = (r1 + r2 - A1 du) / (A1 + A2),   da = db + du
+
+        (the constant row of the free case: ``(Q du)_0 = r1_0`` and the gauge),
+        an eighth of the work of the full solve.  Problems where ``A1 + A2``
+        nearly vanishes (a rigid-body resonance with ``kb > 0``) take the full
+        solve.
+        """
+        omega = np.atleast_1d(np.asarray(omega, dtype=float))
+        n, d2 = self.basis.size, self.basis.derivative2_diagonal
+
+        def step(B: np.ndarray, F: np.ndarray, idx: np.ndarray) -> np.ndarray:
+            w2d2 = omega[idx][:, None] ** 2 * d2
+            A1, A2 = self.m1 * w2d2, self.m2 * w2d2 + self.kb
+            total = A1 + A2
+            if self.free:
+                total[:, 0] = 1.0
+            full = np.any(np.abs(total) <= 1e-9 * (np.abs(A1) + np.abs(A2)), axis=1)
+            out = np.empty_like(F)
+            if full.any():
+                out[full] = np.linalg.solve(B[full], F[full][..., None])[..., 0]
+            keep = ~full
+            A1, A2, total, r1, r2 = A1[keep], A2[keep], total[keep], F[keep, :n], F[keep, n:]
+            S = -B[keep, :n, n:]
+            diag = A1 * A2 / total
+            rhs = (A2 * r1 - A1 * r2) / total
+            if self.free:
+                diag[:, 0], rhs[:, 0] = 0.0, r1[:, 0]
+            S[:, np.arange(n), np.arange(n)] += diag
+            du = np.linalg.solve(S, rhs[..., None])[..., 0]
+            db = (r1 + r2 - A1 * du) / total
+            if self.free:
+                db[:, 0] = (r2[:, 0] / self.gauge_scale - self.m1 * du[:, 0]) / (self.m1 + self.m2)
+            out[keep] = np.concatenate([db + du, db], axis=1)
+            return out
+        return step
 
     def curve_equations(self, x: np.ndarray, omega: float
                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

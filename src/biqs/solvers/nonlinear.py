@@ -129,7 +129,9 @@ def _scaled_norm(F: np.ndarray, fs: np.ndarray) -> np.ndarray:
 def newton(fun: Fun, x0: np.ndarray, *,
            tol: float = 1e-10, max_iter: int = 50, x_scale=None, f_scale=None,
            raise_on_failure: bool = True, max_backtracks: int = 12,
-           border: Border | None = None) -> SolveResult:
+           border: Border | None = None,
+           linear_solve: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray] | None = None
+           ) -> SolveResult:
     """Batched Newton-Raphson with a backtracking line search.
 
     Parameters
@@ -153,10 +155,15 @@ def newton(fun: Fun, x0: np.ndarray, *,
         ``border(X, idx) -> (g, G)``: a last equation ``g = 0`` (k,) with its
         gradient ``G`` (k, n), e.g. the arclength constraint of continuation;
         its residual is not scaled.
+    linear_solve : callable, optional
+        ``linear_solve(B, F, idx) -> B^-1 F`` (k, n) for the problems ``idx``: a
+        solve that knows the structure of ``B`` (e.g.
+        :meth:`~biqs.solvers.harmonic_balance.HarmonicBalance.newton_step`);
+        default ``np.linalg.solve``.  Not used with ``border``.
     """
     x, xs, fs = _prepare(x0, x_scale, f_scale, tol, max_iter, rows=0 if border is None else 1)
     if border is not None:
-        fun = _bordered(fun, border)
+        fun, linear_solve = _bordered(fun, border), None
         fs = np.concatenate([fs, np.ones((x.shape[0], 1))], axis=1)
     K = x.shape[0]
     F = fun(x, np.arange(K), jacobian=False)
@@ -173,7 +180,8 @@ def newton(fun: Fun, x0: np.ndarray, *,
         Fi = F[idx]
         with np.errstate(invalid="ignore", over="ignore"):
             try:
-                step = np.linalg.solve(B, Fi[..., None])[..., 0]
+                step = (np.linalg.solve(B, Fi[..., None])[..., 0] if linear_solve is None
+                        else linear_solve(B, Fi, idx))
             except np.linalg.LinAlgError:
                 step = np.stack([np.linalg.lstsq(b, f, rcond=None)[0] for b, f in zip(B, Fi)])
         step = np.where(np.isfinite(step), step, 0.0)

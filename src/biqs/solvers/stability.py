@@ -84,9 +84,13 @@ def _hill_matrices(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray):
     return L0, L1, np.concatenate([np.full(s, hb.m1), np.full(s, hb.m2)])
 
 
-#: Two Hill eigenvalues belong to one family ``lambda + i k w`` when their real parts and
-#: ``Im / w`` modulo 1 agree to this (relative to ``max(|lambda|, w)`` and to 1).
+#: Two Hill eigenvalues belong to one family ``lambda + i k w`` when their real parts agree
+#: to this (relative to ``max(|lambda|, w)``) ...
 SAME_FAMILY = 1e-7
+#: ... and ``Im / w`` modulo 1 to this: the truncated Hill matrix places a negative real
+#: multiplier's exponents at ``Im = +-w/2`` only to its truncation error (e.g. ``0.24999991``
+#: for ``w/2 = 0.25`` at HB9), while the real parts of such a conjugate pair agree to rounding.
+SAME_FAMILY_TURNS = 1e-4
 
 
 def _select(lam: np.ndarray, omega: np.ndarray, d: int) -> np.ndarray:
@@ -108,7 +112,7 @@ def _select(lam: np.ndarray, omega: np.ndarray, d: int) -> np.ndarray:
         scale = np.maximum(np.abs(c), omega)
         turns = (c[:, None].imag - chosen.imag) / w
         same = ((np.abs(c[:, None].real - chosen.real) <= SAME_FAMILY * scale[:, None])
-                & (np.abs(turns - np.round(turns)) <= SAME_FAMILY)
+                & (np.abs(turns - np.round(turns)) <= SAME_FAMILY_TURNS)
                 & (np.abs(np.round(turns)) >= 1) & (np.arange(d)[None, :] < count[:, None]))
         take = (count < d) & ~np.any(same, axis=1)
         chosen[rows[take], count[take]] = c[take]
