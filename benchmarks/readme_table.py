@@ -107,6 +107,28 @@ def render(results: dict[str, dict]) -> str:
                 f"sweep alone | RK4 Floquet: {st['hb1_floquet_cost_ratio']:.3g}× / "
                 f"{st['hb5_floquet_cost_ratio']:.3g}× | | multipliers within "
                 f"{st['hill_vs_floquet_max_multiplier_difference_hb9']:.2g} (HB9) |")
+    if "hb_orders" in results:
+        r = results["hb_orders"]
+        orders = r["orders"]
+        cells = ", ".join(f"N = {k[2:]}: {v['speed_ratio']:.3g}×" for k, v in orders.items())
+        worst = max(v["max_relative_difference"] for v in orders.values())
+        rows.append(
+            f"| HB sweeps of orders 1–7, reference curve (Taylor form, 1,000 frequencies) | "
+            f"{', '.join(_s(v['biqs_sweep_s']) for v in orders.values())} (best of 3) | "
+            f"sequential numpy Newton, analytic Jacobian, warm-started: "
+            f"{', '.join(_s(v['baseline_s']) for v in orders.values())} | {cells} | "
+            f"amplitudes within {worst:.2g} |")
+        st = r["stability"]
+        rows.append(
+            "| cost of Hill stability in a sweep (HB1 / HB5 / HB7) | "
+            + " / ".join(f"{v['hill_cost_ratio']:.3g}×" for v in st.values())
+            + " the sweep alone | | | |")
+        a = r["auto"]
+        rows.append(
+            f"| `harmonics=\"auto\"` on the exact form's reference curve (1,000 frequencies) | "
+            f"{_s(a['auto_s'])}: N = {a['harmonics']}, M = {a['samples']} | one sweep at that "
+            f"order: {_s(a['single_sweep_s'])} | auto costs {a['auto_cost_ratio']:.3g}× the "
+            f"sweep | the same curve |")
     if "reproduce" in results:
         r = results["reproduce"]
         figures = {k: v for k, v in r["seconds"].items() if k.startswith("fig")}

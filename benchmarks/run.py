@@ -16,6 +16,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).parent))
 
 import bench_frf  # noqa: E402
+import bench_hb_orders  # noqa: E402
 import bench_impulse  # noqa: E402
 import bench_kernel  # noqa: E402
 import bench_optimize  # noqa: E402
@@ -25,6 +26,7 @@ import bench_study  # noqa: E402
 import readme_table  # noqa: E402
 
 BENCHMARKS = {"impulse": bench_impulse.run, "kernel": bench_kernel.run, "frf": bench_frf.run,
+              "hb_orders": bench_hb_orders.run,
               "periodic": bench_periodic.run, "reproduce": bench_reproduce.run,
               "study": bench_study.run, "optimize": bench_optimize.run}
 

@@ -36,6 +36,13 @@ RESULTS = {
     "optimize": {"evaluations": 9966, "optimize_s": 2.5, "evaluations_per_s": 3986.4,
                  "single_design_estimate_s": 74.0, "speed_ratio": 29.6,
                  "best_max_abs_a2": 0.02616, "best_max_abs_u": 0.035},
+    "hb_orders": {"orders": {f"hb{N}": {"biqs_sweep_s": 0.01 * N, "baseline_s": 0.4 * N,
+                                        "speed_ratio": 40.0 + N, "max_relative_difference": 9e-11}
+                             for N in range(1, 8)},
+                  "stability": {"hb1": {"hill_cost_ratio": 1.5}, "hb5": {"hill_cost_ratio": 1.9},
+                                "hb7": {"hill_cost_ratio": 1.8}},
+                  "auto": {"harmonics": 7, "samples": 225, "auto_s": 0.3, "single_sweep_s": 0.15,
+                           "auto_cost_ratio": 2.0}},
     "reproduce": {"total_seconds": 26.0, "seconds": {"fig05": 0.7, "fig08": 3.5, "claims": 2.8}},
 }
 
@@ -48,6 +55,8 @@ def test_the_table_shows_the_numbers_of_the_run(tmp_path):
     assert "| 15× (one thread), 20× (all) |" in table and "1,000,000 random designs" in table
     assert "260 MB per worker" in table and "2,000 designs: 225 ms" in table and "| 8.5× |" in table and "statuses equal" in table
     assert "9,966 evaluations (3,986 per second" in table and "| 29.6× |" in table
+    assert "N = 1: 41×" in table and "N = 7: 47×" in table and "1.5× / 1.9× / 1.8×" in table
+    assert "N = 7, M = 225" in table and "auto costs 2× the sweep" in table
     readme = tmp_path / "README.md"
     readme.write_text("intro\n<!-- begin: benchmarks -->\nold\n<!-- end: benchmarks -->\nend\n")
     out = tmp_path / "out"

@@ -36,3 +36,18 @@ def test_jacobian_matches_central_differences(form, kb):
         column = (hb.evaluate(x + dx, omega, jacobian=False).residual
                   - hb.evaluate(x - dx, omega, jacobian=False).residual) / (2 * h)
         assert np.allclose(J[:, :, k], column, rtol=1e-6, atol=1e-6 * np.max(np.abs(J)))
+
+
+@pytest.mark.parametrize("kb", [0.0, 50.0])
+def test_newton_step_is_the_dense_solve(kb):
+    iso = biqs.BIQS(biqs.Params(kb=kb), form="taylor")
+    hb = HarmonicBalance(iso, 5, 2.0)
+    # with kb > 0 the common motion's diagonal vanishes at w = sqrt(kb / M) / k: full solve
+    resonance = np.sqrt(kb / (iso.m1 + iso.m2)) / 2 if kb else 3.0
+    omega = np.array([0.4, 5.0, 13.0, float(resonance)])
+    rng = np.random.default_rng(2)
+    x = hb.linear_guess(omega) + 1e-3 * rng.normal(size=(4, hb.size))
+    ev = hb.evaluate(x, omega)
+    dense = np.linalg.solve(ev.jacobian, ev.residual[..., None])[..., 0]
+    reduced = hb.newton_step(omega)(ev.jacobian, ev.residual, np.arange(4))
+    assert np.allclose(reduced, dense, rtol=1e-9, atol=1e-12 * np.max(np.abs(dense)))

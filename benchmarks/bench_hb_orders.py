@@ -1,0 +1,159 @@
+"""biqs's HB sweep at every order N = 1..7 against a sequential numpy Newton (issue 11).
+
+The alternative is what a good researcher writes from Section 3.2 for an HB
+of order ``N``: the same Galerkin/AFT formulation as biqs (Taylor form,
+Eqs. 19-20, ``M = 8N + 1`` samples, the gauge ``m1 a0 + m2 b0 = 0``), the
+DFT matrices built once, and per frequency a Newton iteration with the
+analytic Jacobian ``dR/dx = [[m1 w^2 D2 + dQ, -dQ], [-dQ, m2 w^2 D2 + dQ]]``
+(``dQ = P diag(Q_u) E + w P diag(Q_u') E D1``), ``np.linalg.solve``, warm
+started from the previous frequency's solution, stopped at the same
+tolerance (``max |R| <= 1e-10 A``).  The first frequency starts from the
+linear response.  Both run on the reference curve (1,000 frequencies
+0.3-30, ``F = 2 cos wt``) in the same process; the amplitudes are compared.
+
+The benchmark also times ``harmonics="auto"`` (exact form, the default of the
+API) against one sweep at the order it picks, and the cost of Hill stability
+at HB1, HB5 and HB7.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+import biqs
+from biqs.analysis.frequency_response import frequency_response
+
+OMEGA = np.linspace(0.3, 30.0, 1000)
+FORCE = 2.0
+ORDERS = tuple(range(1, 8))
+TOL = 1e-10
+
+
+def baseline_sweep(p: biqs.Params, N: int, omega: np.ndarray) -> tuple[np.ndarray, int]:
+    """Sequential Newton sweep of the order-``N`` HB; returns (A_y1 per frequency, iterations)."""
+    iso = biqs.BIQS(p, form="taylor")
+    g = [float(v) for v in iso.gammas]
+    al = [float(v) for v in iso.alphas]
+    m1, m2 = p.m1, p.m2
+    M, s = 8 * N + 1, 2 * N + 1
+    theta = 2 * np.pi * np.arange(M) / M
+    i = np.arange(1, N + 1)
+    E = np.ones((M, s))
+    E[:, 1::2], E[:, 2::2] = np.cos(np.outer(theta, i)), np.sin(np.outer(theta, i))
+    P = 2.0 * E.T / M
+    P[0] *= 0.5
+    D1 = np.zeros((s, s))
+    for k in i:
+        D1[2 * k - 1, 2 * k], D1[2 * k, 2 * k - 1] = k, -k
+    D2 = D1 @ D1
+    ED = E @ D1
+    f = np.zeros(s)
+    f[1] = FORCE
+
+    def residual_jacobian(x, w):
+        a, b = x[:s], x[s:]
+        cu = a - b
+        u, du = E @ cu, w * (ED @ cu)
+        damp = g[0] + u * (g[1] + u * (g[2] + u * g[3]))
+        q = damp * du + u * (al[0] + u * (al[1] + u * (al[2] + u * al[3])))
+        q_u = (g[1] + u * (2 * g[2] + 3 * u * g[3])) * du + \
+            al[0] + u * (2 * al[1] + u * (3 * al[2] + 4 * u * al[3]))
+        qc = P @ q
+        r1 = m1 * w**2 * (D2 @ a) + qc - f
+        r2 = m2 * w**2 * (D2 @ b) - qc
+        r2[0] = m1 * a[0] + m2 * b[0]            # the gauge
+        dq = P @ (q_u[:, None] * E + (w * damp)[:, None] * ED)
+        J = np.block([[m1 * w**2 * D2 + dq, -dq], [-dq, m2 * w**2 * D2 + dq]])
+        J[s] = 0.0
+        J[s, 0], J[s, s] = m1, m2
+        return np.concatenate([r1, r2]), J
+
+    hb = biqs.solvers.harmonic_balance.HarmonicBalance(iso, N, FORCE)
+    x = hb.linear_guess(omega[:1])[0]
+    amplitudes, total = np.empty(omega.size), 0
+    for k, w in enumerate(omega):
+        for _ in range(50):
+            R, J = residual_jacobian(x, w)
+            if np.max(np.abs(R)) <= TOL * FORCE:
+                break
+            x = x - np.linalg.solve(J, R)
+            total += 1
+        else:
+            raise RuntimeError(f"baseline Newton did not converge at omega = {w}")
+        amplitudes[k] = half_peak_to_peak(x[:s], N)
+    return amplitudes, total
+
+
+def half_peak_to_peak(a: np.ndarray, N: int) -> float:
+    """``(max - min) / 2`` of ``y1`` on a fine grid, polished like biqs's amplitude."""
+    from biqs.solvers.harmonic_balance import half_peak_to_peak as hpp
+    return float(hpp(a[None], N)[0])
+
+
+def best_time(call, repeats: int) -> float:
+    """The shortest of ``repeats`` wall-clock times of ``call()`` (seconds)."""
+    best = np.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        call()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def orders(p: biqs.Params) -> dict:
+    """Per order: biqs's sweep, the baseline, their ratio and the amplitudes' difference."""
+    iso = biqs.BIQS(p, form="taylor")
+    out = {}
+    for N in ORDERS:
+        ours = frequency_response(iso, OMEGA, FORCE, harmonics=N, stability=None)
+        t_ours = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N,
+                                                      stability=None), 3)
+        start = time.perf_counter()
+        theirs, iterations = baseline_sweep(p, N, OMEGA)
+        t_theirs = time.perf_counter() - start
+        out[f"hb{N}"] = {
+            "biqs_sweep_s": t_ours, "baseline_s": t_theirs, "speed_ratio": t_theirs / t_ours,
+            "baseline_iterations": iterations, "biqs_iterations": int(ours.iterations.sum()),
+            "max_relative_difference": float(np.max(np.abs(theirs / ours.amplitude_y1 - 1)))}
+    return out
+
+
+def stability(p: biqs.Params) -> dict:
+    """Hill stability in a sweep against the sweep alone, at HB1, HB5 and HB7."""
+    iso = biqs.BIQS(p, form="taylor")
+    out = {}
+    for N in (1, 5, 7):
+        none = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N,
+                                                    stability=None), 3)
+        hill = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N,
+                                                    stability="hill"), 3)
+        out[f"hb{N}"] = {"sweep_s": none, "sweep_with_hill_s": hill, "hill_cost_ratio": hill / none}
+    return out
+
+
+def auto_order(p: biqs.Params) -> dict:
+    """``harmonics="auto"`` on the exact form against one sweep at the order it picks."""
+    iso = biqs.BIQS(p)
+    start = time.perf_counter()
+    auto = frequency_response(iso, OMEGA, FORCE, stability=None)
+    t_auto = time.perf_counter() - start
+    N, M = auto.harmonics, auto.samples
+    t_one = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N, samples=M,
+                                                 stability=None), 3)
+    return {"harmonics": N, "samples": M, "auto_s": t_auto, "single_sweep_s": t_one,
+            "auto_cost_ratio": t_auto / t_one}
+
+
+def run() -> dict:
+    p = biqs.Params()
+    return {"benchmark": "HB sweeps of orders 1-7, reference design (Taylor form), "
+                         "1000 frequencies 0.3-30, F = 2 cos wt",
+            "orders": orders(p), "stability": stability(p), "auto": auto_order(p)}
+
+
+if __name__ == "__main__":
+    import json
+
+    print(json.dumps(run(), indent=2))
