@@ -84,3 +84,28 @@ def test_hill_agrees_with_rk4_floquet_through_a_period_doubling():
     assert np.sum(negative) > 5 and np.any(np.min(rk4.real, axis=1) < -1)
     assert np.max(_matched_distance(hill, rk4)) < 1e-6
     assert np.max(_matched_distance(rk4, hill)) < 1e-6
+
+
+@pytest.mark.parametrize("case", ["sweep", "folds", "folds-kb", "period-doubling"])
+def test_followed_exponents_are_the_full_computation(case, monkeypatch):
+    """Hill's exponents followed by Newton between anchors equal the full eigenvalues."""
+    from biqs.solvers import stability
+
+    from .test_bifurcations import HELMHOLTZ
+    model, omega, force, N, strategy = {
+        "sweep": (biqs.BIQS(biqs.Params(), form="taylor"), np.linspace(0.3, 30, 400), 2.0, 5,
+                  "sweep"),
+        "folds": (biqs.BIQS(SOFT), [8.0, 5.0], 0.5, 9, "continuation"),
+        "folds-kb": (biqs.BIQS(SOFT.replace(kb=300.0)), [8.0, 5.0], 0.5, 9, "continuation"),
+        "period-doubling": (HELMHOLTZ, [1.2, 0.5], 0.08, 9, "continuation")}[case]
+    f = frequency_response(model, omega, force, harmonics=N, strategy=strategy, stability=None)
+    hb = HarmonicBalance(model, N, force)
+    full = hill_exponents(hb, f.coefficients, f.omega, tracked=False)
+    rows = []
+    eigenvalues = stability._eigenvalues
+    monkeypatch.setattr(stability, "_eigenvalues",
+                        lambda L0, L1, m: rows.append(L0.shape[0]) or eigenvalues(L0, L1, m))
+    followed = hill_exponents(hb, f.coefficients, f.omega)
+    if case == "sweep":                       # most orbits were followed (not near resonance)
+        assert sum(rows) < 0.6 * f.omega.size
+    assert np.max(np.abs(followed - full) / np.maximum(np.abs(full), 1.0)) < 1e-10

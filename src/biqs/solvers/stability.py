@@ -13,6 +13,10 @@ Section 3.2), one per :data:`STABILITY_METHODS` entry:
   family ``lambda + i k w`` (the truncated Hill matrix holds ``2N+1`` copies of
   each, the central ones accurate): the smallest ``|Im lambda|`` (the
   imaginary-part criterion), one member per family.  ``mu = exp(lambda T)``.
+  Along a curve the eigenvalues are computed in full at every
+  :data:`ANCHOR_STRIDE`-th orbit and followed by Newton on the Hill problem
+  between (where that is certain; elsewhere in full): the same exponents
+  at a fraction of the cost.
 * ``"floquet"`` (:func:`floquet_multipliers`, the reference): the monodromy matrix
   from the variational equations ``x' = A(t) x`` (``A`` the Jacobian of Eq. (18)
   along the orbit, :mod:`biqs.models.equations`) integrated over one period
@@ -120,25 +124,140 @@ def _select(lam: np.ndarray, omega: np.ndarray, d: int) -> np.ndarray:
     return chosen
 
 
-def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray) -> np.ndarray:
+def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
+                   tracked: bool = True) -> np.ndarray:
     """Floquet exponents ``lambda`` (K, d) of the HB orbits ``x`` (K, n) at ``omega`` (K,).
 
     ``d = 2`` for ``kb = 0`` (relative motion), 4 otherwise; sorted by real part,
-    largest first.  See the module docstring for the selection.
+    largest first.  See the module docstring for the selection.  With
+    ``tracked`` (default) the Hill eigenvalues of a batch of neighbouring
+    orbits (a curve) are computed in full only at every :data:`ANCHOR_STRIDE`-th
+    orbit; between, each exponent is followed by Newton on the Hill problem
+    (:func:`_follow`), and every orbit where that is not certain gets the full
+    computation (``tracked=False`` everywhere; the two agree to rounding).
     """
     x = np.atleast_2d(np.asarray(x, dtype=float))
     omega = np.broadcast_to(np.asarray(omega, dtype=float), x.shape[:1])
     L0, L1, m = _hill_matrices(hb, x, omega)
+    d = 2 if hb.free else 4
+    if tracked and omega.size > 2 * ANCHOR_STRIDE:
+        chosen = _follow(L0, L1, m, omega, d)
+    else:
+        chosen = _select(_eigenvalues(L0, L1, m), omega, d)
+    order = np.argsort(-chosen.real, axis=1, kind="stable")
+    return np.take_along_axis(chosen, order, axis=1)
+
+
+#: Hill's eigenvalues are computed in full at every ``ANCHOR_STRIDE``-th orbit of a curve.
+ANCHOR_STRIDE = 8
+#: A followed exponent is kept when it lies closer to its anchors' interpolated value than
+#: this fraction of its anchors' distance to their other eigenvalues ...
+TRACK_GAP_FRACTION = 0.25
+#: ... and Newton's last correction is below this (relative to ``max(|lambda|, w)``).
+TRACK_TOL = 1e-12
+#: Newton iterations on the Hill problem from the interpolated exponent.
+TRACK_ITERATIONS = 3
+
+
+def _eigenvalues(L0: np.ndarray, L1: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """All eigenvalues (K, 2 d') of ``L0 + lambda L1 + lambda**2 diag(m)`` (companion form)."""
     K, dq = L0.shape[0], L0.shape[1]
     companion = np.zeros((K, 2 * dq, 2 * dq))
     companion[:, :dq, dq:] = np.eye(dq)
     companion[:, dq:, :dq] = -L0 / m[:, None]
     companion[:, dq:, dq:] = -L1 / m[:, None]
     with np.errstate(invalid="ignore", over="ignore"):
-        lam = np.linalg.eigvals(companion)
-    chosen = _select(lam, omega, 2 if hb.free else 4)
-    order = np.argsort(-chosen.real, axis=1, kind="stable")
-    return np.take_along_axis(chosen, order, axis=1)
+        return np.linalg.eigvals(companion)
+
+
+def _follow(L0: np.ndarray, L1: np.ndarray, m: np.ndarray, omega: np.ndarray, d: int
+            ) -> np.ndarray:
+    """The exponents (K, d) along a curve: full at anchors, followed by Newton between.
+
+    Between two anchors whose exponents match one to one (each moved by less
+    than :data:`TRACK_GAP_FRACTION` of its distance to the other eigenvalues),
+    each exponent starts from the linear interpolation of the anchors' and is
+    corrected by Newton on ``[T(lambda) v; c.v - 1] = 0``,
+    ``T = L0 + lambda L1 + lambda**2 diag(m)``.  It is kept when it converged,
+    stayed that close to its start, and lies inside the strip
+    ``|Im| < w/2`` by that margin (so it is the family member :func:`_select`
+    picks); every other orbit gets the full eigenvalues.
+    """
+    K = omega.size
+    anchors = np.unique(np.r_[np.arange(0, K, ANCHOR_STRIDE), K - 1])
+    lam_a = _eigenvalues(L0[anchors], L1[anchors], m)
+    chosen = np.full((K, d), np.nan, dtype=complex)
+    chosen[anchors] = _select(lam_a, omega[anchors], d)
+    with np.errstate(invalid="ignore"):
+        gap = np.sort(np.abs(lam_a[:, None, :] - chosen[anchors][:, :, None]), axis=2)[:, :, 1]
+    lo, hi = chosen[anchors[:-1]], chosen[anchors[1:]]
+    rows = np.arange(lo.shape[0])
+    matched, limit = np.empty_like(lo), np.empty(lo.shape)
+    used = np.zeros(lo.shape, dtype=bool)
+    for i in range(d):                        # pair each exponent with its nearest successor
+        dist = np.where(used, np.inf, np.abs(hi - lo[:, i:i + 1]))
+        j = np.argmin(dist, axis=1)
+        matched[:, i], used[rows, j] = hi[rows, j], True
+        limit[:, i] = TRACK_GAP_FRACTION * np.minimum(gap[:-1, i], gap[1:][rows, j])
+    with np.errstate(invalid="ignore"):
+        intervals = np.all(np.abs(matched - lo) < limit, axis=1)
+    k = np.setdiff1d(np.arange(K), anchors)
+    j = np.searchsorted(anchors, k, side="right") - 1
+    k, j = k[intervals[j]], j[intervals[j]]
+    t = ((k - anchors[j]) / (anchors[j + 1] - anchors[j]))[:, None]
+    guess = lo[j] + t * (matched[j] - lo[j])
+    # a complex-conjugate pair (d = 2, both anchors) is followed by one member: Hill's
+    # matrices are real, so the other is its conjugate
+    pair = np.zeros(k.size, dtype=bool)
+    if d == 2:
+        both = [(np.abs(z[:, 0] - np.conj(z[:, 1])) <= 1e-9 * np.maximum(np.abs(z[:, 0]), 1.0))
+                & (np.abs(z[:, 0].imag) > limit[:, 0]) for z in (lo, matched)]
+        pair = (both[0] & both[1])[j]
+    solo = np.ones((k.size, d), dtype=bool)
+    solo[pair, 1:] = False
+    found, conv = _newton_on_hill(L0, L1, m, np.broadcast_to(k[:, None], (k.size, d))[solo],
+                                  guess[solo])
+    lam, ok = np.empty_like(guess), np.empty(guess.shape, dtype=bool)
+    lam[solo], ok[solo] = found, conv
+    lam[pair, 1], ok[pair, 1] = np.conj(lam[pair, 0]), ok[pair, 0]
+    with np.errstate(invalid="ignore"):
+        ok &= (np.abs(lam - guess) < limit[j]) & (np.abs(lam.imag) < 0.5 * omega[k, None] - limit[j])
+    keep = np.all(ok, axis=1)
+    chosen[k[keep]] = lam[keep]
+    rest = np.flatnonzero(np.isnan(chosen[:, 0]) & ~np.isin(np.arange(K), anchors))
+    if rest.size:
+        chosen[rest] = _select(_eigenvalues(L0[rest], L1[rest], m), omega[rest], d)
+    return chosen
+
+
+def _newton_on_hill(L0, L1, m, k, lam):
+    """Eigenvalues of ``T_k(lambda)`` (P,) near ``lam`` (P,) for the orbits ``k`` (P,), and
+    whether Newton converged (:data:`TRACK_TOL`)."""
+    if k.size == 0:
+        return lam, np.zeros(0, dtype=bool)
+    A0, A1 = L0[k].astype(complex), L1[k].astype(complex)
+    dq, M = A0.shape[1], np.diag(m)
+
+    def T(lam):
+        return A0 + lam[:, None, None] * A1 + (lam**2)[:, None, None] * M
+    try:
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+            v = np.linalg.solve(T(lam), np.ones((k.size, dq, 1), dtype=complex))[..., 0]
+            c = np.conj(v) / np.sum(np.abs(v) ** 2, axis=1, keepdims=True)     # c.v = 1
+            J = np.zeros((k.size, dq + 1, dq + 1), dtype=complex)
+            J[:, dq, :dq] = c
+            for _ in range(TRACK_ITERATIONS):
+                Tl = T(lam)
+                J[:, :dq, :dq] = Tl
+                J[:, :dq, dq] = ((A1 + 2 * lam[:, None, None] * M) @ v[..., None])[..., 0]
+                F = np.concatenate([(Tl @ v[..., None])[..., 0],
+                                    np.sum(c * v, axis=1, keepdims=True) - 1.0], axis=1)
+                step = np.linalg.solve(J, F[..., None])[..., 0]
+                v, lam = v - step[:, :dq], lam - step[:, dq]
+    except np.linalg.LinAlgError:
+        return lam, np.zeros(k.size, dtype=bool)
+    scale = np.maximum(np.abs(lam), 1.0)
+    return lam, np.isfinite(lam) & (np.abs(step[:, dq]) <= TRACK_TOL * scale)
 
 
 def hill_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray) -> np.ndarray:
