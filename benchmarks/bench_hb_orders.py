@@ -24,6 +24,7 @@ import numpy as np
 
 import biqs
 from biqs.analysis.frequency_response import frequency_response
+from biqs.solvers.harmonic_balance import HarmonicBalance, half_peak_to_peak
 
 OMEGA = np.linspace(0.3, 30.0, 1000)
 FORCE = 2.0
@@ -70,9 +71,9 @@ def baseline_sweep(p: biqs.Params, N: int, omega: np.ndarray) -> tuple[np.ndarra
         J[s, 0], J[s, s] = m1, m2
         return np.concatenate([r1, r2]), J
 
-    hb = biqs.solvers.harmonic_balance.HarmonicBalance(iso, N, FORCE)
-    x = hb.linear_guess(omega[:1])[0]
-    amplitudes, total = np.empty(omega.size), 0
+    hb = HarmonicBalance(iso, N, FORCE)
+    x = hb.linear_guess(omega[:1])[0]              # the linear response at the first frequency
+    solutions, total = np.empty((omega.size, 2 * s)), 0
     for k, w in enumerate(omega):
         for _ in range(50):
             R, J = residual_jacobian(x, w)
@@ -82,14 +83,9 @@ def baseline_sweep(p: biqs.Params, N: int, omega: np.ndarray) -> tuple[np.ndarra
             total += 1
         else:
             raise RuntimeError(f"baseline Newton did not converge at omega = {w}")
-        amplitudes[k] = half_peak_to_peak(x[:s], N)
-    return amplitudes, total
-
-
-def half_peak_to_peak(a: np.ndarray, N: int) -> float:
-    """``(max - min) / 2`` of ``y1`` on a fine grid, polished like biqs's amplitude."""
-    from biqs.solvers.harmonic_balance import half_peak_to_peak as hpp
-    return float(hpp(a[None], N)[0])
+        solutions[k] = x
+    # the amplitude (half peak-to-peak of y1) of every solution at once, as biqs computes it
+    return half_peak_to_peak(solutions[:, :s], N), total
 
 
 def best_time(call, repeats: int) -> float:
