@@ -30,6 +30,7 @@ from numpy.typing import ArrayLike
 from .._validation import as_positive_array, as_real, check_positive, check_positive_integer
 from ..errors import ParameterError
 from ..models.base import Isolator
+from ..solvers.blas import one_blas_thread
 from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.nonlinear import SOLVERS
 from ..solvers.progress import Progress
@@ -58,6 +59,7 @@ TYPICAL_PATH_POINTS = 500
 MAX_WORKSPACE_BYTES = 4e9
 
 
+@one_blas_thread()
 def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float = 2.0,
                        harmonics: int | str = "auto", strategy: str = "sweep",
                        solver: str = "newton", *, samples: int | None = None, tol: float = 1e-10,

@@ -37,6 +37,7 @@ from typing import Callable
 
 import numpy as np
 
+from ..solvers.blas import one_blas_thread
 from ..solvers.harmonic_balance import HarmonicBalance, default_samples, half_peak_to_peak
 from ..solvers.nonlinear import newton
 
@@ -188,6 +189,7 @@ def compare_orders(hb: HarmonicBalance, X: np.ndarray, omega: np.ndarray,
     return Comparison(change, Xf, wf)
 
 
+@one_blas_thread()
 def select_order(model, force_amplitude: float, solve: Callable[[HarmonicBalance], tuple],
                  along_path: bool, tol: float, tolerance: float = AUTO_TOLERANCE,
                  samples: int | None = None, max_harmonics: int = MAX_AUTO_HARMONICS,

@@ -24,6 +24,7 @@ from typing import Callable
 import numpy as np
 
 from ..errors import ConvergenceError, GeometryLimitError
+from ..solvers.blas import one_blas_thread
 from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.nonlinear import SOLVERS, SolveResult
 
@@ -163,6 +164,7 @@ def same_solution(x: np.ndarray, y: np.ndarray, scale: np.ndarray) -> np.ndarray
     return np.max(np.abs(x - y) / scale, axis=-1) < SAME_SOLUTION
 
 
+@one_blas_thread()
 def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
           on_points: Callable[[int], None] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Solutions of a warm-started sweep, computed in batches.
@@ -176,6 +178,7 @@ def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
 
     Returns the solutions (K, n) and the iterations per point (K,);
     ``on_points(count)`` is told each time ``count`` more points are final.
+    BLAS runs on one thread meanwhile (:func:`~biqs.solvers.blas.one_blas_thread`).
     """
     done = on_points if on_points is not None else (lambda count: None)
     K = omega.size

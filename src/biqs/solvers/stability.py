@@ -35,6 +35,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..models.equations import CentreOfMass, tangent_matrix
+from .blas import one_blas_thread
 from .harmonic_balance import HarmonicBalance, HarmonicBasis
 from .rk import RK4
 
@@ -124,6 +125,7 @@ def _select(lam: np.ndarray, omega: np.ndarray, d: int) -> np.ndarray:
     return chosen
 
 
+@one_blas_thread()
 def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
                    tracked: bool = True) -> np.ndarray:
     """Floquet exponents ``lambda`` (K, d) of the HB orbits ``x`` (K, n) at ``omega`` (K,).
