@@ -243,19 +243,19 @@ def half_peak_to_peak(coefficients: np.ndarray, harmonics: int) -> np.ndarray:
     basis = _fine_basis(harmonics)
     values = c @ basis.synthesis.T
     i = np.arange(1, harmonics + 1)
-    out = []
-    for pick in (np.argmax, np.argmin):
-        theta = basis.phases[pick(values, axis=-1)]
-        for _ in range(6):
-            ct, st = np.cos(theta[..., None] * i), np.sin(theta[..., None] * i)
-            d1 = np.sum(i * (-c[..., 1::2] * st + c[..., 2::2] * ct), axis=-1)
-            d2 = np.sum(i**2 * (-c[..., 1::2] * ct - c[..., 2::2] * st), axis=-1)
-            with np.errstate(invalid="ignore", divide="ignore"):
-                delta = np.where(d2 != 0, d1 / d2, 0.0)
-            theta = theta - np.clip(delta, -0.05, 0.05)
+    cos_c, sin_c = c[..., 1::2], c[..., 2::2]
+    # the maxima and the minima (first axis) polished together
+    theta = basis.phases[np.stack([np.argmax(values, axis=-1), np.argmin(values, axis=-1)])]
+    for _ in range(6):
         ct, st = np.cos(theta[..., None] * i), np.sin(theta[..., None] * i)
-        out.append(c[..., 0] + np.sum(c[..., 1::2] * ct + c[..., 2::2] * st, axis=-1))
-    return 0.5 * (out[0] - out[1])
+        d1 = np.sum(i * (-cos_c * st + sin_c * ct), axis=-1)
+        d2 = np.sum(i**2 * (-cos_c * ct - sin_c * st), axis=-1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            delta = np.where(d2 != 0, d1 / d2, 0.0)
+        theta = theta - np.clip(delta, -0.05, 0.05)
+    ct, st = np.cos(theta[..., None] * i), np.sin(theta[..., None] * i)
+    extremes = c[..., 0] + np.sum(cos_c * ct + sin_c * st, axis=-1)
+    return 0.5 * (extremes[0] - extremes[1])
 
 
 class HarmonicBalance:
