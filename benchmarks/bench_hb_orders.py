@@ -122,9 +122,9 @@ def stability(p: biqs.Params) -> dict:
     out = {}
     for N in (1, 5, 7):
         none = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N,
-                                                    stability=None), 3)
+                                                    stability=None), 7)
         hill = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N,
-                                                    stability="hill"), 3)
+                                                    stability="hill"), 7)
         out[f"hb{N}"] = {"sweep_s": none, "sweep_with_hill_s": hill, "hill_cost_ratio": hill / none}
     return out
 

@@ -122,7 +122,7 @@ def render(results: dict[str, dict]) -> str:
         rows.append(
             "| cost of Hill stability in a sweep (HB1 / HB5 / HB7) | "
             + " / ".join(f"{v['hill_cost_ratio']:.3g}×" for v in st.values())
-            + " the sweep alone | | | |")
+            + " the sweep alone (best of 7 each) | | | |")
         a = r["auto"]
         rows.append(
             f"| `harmonics=\"auto\"` on the exact form's reference curve (1,000 frequencies) | "
