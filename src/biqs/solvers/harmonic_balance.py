@@ -32,6 +32,7 @@ from .._validation import as_real, check_positive_integer
 from ..errors import GeometryLimitError, ParameterError
 from ..models.base import Isolator
 from ..models.equations import dynamic_stiffness
+from .hb_jacobian import product_tensor, relative_newton_step
 
 __all__ = ["HarmonicBasis", "HarmonicBalance", "Evaluation", "default_samples", "half_peak_to_peak"]
 
@@ -181,44 +182,12 @@ class HarmonicBasis:
         ``O((4N+1) M + (4N+1) (2N+1)**2)`` per point instead of
         ``O(M (2N+1)**2)``.
         """
-        return _product_tensor(self.harmonics)
+        return product_tensor(self.harmonics)
 
     @cached_property
     def derivative2_diagonal(self) -> np.ndarray:
         """The diagonal of ``D1 @ D1``: ``[0, -1, -1, -4, -4, ...]``."""
         return np.diag(self.derivative2).copy()
-
-
-@lru_cache(maxsize=64)
-def _product_tensor(harmonics: int) -> np.ndarray:
-    """:attr:`HarmonicBasis.product_tensor` of order ``N`` (it depends on ``N`` only)."""
-    s, L = 2 * harmonics + 1, 4 * harmonics + 1
-    Tu = np.zeros((L, s, s))
-
-    def kind(i: int) -> tuple[str, int]:
-        return ("c", 0) if i == 0 else ("c" if i % 2 else "s", (i + 1) // 2)
-
-    def add(i: int, j: int, trig: str, n: int, coef: float) -> None:
-        if trig == "C":
-            Tu[0 if n == 0 else 2 * abs(n) - 1, i, j] += coef
-        elif n != 0:
-            Tu[2 * abs(n), i, j] += coef * np.sign(n)
-
-    rules = {("c", "c"): (("C", -1, 0.5), ("C", 1, 0.5)),
-             ("s", "s"): (("C", -1, 0.5), ("C", 1, -0.5)),
-             ("s", "c"): (("S", 1, 0.5), ("S", -1, 0.5)),
-             ("c", "s"): (("S", 1, 0.5), ("S", -1, -0.5))}
-    for i in range(s):
-        ti, a = kind(i)
-        weight = 1.0 if i == 0 else 2.0          # the rows of P
-        for j in range(s):
-            tj, b = kind(j)
-            for trig, sign, coef in rules[ti, tj]:
-                add(i, j, trig, a + sign * b, weight * coef)
-    Tv = Tu @ HarmonicBasis(harmonics, 2 * harmonics + 1).derivative
-    T = np.concatenate([Tu.reshape(L, s * s), Tv.reshape(L, s * s)])
-    T.flags.writeable = False                  # shared by every basis of this order
-    return T
 
 
 @lru_cache(maxsize=64)
@@ -409,47 +378,10 @@ class HarmonicBalance:
                                                          np.ndarray]:
         """``step(B, F, idx) = B^-1 F`` for the Jacobians ``B`` (k, n, n) of :meth:`equations`.
 
-        The HB Jacobian is ``[[A1 + Q, -Q], [-Q, A2 + Q]]`` with ``Q = d qc/d cu``
-        and the diagonal ``A1 = m1 w**2 D2``, ``A2 = m2 w**2 D2 + kb`` (row
-        ``n`` the gauge when ``kb = 0``).  Eliminating the common motion leaves
-        one system of size ``2N + 1`` in the relative coefficients ``du``::
-
-            [Q + A1 A2 / (A1 + A2)] du = (A2 r1 - A1 r2) / (A1 + A2)
-            db = (r1 + r2 - A1 du) / (A1 + A2),   da = db + du
-
-        (the constant row of the free case: ``(Q du)_0 = r1_0`` and the gauge),
-        an eighth of the work of the full solve.  Problems where ``A1 + A2``
-        nearly vanishes (a rigid-body resonance with ``kb > 0``) take the full
-        solve.
+        By eliminating the common motion
+        (:func:`~biqs.solvers.hb_jacobian.relative_newton_step`).
         """
-        omega = np.atleast_1d(np.asarray(omega, dtype=float))
-        n, d2 = self.basis.size, self.basis.derivative2_diagonal
-
-        def step(B: np.ndarray, F: np.ndarray, idx: np.ndarray) -> np.ndarray:
-            w2d2 = omega[idx][:, None] ** 2 * d2
-            A1, A2 = self.m1 * w2d2, self.m2 * w2d2 + self.kb
-            total = A1 + A2
-            if self.free:
-                total[:, 0] = 1.0
-            full = np.any(np.abs(total) <= 1e-9 * (np.abs(A1) + np.abs(A2)), axis=1)
-            out = np.empty_like(F)
-            if full.any():
-                out[full] = np.linalg.solve(B[full], F[full][..., None])[..., 0]
-            keep = ~full
-            A1, A2, total, r1, r2 = A1[keep], A2[keep], total[keep], F[keep, :n], F[keep, n:]
-            S = -B[keep, :n, n:]
-            diag = A1 * A2 / total
-            rhs = (A2 * r1 - A1 * r2) / total
-            if self.free:
-                diag[:, 0], rhs[:, 0] = 0.0, r1[:, 0]
-            S[:, np.arange(n), np.arange(n)] += diag
-            du = np.linalg.solve(S, rhs[..., None])[..., 0]
-            db = (r1 + r2 - A1 * du) / total
-            if self.free:
-                db[:, 0] = (r2[:, 0] / self.gauge_scale - self.m1 * du[:, 0]) / (self.m1 + self.m2)
-            out[keep] = np.concatenate([db + du, db], axis=1)
-            return out
-        return step
+        return relative_newton_step(self, omega)
 
     def curve_equations(self, x: np.ndarray, omega: float
                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -223,7 +223,8 @@ def _follow(L0: np.ndarray, L1: np.ndarray, m: np.ndarray, omega: np.ndarray, d:
     lam[solo], ok[solo] = found, conv
     lam[pair, 1], ok[pair, 1] = np.conj(lam[pair, 0]), ok[pair, 0]
     with np.errstate(invalid="ignore"):
-        ok &= (np.abs(lam - guess) < limit[j]) & (np.abs(lam.imag) < 0.5 * omega[k, None] - limit[j])
+        inside = np.abs(lam.imag) < 0.5 * omega[k, None] - limit[j]
+        ok &= (np.abs(lam - guess) < limit[j]) & inside
     keep = np.all(ok, axis=1)
     chosen[k[keep]] = lam[keep]
     rest = np.flatnonzero(np.isnan(chosen[:, 0]) & ~np.isin(np.arange(K), anchors))
