@@ -24,6 +24,7 @@ from typing import Callable
 import numpy as np
 
 from ..errors import ConvergenceError, GeometryLimitError
+from ..solvers.blas import one_blas_thread
 from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.nonlinear import SOLVERS, SolveResult
 
@@ -57,6 +58,8 @@ def solve_points(hb: HarmonicBalance, omega: np.ndarray, x0: np.ndarray, solver:
     """The HB solutions at the frequencies ``omega`` (K,) from the guesses ``x0`` (K, n)."""
     xs, fs = hb.scales(omega) if scales is None else scales
     options = {} if max_iter is None else {"max_iter": max_iter}
+    if solver == "newton":
+        options["linear_solve"] = hb.newton_step(omega)
     return SOLVERS[solver](hb.equations(omega), x0, tol=tol, x_scale=xs, f_scale=fs,
                            raise_on_failure=raise_on_failure, **options)
 
@@ -160,6 +163,7 @@ def same_solution(x: np.ndarray, y: np.ndarray, scale: np.ndarray) -> np.ndarray
     return np.max(np.abs(x - y) / scale, axis=-1) < SAME_SOLUTION
 
 
+@one_blas_thread()
 def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
           on_points: Callable[[int], None] | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Solutions of a warm-started sweep, computed in batches.
@@ -173,6 +177,7 @@ def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
 
     Returns the solutions (K, n) and the iterations per point (K,);
     ``on_points(count)`` is told each time ``count`` more points are final.
+    BLAS runs on one thread meanwhile (:func:`~biqs.solvers.blas.one_blas_thread`).
     """
     done = on_points if on_points is not None else (lambda count: None)
     K = omega.size

@@ -22,7 +22,8 @@ identically zero, and is replaced by the gauge ``m1 a0 + m2 b0 = 0``
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from typing import Callable
+from functools import cached_property, lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -32,6 +33,7 @@ from ..errors import GeometryLimitError, ParameterError
 from ..models.base import Isolator
 from ..models.equations import dynamic_stiffness
 from ..models.multitone import MultiTone, balance_tones
+from .hb_jacobian import product_tensor, relative_newton_step
 
 __all__ = ["HarmonicBasis", "HarmonicBalance", "Evaluation", "default_samples", "half_peak_to_peak"]
 
@@ -156,6 +158,44 @@ class HarmonicBasis:
         """``E D1``: values of ``dy/d(theta)`` on the grid."""
         return self.synthesis @ self.derivative
 
+    @cached_property
+    def product_analysis(self) -> np.ndarray:
+        """``G`` of shape ``(M, 4N+1)``: discrete Fourier sums of a weight up to order ``2N``.
+
+        ``(w G)_0 = mean(w)``, ``(w G)_{2k-1} = mean(w cos k theta)``,
+        ``(w G)_{2k} = mean(w sin k theta)`` for ``k = 1..2N``.
+        """
+        i = np.arange(1, 2 * self.harmonics + 1)
+        G = np.empty((self.samples, 4 * self.harmonics + 1))
+        G[:, 0] = 1.0
+        G[:, 1::2] = np.cos(np.outer(self.phases, i))
+        G[:, 2::2] = np.sin(np.outer(self.phases, i))
+        return G / self.samples
+
+    @property
+    def product_tensor(self) -> np.ndarray:
+        """``T`` of shape ``(2 (4N+1), (2N+1)**2)``: the AFT Jacobian from Fourier sums.
+
+        ``P diag(w_u) E + P diag(w_v) E D1 = ([w_u G, w_v G] T)`` reshaped to
+        ``(2N+1, 2N+1)``, exactly (the product-to-sum identities of the
+        harmonics, e.g. ``cos a cos b = [cos(a-b) + cos(a+b)] / 2``, summed
+        over the grid): the Jacobian of Section 3.2's AFT in
+        ``O((4N+1) M + (4N+1) (2N+1)**2)`` per point instead of
+        ``O(M (2N+1)**2)``.
+        """
+        return product_tensor(self.harmonics)
+
+    @cached_property
+    def derivative2_diagonal(self) -> np.ndarray:
+        """The diagonal of ``D1 @ D1``: ``[0, -1, -1, -4, -4, ...]``."""
+        return np.diag(self.derivative2).copy()
+
+
+@lru_cache(maxsize=64)
+def _fine_basis(harmonics: int) -> HarmonicBasis:
+    """The grid of :func:`half_peak_to_peak`: ``64 N + 1`` phases (built once per order)."""
+    return HarmonicBasis(harmonics, 64 * harmonics + 1)
+
 
 def half_peak_to_peak(coefficients: np.ndarray, harmonics: int) -> np.ndarray:
     """``(max y - min y) / 2`` over a period of trigonometric polynomials.
@@ -170,22 +210,22 @@ def half_peak_to_peak(coefficients: np.ndarray, harmonics: int) -> np.ndarray:
     c = np.asarray(coefficients, dtype=float)
     if harmonics == 1:
         return np.hypot(c[..., 1], c[..., 2])
-    basis = HarmonicBasis(harmonics, 64 * harmonics + 1)
+    basis = _fine_basis(harmonics)
     values = c @ basis.synthesis.T
     i = np.arange(1, harmonics + 1)
-    out = []
-    for pick in (np.argmax, np.argmin):
-        theta = basis.phases[pick(values, axis=-1)]
-        for _ in range(6):
-            ct, st = np.cos(theta[..., None] * i), np.sin(theta[..., None] * i)
-            d1 = np.sum(i * (-c[..., 1::2] * st + c[..., 2::2] * ct), axis=-1)
-            d2 = np.sum(i**2 * (-c[..., 1::2] * ct - c[..., 2::2] * st), axis=-1)
-            with np.errstate(invalid="ignore", divide="ignore"):
-                delta = np.where(d2 != 0, d1 / d2, 0.0)
-            theta = theta - np.clip(delta, -0.05, 0.05)
+    cos_c, sin_c = c[..., 1::2], c[..., 2::2]
+    # the maxima and the minima (first axis) polished together
+    theta = basis.phases[np.stack([np.argmax(values, axis=-1), np.argmin(values, axis=-1)])]
+    for _ in range(6):
         ct, st = np.cos(theta[..., None] * i), np.sin(theta[..., None] * i)
-        out.append(c[..., 0] + np.sum(c[..., 1::2] * ct + c[..., 2::2] * st, axis=-1))
-    return 0.5 * (out[0] - out[1])
+        d1 = np.sum(i * (-cos_c * st + sin_c * ct), axis=-1)
+        d2 = np.sum(i**2 * (-cos_c * ct - sin_c * st), axis=-1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            delta = np.where(d2 != 0, d1 / d2, 0.0)
+        theta = theta - np.clip(delta, -0.05, 0.05)
+    ct, st = np.cos(theta[..., None] * i), np.sin(theta[..., None] * i)
+    extremes = c[..., 0] + np.sum(cos_c * ct + sin_c * st, axis=-1)
+    return 0.5 * (extremes[0] - extremes[1])
 
 
 class HarmonicBalance:
@@ -290,19 +330,7 @@ class HarmonicBalance:
         R = np.concatenate([r1, r2], axis=1)
         J = Rw = None
         if jacobian:
-            # d qc / d cu = P diag(dQ/du) E + w P diag(dQ/du') E D1
-            weights = np.concatenate([dq_du, omega[:, None] * dq_ddu], axis=1)
-            dqc = (basis.projection_twice * weights[:, None, :]) @ basis.synthesis_stacked
-            J = np.empty((x.shape[0], 2 * n, 2 * n))
-            D2 = basis.derivative2
-            J[:, :n, :n] = self.m1 * omega[:, None, None] ** 2 * D2 + dqc
-            J[:, :n, n:] = -dqc
-            J[:, n:, :n] = -dqc
-            J[:, n:, n:] = self.m2 * omega[:, None, None] ** 2 * D2 + dqc + self.kb * np.eye(n)
-            if self.free:
-                J[:, n, :] = 0.0
-                J[:, n, 0] = self.gauge_scale * self.m1
-                J[:, n, n] = self.gauge_scale * self.m2
+            J = self._jacobian(a.shape[0], omega, dq_du, dq_ddu)
         if omega_derivative:
             dqc_dw = (dq_ddu * du_theta) @ P.T
             r1w = 2 * omega[:, None] * self.m1 * (a @ basis.derivative2.T) + dqc_dw
@@ -312,6 +340,32 @@ class HarmonicBalance:
                 r2w[:, 0] = 0.0
             Rw = np.concatenate([r1w, r2w], axis=1)
         return Evaluation(residual=R, jacobian=J, d_omega=Rw)
+
+    def _jacobian(self, K: int, omega: np.ndarray, dq_du: np.ndarray, dq_ddu: np.ndarray
+                  ) -> np.ndarray:
+        """``dR/dx`` (K, n, n) from ``dQ/du``, ``dQ/du'`` (K, M) on the grid (Section 3.2).
+
+        ``d qc / d cu = P diag(dQ/du) E + w P diag(dQ/du') E D1``, formed from
+        the Fourier sums of the two weights (:attr:`HarmonicBasis.product_tensor`).
+        """
+        basis, n = self.basis, self.basis.size
+        G = basis.product_analysis
+        sums = np.concatenate([dq_du @ G, (omega[:, None] * dq_ddu) @ G], axis=1)
+        dqc = (sums @ basis.product_tensor).reshape(K, n, n)
+        J = np.empty((K, 2 * n, 2 * n))
+        J[:, :n, :n] = dqc
+        J[:, n:, n:] = dqc
+        np.negative(dqc, out=J[:, :n, n:])
+        J[:, n:, :n] = J[:, :n, n:]
+        d = np.arange(n)
+        w2d2 = omega[:, None] ** 2 * basis.derivative2_diagonal
+        J[:, d, d] += self.m1 * w2d2
+        J[:, n + d, n + d] += self.m2 * w2d2 + self.kb
+        if self.free:
+            J[:, n, :] = 0.0
+            J[:, n, 0] = self.gauge_scale * self.m1
+            J[:, n, n] = self.gauge_scale * self.m2
+        return J
 
     def equations(self, omega: ArrayLike):
         """The HB equations at the frequencies ``omega`` (K,) in the form of :mod:`.nonlinear`.
@@ -325,6 +379,15 @@ class HarmonicBalance:
             ev = self.evaluate(X, omega[idx], jacobian=jacobian)
             return (ev.residual, ev.jacobian) if jacobian else ev.residual
         return fun
+
+    def newton_step(self, omega: ArrayLike) -> Callable[[np.ndarray, np.ndarray, np.ndarray],
+                                                         np.ndarray]:
+        """``step(B, F, idx) = B^-1 F`` for the Jacobians ``B`` (k, n, n) of :meth:`equations`.
+
+        By eliminating the common motion
+        (:func:`~biqs.solvers.hb_jacobian.relative_newton_step`).
+        """
+        return relative_newton_step(self, omega)
 
     def curve_equations(self, x: np.ndarray, omega: float
                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

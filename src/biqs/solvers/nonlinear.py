@@ -129,7 +129,9 @@ def _scaled_norm(F: np.ndarray, fs: np.ndarray) -> np.ndarray:
 def newton(fun: Fun, x0: np.ndarray, *,
            tol: float = 1e-10, max_iter: int = 50, x_scale=None, f_scale=None,
            raise_on_failure: bool = True, max_backtracks: int = 12,
-           border: Border | None = None) -> SolveResult:
+           border: Border | None = None,
+           linear_solve: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray] | None = None
+           ) -> SolveResult:
     """Batched Newton-Raphson with a backtracking line search.
 
     Parameters
@@ -153,67 +155,65 @@ def newton(fun: Fun, x0: np.ndarray, *,
         ``border(X, idx) -> (g, G)``: a last equation ``g = 0`` (k,) with its
         gradient ``G`` (k, n), e.g. the arclength constraint of continuation;
         its residual is not scaled.
+    linear_solve : callable, optional
+        ``linear_solve(B, F, idx) -> B^-1 F`` (k, n) for the problems ``idx``: a
+        solve that knows the structure of ``B`` (e.g.
+        :meth:`~biqs.solvers.harmonic_balance.HarmonicBalance.newton_step`);
+        default ``np.linalg.solve``.  Not used with ``border``.
     """
     x, xs, fs = _prepare(x0, x_scale, f_scale, tol, max_iter, rows=0 if border is None else 1)
     if border is not None:
-        fun = _bordered(fun, border)
+        fun, linear_solve = _bordered(fun, border), None
         fs = np.concatenate([fs, np.ones((x.shape[0], 1))], axis=1)
     K = x.shape[0]
-    F, B = fun(x, np.arange(K))
+    F = fun(x, np.arange(K), jacobian=False)
     n_eval = 1
     norm = _scaled_norm(F, fs)
     iterations = np.zeros(K, dtype=int)
-    active = norm > tol
-    for _ in range(int(max_iter)):
-        if not active.any():
+    idx = np.flatnonzero(norm > tol)          # the problems still iterating; B holds their rows
+    if idx.size:
+        F[idx], B = fun(x[idx], idx)
+        n_eval += 1
+    for it in range(int(max_iter)):
+        if idx.size == 0:
             break
-        idx = np.flatnonzero(active)
+        Fi = F[idx]
         with np.errstate(invalid="ignore", over="ignore"):
             try:
-                step = np.linalg.solve(B[idx], F[idx][..., None])[..., 0]
+                step = (np.linalg.solve(B, Fi[..., None])[..., 0] if linear_solve is None
+                        else linear_solve(B, Fi, idx))
             except np.linalg.LinAlgError:
-                step = np.stack([np.linalg.lstsq(b, f, rcond=None)[0] for b, f in zip(B[idx], F[idx])])
+                step = np.stack([np.linalg.lstsq(b, f, rcond=None)[0] for b, f in zip(B, Fi)])
         step = np.where(np.isfinite(step), step, 0.0)
-        # backtracking on the merit ||F||_2 of the scaled residual
-        merit0 = np.sum((F[idx] / fs[idx]) ** 2, axis=-1)
+        # backtracking on the merit ||F||_2 of the scaled residual; residuals only; the
+        # Jacobian is formed afterwards where another iteration follows
+        fsi = fs[idx]
+        merit0 = np.sum((Fi / fsi) ** 2, axis=-1)
         lam = np.ones(idx.size)
         pending = np.ones(idx.size, dtype=bool)
-        x_try = x[idx].copy()
-        F_new = F[idx].copy()
-        B_new = B[idx].copy()
-        needs_jacobian = np.zeros(idx.size, dtype=bool)
+        x_try = x[idx]
         for bt in range(max_backtracks):
             sub = np.flatnonzero(pending)
-            trial = x[idx[sub]] - lam[sub, None] * step[sub]
-            if bt == 0:          # the full step is usually accepted: get its Jacobian at once
-                Ft, Bt = fun(trial, idx[sub])
-            else:
-                Ft, Bt = fun(trial, idx[sub], jacobian=False), None
+            trial = x_try[sub] - lam[sub, None] * step[sub]
+            Ft = fun(trial, idx[sub], jacobian=False)
             n_eval += 1
             with np.errstate(invalid="ignore", over="ignore"):
-                merit = np.sum((Ft / fs[idx[sub]]) ** 2, axis=-1)
+                merit = np.sum((Ft / fsi[sub]) ** 2, axis=-1)
             ok = np.isfinite(merit) & (merit <= (1 - 1e-4 * lam[sub]) * merit0[sub])
             acc = sub[ok]
-            x_try[acc], F_new[acc] = trial[ok], Ft[ok]
-            if Bt is not None:
-                B_new[acc] = Bt[ok]
-            else:
-                needs_jacobian[acc] = True
+            x_try[acc], Fi[acc] = trial[ok], Ft[ok]
             pending[acc] = False
             if not pending.any():
                 break
             lam[pending] *= 0.5
-        x[idx], F[idx], B[idx] = x_try, F_new, B_new
-        late = np.flatnonzero(needs_jacobian)
-        if late.size:
-            B[idx[late]] = fun(x[idx[late]], idx[late])[1]
-            n_eval += 1
+        x[idx], F[idx] = x_try, Fi
         iterations[idx] += 1
-        norm[idx] = _scaled_norm(F[idx], fs[idx])
-        stalled = pending                         # no acceptable step found
-        active[idx] = (norm[idx] > tol) & ~stalled
-        if stalled.any():
-            active[idx[stalled]] = False
+        norm[idx] = _scaled_norm(Fi, fsi)
+        # stalled problems (no acceptable step: ``pending``) stop, as do converged ones
+        idx = idx[(norm[idx] > tol) & ~pending]
+        if idx.size and it + 1 < int(max_iter):
+            F[idx], B = fun(x[idx], idx)
+            n_eval += 1
     success = norm <= tol
     return _finish(x, success, iterations, norm, n_eval, "newton", raise_on_failure, tol)
 
