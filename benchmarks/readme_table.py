@@ -142,6 +142,19 @@ def render(results: dict[str, dict]) -> str:
             f"{_s(a['auto_s'])}: N = {a['harmonics']}, M = {a['samples']} | one sweep at that "
             f"order: {_s(a['single_sweep_s'])} | auto costs {a['auto_cost_ratio']:.3g}× the "
             f"sweep | the same curve |")
+    if "explorer" in results:
+        r = results["explorer"]
+        cells = []
+        for c in r["compute"]:
+            order = "auto" if c["harmonics"] == "auto" else f"HB{c['harmonics']}"
+            browser = [b for b in r["browser"] if str(b["harmonics"]) == str(c["harmonics"])]
+            trip = f", browser round trip {_s(browser[0]['median_s'])}" if browser else ""
+            chosen = f" (chose N = {c['order']})" if c["harmonics"] == "auto" else ""
+            cells.append(f"{order}{chosen}: {_s(c['median_s'])}{trip}")
+        rows.append(
+            "| `biqs explore`: update after one parameter change (HB over 300 frequencies with "
+            "Hill stability and the SMD, a 10 s impulse response, its SRS; median of 5) | "
+            + "; ".join(cells) + " | | | target 0.5 s |")
     if "reproduce" in results:
         r = results["reproduce"]
         figures = {k: v for k, v in r["seconds"].items() if k.startswith("fig")}

@@ -43,6 +43,9 @@ RESULTS = {
                                 "hb7": {"hill_cost_ratio": 1.8}},
                   "auto": {"harmonics": 7, "samples": 225, "auto_s": 0.3, "single_sweep_s": 0.15,
                            "auto_cost_ratio": 2.0}},
+    "explorer": {"compute": [{"harmonics": 5, "order": 5, "median_s": 0.33, "max_s": 0.4},
+                             {"harmonics": "auto", "order": 6, "median_s": 0.45, "max_s": 0.6}],
+                 "browser": [{"harmonics": "5", "median_s": 0.42, "max_s": 0.87}]},
     "reproduce": {"total_seconds": 26.0, "seconds": {"fig05": 0.7, "fig08": 3.5, "claims": 2.8}},
 }
 
@@ -57,6 +60,7 @@ def test_the_table_shows_the_numbers_of_the_run(tmp_path):
     assert "9,966 evaluations (3,986 per second" in table and "| 29.6× |" in table
     assert "N = 1: 41×" in table and "N = 7: 47×" in table and "1.5× / 1.9× / 1.8×" in table
     assert "N = 7, M = 225" in table and "auto costs 2× the sweep" in table
+    assert "HB5: 0.33 s, browser round trip 0.42 s; auto (chose N = 6): 0.45 s |" in table
     readme = tmp_path / "README.md"
     readme.write_text("intro\n<!-- begin: benchmarks -->\nold\n<!-- end: benchmarks -->\nend\n")
     out = tmp_path / "out"
