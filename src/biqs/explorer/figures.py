@@ -100,7 +100,8 @@ class Figures:
                                          "name": []})
         self.linkage = figure(title="Linkage", height=300, sizing_mode="stretch_width",
                               tools="pan,wheel_zoom,reset,save", match_aspect=True,
-                              name="linkage")
+                              name="linkage", x_range=Range1d(-1.0, 1.0),
+                              y_range=Range1d(-0.3, 0.3))
         self.linkage.toolbar.logo = None
         self.linkage.quad(left="left", right="right", bottom="bottom", top="top",
                           source=self._masses, fill_color="lightsteelblue", line_color="black")
@@ -143,8 +144,10 @@ class Figures:
         p = views.design.params
         reach = 2 * p.n * p.l * np.sin(p.theta0) / 2 + 1.3 * p.l + 0.05
         height = 1.2 * p.l
-        self.linkage.x_range = Range1d(-reach - 0.1, reach + 0.1)
-        self.linkage.y_range = Range1d(-height, height)
+        # move the ranges the figure has: a new Range1d model makes Bokeh walk every
+        # model of the document (about 0.2 s a redraw, most of the drawing's cost)
+        self.linkage.x_range.update(start=-reach - 0.1, end=reach + 0.1)
+        self.linkage.y_range.update(start=-height, end=height)
         self.show_frame(0)
 
     def show_frame(self, index: int) -> None:
