@@ -15,6 +15,15 @@ from rest with
 * ``"dop853"``: the adaptive reference restarts at every corner of the load
   (its ``breakpoints``), so no step straddles one.
 
+A periodic multi-tone force :class:`~biqs.models.multitone.MultiTone`
+``sum_k A_k cos(k w t + phi_k)`` is applied from rest at the fundamental
+``omega`` (an argument of :func:`transient_response`; one per design for a
+batch): the fixed step must resolve its highest tone, ``K omega`` with ``K``
+the highest harmonic of non-zero amplitude, by :data:`MIN_STEPS_PER_CYCLE`
+steps per period (a coarser ``dt`` is refused, naming the largest allowed).
+After the start-up transient decays the response is the periodic orbit the
+harmonic balance computes (:func:`biqs.frequency_response` with the tones).
+
 The metrics are those of Section 4.6 (:class:`~biqs.analysis.impulse.ImpulseMetrics`,
 accelerations in m/s² and mg).  With ``kb = 0`` the drift removed from the
 displacements is ``v_d (t - t_c)`` with ``v_d = I / (m1 + m2)`` and ``t_c``
@@ -32,7 +41,8 @@ from numpy.typing import ArrayLike
 from .._validation import as_real_array
 from ..errors import GeometryLimitError, ParameterError
 from ..models.base import Isolator
-from ..models.loads import ForceHistory, Impulse, Load, Pulse, RandomForce
+from ..models.loads import ForceHistory, Impulse, Load, MultiTone, Pulse, RandomForce
+from ..models.random_load import MIN_STEPS_PER_CYCLE
 from ..solvers.integrate import TimeResponse, integrate
 from ..solvers.rk import ButcherTableau
 from .impulse import ImpulseResponse, impulse_metrics, impulse_response
@@ -47,16 +57,71 @@ MIN_STEPS_PER_PULSE = 10
 class TransientResponse(ImpulseResponse):
     """Time history after a load, with its metrics (an :class:`ImpulseResponse` plus the load).
 
-    ``impulse`` is the load's integral ``int F dt`` (N s); ``load`` the load itself.
+    ``impulse`` is the load's integral ``int F dt`` (N s; over ``[0, t_end]``
+    for a :class:`~biqs.models.multitone.MultiTone`); ``load`` the load itself;
+    ``omega`` the fundamental (rad/s) of a multi-tone load, else None.
     """
 
-    load: Load | None = None
+    load: Load | MultiTone | None = None
+    omega: float | np.ndarray | None = None
 
 
-def _check_load(load: object) -> None:
-    if not isinstance(load, (Impulse, Pulse, ForceHistory, RandomForce)):
-        raise ParameterError(f"load must be an Impulse, a pulse, a ForceHistory or a "
-                             f"RandomForce, got {type(load).__name__}", field="load", value=repr(load))
+def _check_load(load: object, omega: ArrayLike | None) -> None:
+    if not isinstance(load, (Impulse, Pulse, ForceHistory, RandomForce, MultiTone)):
+        raise ParameterError(f"load must be an Impulse, a pulse, a ForceHistory, a RandomForce "
+                             f"or a MultiTone, got {type(load).__name__}", field="load",
+                             value=repr(load))
+    if isinstance(load, MultiTone) and omega is None:
+        raise ParameterError("a MultiTone load needs its fundamental: pass omega (rad/s)",
+                             field="omega", value=None)
+    if not isinstance(load, MultiTone) and omega is not None:
+        raise ParameterError(f"omega is the fundamental of a MultiTone load, not of a "
+                             f"{type(load).__name__}", field="omega", value=omega)
+
+
+def _check_tone_step(tones: MultiTone, omega: np.ndarray, dt: np.ndarray) -> None:
+    """Refuse a fixed step with fewer than MIN_STEPS_PER_CYCLE steps per period of the highest tone."""
+    K = 1 + max(k for k, a in enumerate(tones.amplitudes) if a != 0.0) \
+        if any(tones.amplitudes) else 1
+    omega_b, dt_b = np.broadcast_arrays(omega, dt)
+    limit = 2 * np.pi / (MIN_STEPS_PER_CYCLE * K * omega_b)
+    worst = int(np.argmax(dt_b / limit)) if omega_b.ndim else 0
+    dt_w, limit_w = float(np.ravel(dt_b)[worst]), float(np.ravel(limit)[worst])
+    if dt_w > limit_w * (1 + 1e-9):
+        w_w = float(np.ravel(omega_b)[worst])
+        raise ParameterError(
+            f"dt = {dt_w:g} s is too coarse for the highest tone of the force, {K} x omega = "
+            f"{K * w_w:g} rad/s: the fixed-step integrator needs at least {MIN_STEPS_PER_CYCLE} "
+            f"steps per period of it, use dt <= {limit_w:.6g} (or method dop853)", field="dt",
+            value=dt_w, limit=limit_w)
+
+
+def _tone_impulse(tones: MultiTone, omega: np.ndarray, t_end: np.ndarray) -> np.ndarray:
+    """``int_0^t_end F dt = sum_k A_k (sin(k w t_end + phi_k) - sin phi_k) / (k w)``, N s."""
+    total = np.zeros(np.broadcast(omega, t_end).shape)
+    for k, (a, p) in enumerate(zip(tones.amplitudes, tones.phases), start=1):
+        total = total + a * (np.sin(k * omega * t_end + p) - np.sin(p)) / (k * omega)
+    return total
+
+
+def _tone_response(model: Isolator, tones: MultiTone, omega: ArrayLike, t_end: ArrayLike,
+                   dt: ArrayLike, method: str | ButcherTableau, progress: bool | None,
+                   options: dict) -> TransientResponse:
+    """The response from rest to the multi-tone force at the fundamental ``omega``."""
+    omega_arr = as_real_array("omega", omega, max_ndim=1)
+    if np.any(omega_arr <= 0):
+        raise ParameterError(f"omega must be > 0 rad/s, got {float(np.min(omega_arr)):g}",
+                             field="omega", value=float(np.min(omega_arr)), limit=0.0)
+    if not (isinstance(method, str) and method == "dop853"):
+        _check_tone_step(tones, omega_arr, as_real_array("dt", dt, max_ndim=1))
+    key = "forcing" if tones.on == "m1" else "forcing_m2"
+    response = integrate(model, t_end, dt, method=method, progress=progress,
+                         **{key: tones.at(omega_arr)}, **options)
+    impulse = _tone_impulse(tones, omega_arr, as_real_array("t_end", t_end, max_ndim=1))
+    return TransientResponse(impulse=float(impulse) if impulse.ndim == 0 else impulse,
+                             response=response, metrics=impulse_metrics(response),
+                             load=tones, omega=float(omega_arr) if omega_arr.ndim == 0
+                             else omega_arr)
 
 
 def _check_fixed_step(load: Pulse | ForceHistory | RandomForce, dt: np.ndarray) -> None:
@@ -106,24 +171,31 @@ def _join(parts: list[TimeResponse], starts: list[float], model: Isolator) -> Ti
                         n_evaluations=sum(p.n_evaluations for p in parts), model=model)
 
 
-def transient_response(model: Isolator, load: Load, t_end: ArrayLike = 10.0,
+def transient_response(model: Isolator, load: Load | MultiTone, t_end: ArrayLike = 10.0,
                        dt: ArrayLike = 0.01, method: str | ButcherTableau = "rk4", *,
-                       progress: bool | None = None, **options) -> TransientResponse:
+                       omega: ArrayLike | None = None, progress: bool | None = None,
+                       **options) -> TransientResponse:
     """Response of an isolator at rest to a capture load (Section 4.6, any load).
 
     Parameters
     ----------
     model : Isolator
         Any isolator, one design or a batch of ``B``.
-    load : Impulse, Pulse, ForceHistory or RandomForce
+    load : Impulse, Pulse, ForceHistory, RandomForce or MultiTone
         The load (:mod:`biqs.models.loads`), on ``m1`` or ``m2``.  The ``R``
         realisations of a :class:`~biqs.models.random_load.RandomForce` are
         the batch axis (with one design; or one each for a batch of ``R``);
-        RK4 must resolve its highest PSD frequency.
+        RK4 must resolve its highest PSD frequency.  A
+        :class:`~biqs.models.multitone.MultiTone` (Section 3.2's forcing with
+        harmonics) acts from rest at the fundamental ``omega``; RK4 must
+        resolve its highest tone.
     t_end, dt : float or array of shape (B,)
         Duration and time step (output spacing for ``"dop853"``); ``t_end``
         must cover the load.
     method : {"rk4", "dop853"} or ButcherTableau
+    omega : float or array of shape (B,), optional
+        The fundamental in rad/s of a MultiTone load (required for it, refused
+        for the other loads).
     progress : bool or None
         Progress bar (see :func:`biqs.solvers.integrate`).
     **options
@@ -138,8 +210,9 @@ def transient_response(model: Isolator, load: Load, t_end: ArrayLike = 10.0,
     Raises
     ------
     ParameterError
-        A load that is not one, a load longer than ``t_end``, or a fixed step
-        that does not resolve the load (see the module notes).
+        A load that is not one, a load longer than ``t_end``, a MultiTone
+        without ``omega > 0`` (or ``omega`` with another load), or a fixed step
+        that does not resolve the load or its highest tone (see the module notes).
 
     Examples
     --------
@@ -149,7 +222,9 @@ def transient_response(model: Isolator, load: Load, t_end: ArrayLike = 10.0,
     >>> round(float(r.metrics.drift_velocity * 102), 5)     # momentum = impulse
     0.6
     """
-    _check_load(load)
+    _check_load(load, omega)
+    if isinstance(load, MultiTone):
+        return _tone_response(model, load, omega, t_end, dt, method, progress, options)
     if isinstance(load, Impulse):
         on_m1 = load.on == "m1"
         r = impulse_response(model, impulse=load.impulse if on_m1 else 0.0, t_end=t_end, dt=dt,
