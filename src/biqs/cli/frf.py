@@ -135,6 +135,10 @@ def _rk4_check(curve: FrequencyResponse, points: int,
 @click.option("--fold-curve", "fold_text", default=None, metavar="F_LO:F_HI",
               help="Also the fold pair against the force from F_HI down, and the cusp (the force "
                    "where the jumps begin); with --plot, FILE_fold_curve.png beside it.")
+@click.option("--isolas", "with_isolas", is_flag=True,
+              help="Also search the --omega window for detached branches (isolas) at --force, "
+                   "from the backbone (and the fold curve with --fold-curve): printed (or 'no "
+                   "isola found' with the range searched), JSON key isolas, drawn on --plot.")
 @output_options("Print a JSON summary (peaks, folds).", "Write every point.",
                 "Write a PNG of A_y1, A_y2 and T_d against omega.")
 @progress_option
@@ -143,7 +147,7 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
         force: float, tones_text: str | None, phases_text: str | None, harmonics_text: str,
         stability: str, strategy: str | None, old_method: str | None, solver: str,
         branch_switching: bool, compare_smd: bool, in_db: bool, rk4_points: int,
-        with_backbone: bool, fold_text: str | None, as_json: bool, csv_path: str | None,
+        with_backbone: bool, fold_text: str | None, with_isolas: bool, as_json: bool, csv_path: str | None,
         plot_path: str | None, overwrite: bool, progress: bool | None, **flags: Any) -> None:
     """Frequency response to F = A cos(ω t), or --tones, by HB (Sections 3.2, 4.1-4.5)."""
     given = click.get_current_context().get_parameter_source("force")
@@ -190,7 +194,8 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
                                            harmonics, strategy="sweep", stability=method,
                                            progress=progress)
     check = _rk4_check(curves[isolator], rk4_points, progress) if rk4_points else None
-    found = extras(model, curves[isolator], harmonics, with_backbone, fold_text, progress)
+    found = extras(model, curves[isolator], harmonics, with_backbone, fold_text, progress,
+                   with_isolas, method)
     if rk4_out and check is not None:
         write_columns(rk4_out, check.as_columns())
     if csv_out:
