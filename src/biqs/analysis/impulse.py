@@ -50,7 +50,12 @@ class ImpulseMetrics:
     drift_velocity : centre-of-mass velocity ``(m1 y1' + m2 y2') / (m1 + m2)`` at
         the end (the drift ``v_d``; 0 when ``kb > 0``), m/s
     decay_time : last time ``|u|`` exceeds 2 % of its maximum, found by linear
-        interpolation between samples (0 for a system at rest), s
+        interpolation between samples (0 for a system at rest), s.  Measured
+        from ``t = 0``, the start of the response (Section 4.6: the instant of
+        the ideal impulse; for a finite load its onset, for a measured force
+        its record's time origin), never from the load's centroid: it is the
+        time read off the plotted history, and for a pulse it includes the
+        pulse itself.
     """
 
     max_abs_y1: float | np.ndarray
@@ -99,7 +104,9 @@ def impulse_metrics(response: TimeResponse, drift_origin: float = 0.0) -> Impuls
 
     ``drift_origin`` is the time ``t_c`` from which the drift is removed,
     ``y_i - v_d (t - t_c)``: 0 for the ideal impulse, the centroid of a finite
-    load (after it, the centre of mass is at ``v_d (t - t_c)``).
+    load (after it, the centre of mass is at ``v_d (t - t_c)``).  It shifts the
+    drift line only: ``decay_time`` is measured from ``t = 0`` whatever the load
+    (see :class:`ImpulseMetrics`).
     """
     model = response.model
     mass = model.m1 + model.m2
@@ -109,10 +116,10 @@ def impulse_metrics(response: TimeResponse, drift_origin: float = 0.0) -> Impuls
     end = lambda x: np.take_along_axis(x, last, axis=0)[0]  # noqa: E731
     p_end = model.m1 * end(response.v1) + model.m2 * end(response.v2)
     drift = np.where(np.asarray(model.kb) > 0, 0.0, p_end / mass)
-    t = response.t if response.t.ndim == response.y1.ndim else \
+    clock = response.t if response.t.ndim == response.y1.ndim else \
         response.t.reshape((-1,) + (1,) * (response.y1.ndim - 1))
-    if np.any(drift_origin):         # a float, or one per design (random loads)
-        t = t - drift_origin
+    # the drift line's time: from t_c (a float, or one per design for random loads)
+    t = clock - drift_origin if np.any(drift_origin) else clock
 
     def max_abs(x: np.ndarray) -> np.ndarray:       # NaN-skipping, without a temporary
         # "+ 0.0" turns the -0.0 of a system at rest (-min of zeros) into 0.0
@@ -125,7 +132,7 @@ def impulse_metrics(response: TimeResponse, drift_origin: float = 0.0) -> Impuls
     np.subtract(response.y2, work, out=work)
     y2 = max_abs(work)
     np.subtract(response.y1, response.y2, out=work)   # u
-    decay = _decay_time(t, np.abs(work, out=work), DECAY_FRACTION)
+    decay = _decay_time(clock, np.abs(work, out=work), DECAY_FRACTION)     # from t = 0
     a1 = max_abs(response.a1)
     a2 = max_abs(response.a2)
     values = dict(

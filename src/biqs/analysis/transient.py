@@ -28,7 +28,10 @@ The metrics are those of Section 4.6 (:class:`~biqs.analysis.impulse.ImpulseMetr
 accelerations in m/s² and mg).  With ``kb = 0`` the drift removed from the
 displacements is ``v_d (t - t_c)`` with ``v_d = I / (m1 + m2)`` and ``t_c``
 the load's centroid (``T / 2`` for the symmetric pulses, 0 for the ideal
-impulse): after the load the centre of mass moves exactly on that line.
+impulse): after the load the centre of mass moves exactly on that line.  The
+centroid shifts only that line: ``decay_time`` is measured from ``t = 0``,
+the load's onset (as for the ideal impulse of Section 4.6), so it is read
+directly off the history and includes the pulse.
 """
 
 from __future__ import annotations

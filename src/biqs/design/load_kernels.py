@@ -22,7 +22,9 @@ stage:
 The drift removed from the displacements, ``v_d (t - t_c)``, needs ``v_d``
 from the start: the centre-of-mass velocity depends on the force alone, so a
 first pass integrates it over the load (the same RK4 sums, so the same
-numbers) before the designs are integrated.  ``t_c`` is the load's centroid.
+numbers) before the designs are integrated.  ``t_c`` is the load's centroid;
+it shifts the drift line only: the decay time is measured from ``t = 0`` (the
+load's onset), as the reference's.
 """
 
 from __future__ import annotations

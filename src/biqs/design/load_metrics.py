@@ -226,8 +226,7 @@ def _numba(params, todo, values, status, message, *, isolator, form, impulses, d
     s = StreamedImpulse(**fields)
     drift = np.where(kb > 0, 0.0, (m1 * s.v1_end + m2 * s.v2_end) / (m1 + m2))
     max_u, margin = _stroke_of_extremes(model, s.u_top, s.u_bottom)
-    peak = np.maximum(s.u_top, -s.u_bottom)
-    decay = np.where(peak > 0, s.decay_time - cols[:, 8], 0.0)     # from t_c, as the reference
+    decay = s.decay_time            # from t = 0 (the load's onset), as the reference
     rows = dict(max_abs_y1=s.max_abs_y1, max_abs_y2=s.max_abs_y2, max_abs_v1=s.max_abs_v1,
                 max_abs_v2=s.max_abs_v2, max_abs_a1=s.max_abs_a1, max_abs_a2=s.max_abs_a2,
                 max_abs_a1_mg=1e3 * s.max_abs_a1 / STANDARD_GRAVITY,
