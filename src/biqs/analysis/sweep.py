@@ -26,9 +26,10 @@ import numpy as np
 from ..errors import ConvergenceError, GeometryLimitError
 from ..solvers.blas import one_blas_thread
 from ..solvers.harmonic_balance import HarmonicBalance
+from ..solvers.hb_sweep_kernel import SweepKernel
 from ..solvers.nonlinear import SOLVERS, SolveResult
 
-__all__ = ["sweep", "solve_points", "solve_failure", "solve_by_force_homotopy",
+__all__ = ["sweep", "compiled_sweep", "batched_sweep", "solve_points", "solve_failure", "solve_by_force_homotopy",
            "reached_from_predecessors", "solve_from", "SAME_SOLUTION", "BASIN_CONTRACTION",
            "HOMOTOPY_START", "HOMOTOPY_MAX_STEP", "HOMOTOPY_MIN_STEP", "ALREADY_THERE",
            "SUBSTEP_HALVINGS"]
@@ -165,7 +166,75 @@ def same_solution(x: np.ndarray, y: np.ndarray, scale: np.ndarray) -> np.ndarray
 
 @one_blas_thread()
 def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
-          on_points: Callable[[int], None] | None = None) -> tuple[np.ndarray, np.ndarray]:
+          on_points: Callable[[int], None] | None = None, compiled: bool = True
+          ) -> tuple[np.ndarray, np.ndarray]:
+    """Solutions of a warm-started sweep: the point ``j`` is the one reached from ``j - 1``.
+
+    With Newton on a polynomial force (and numba), the compiled sequential
+    sweep (:class:`~biqs.solvers.hb_sweep_kernel.SweepKernel`) takes every
+    point it can and hands the others to the numpy path
+    (:func:`compiled_sweep`); otherwise, or with ``compiled=False``, the
+    batched numpy sweep (:func:`batched_sweep`).  Both give the same
+    solutions (to the solver's tolerance) and the same jumps.
+
+    Returns the solutions (K, n) and the iterations per point (K,);
+    ``on_points(count)`` is told each time ``count`` more points are final.
+    BLAS runs on one thread meanwhile (:func:`~biqs.solvers.blas.one_blas_thread`).
+    """
+    kernel = SweepKernel.of(hb) if compiled and solver == "newton" else None
+    if kernel is not None:
+        return compiled_sweep(hb, kernel, omega, tol, on_points=on_points)
+    return batched_sweep(hb, omega, solver, tol, on_points=on_points)
+
+
+def compiled_sweep(hb: HarmonicBalance, kernel: SweepKernel, omega: np.ndarray, tol: float, *,
+                   on_points: Callable[[int], None] | None = None
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """The sweep of :func:`sweep` by the compiled kernel, with numpy where it stops.
+
+    The first point as :func:`batched_sweep` finds it; then the kernel from
+    each solution to the next.  A point the kernel hands back is solved by
+    :func:`solve_from` (Newton with its line search and split steps); where
+    that fails too (a fold), :func:`batched_sweep` takes the rest of the
+    curve from the last solution, with its jump semantics.  Orbits are
+    checked against the linkage's range in the order of the sweep.
+    """
+    done = on_points if on_points is not None else (lambda count: None)
+    K = omega.size
+    X, iters = np.empty((K, hb.size)), np.zeros(K, dtype=np.int64)
+    first = solve_points(hb, omega[:1], hb.linear_guess(omega[:1]), "newton", tol)
+    if not (first.success[0] and hb.orbit_inside(first.x)[0]):
+        first = solve_by_force_homotopy(hb, omega[:1], "newton", tol)
+        if not first.success[0]:
+            raise solve_failure(hb, float(omega[0]), first.x[0], first, "newton")
+        hb.check_orbit(first.x, omega[:1])
+    X[0], iters[0] = first.x[0], first.iterations[0]
+    done(1)
+    j = 1
+    while j < K:
+        stop = kernel.run(omega, X, iters, j, tol)
+        hb.check_orbit(X[j:stop], omega[j:stop])
+        done(stop - j)
+        if stop == K:
+            break
+        one = solve_from(hb, float(omega[stop - 1]), X[stop - 1], float(omega[stop]), "newton",
+                         tol)
+        if not one.success[0]:
+            rest, rest_iters = batched_sweep(hb, omega[stop - 1:], "newton", tol,
+                                             on_points=lambda count: done(count),
+                                             start=X[stop - 1])
+            X[stop:], iters[stop:] = rest[1:], rest_iters[1:]
+            return X, iters
+        hb.check_orbit(one.x, omega[stop:stop + 1])
+        X[stop], iters[stop] = one.x[0], one.iterations[0]
+        done(1)
+        j = stop + 1
+    return X, iters
+
+
+def batched_sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
+                  on_points: Callable[[int], None] | None = None,
+                  start: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Solutions of a warm-started sweep, computed in batches.
 
     Semantics are those of a sequential sweep: the point ``j`` is the
@@ -175,9 +244,10 @@ def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
     have found the same solution; from the first disagreement (a jump at a
     fold) the sweep goes point by point until it rejoins the batch.
 
+    ``start`` (n,), when given, is the solution at ``omega[0]`` (a sweep that
+    goes on from there; its first point is not counted by ``on_points``).
     Returns the solutions (K, n) and the iterations per point (K,);
     ``on_points(count)`` is told each time ``count`` more points are final.
-    BLAS runs on one thread meanwhile (:func:`~biqs.solvers.blas.one_blas_thread`).
     """
     done = on_points if on_points is not None else (lambda count: None)
     K = omega.size
@@ -186,13 +256,16 @@ def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
     first = solve_points(hb, omega, guess, solver, tol, scales=(xs, fs))
     X, ok = first.x.copy(), first.success & hb.orbit_inside(first.x)
     iters = first.iterations.copy()
-    if not ok[0]:
+    if start is not None:
+        X[0], ok[0], iters[0] = start, True, 0
+    elif not ok[0]:
         again = solve_by_force_homotopy(hb, omega[:1], solver, tol)
         if not again.success[0]:
             raise solve_failure(hb, float(omega[0]), again.x[0], again, solver)
         hb.check_orbit(again.x, omega[:1])
         X[0], ok[0] = again.x[0], True
-    done(1)
+    if start is None:
+        done(1)
     k = 1
     while k < K:
         idx = np.arange(k, K)

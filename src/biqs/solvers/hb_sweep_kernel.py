@@ -1,0 +1,292 @@
+"""A compiled sequential HB sweep for polynomial forces (numba; paper Sections 3.2, 4.5).
+
+The batched sweep of :func:`biqs.analysis.sweep.sweep` solves every frequency
+from the linear response, then checks every point against its predecessor:
+about seven evaluations of the HB per frequency.  A sequential sweep needs two
+or three (Newton from the previous frequency's solution converges
+quadratically), but in numpy each of them costs the overhead of some twenty
+small array operations.  :class:`SweepKernel` runs the sequential sweep in one
+compiled loop: per frequency, Newton from the previous solution with
+
+* the Galerkin residual by AFT on the grid of
+  :class:`~biqs.solvers.harmonic_balance.HarmonicBasis` (``E``, ``E D1``, ``P``);
+* ``Q = D(u) u' + G(u)`` as the polynomials ``D`` and ``G`` of the model,
+  recovered from the contract alone (:meth:`~biqs.models.base.Isolator.damping`
+  and :meth:`~biqs.models.base.Isolator.elastic_force` interpolated at
+  ``polynomial_degree + 1`` points, then checked against
+  :meth:`~biqs.models.base.Isolator.force_derivatives`);
+* the Jacobian from the harmonics ``0..2N`` of ``dQ/du`` and ``w dQ/du'``
+  through the nonzero entries of
+  :func:`~biqs.solvers.hb_jacobian.product_tensor`;
+* the Newton step of :func:`~biqs.solvers.hb_jacobian.relative_newton_step`
+  (the common motion eliminated, Gaussian elimination with partial pivoting
+  on the ``2N + 1`` relative coefficients).
+
+It accepts a point only where Newton takes full steps (the sufficient
+decrease of :func:`~biqs.solvers.nonlinear.newton`'s line search holds at
+``lam = 1``) and converges within :data:`MAX_STEPS` steps: there
+``newton`` from the same start takes the same steps and lands on the same
+solution.  Anywhere else (a backtrack, a fold, a rigid-body resonance with
+``kb > 0``, a non-finite value) it stops and hands the point back to the
+numpy path, which decides it with the full sweep semantics.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .hb_jacobian import product_tensor
+
+try:
+    import numba
+except ImportError:              # the numpy path stays available without numba
+    numba = None
+
+__all__ = ["SweepKernel", "MAX_STEPS", "force_polynomials"]
+
+#: Full Newton steps the kernel takes at one frequency before handing it back.
+MAX_STEPS = 8
+
+
+def _residual(x, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h):  # pragma: no cover
+    """``R`` (2s,) at ``x``; leaves ``g = dQ/du`` and ``h = w dQ/du'`` (M,) on the grid."""
+    M, s = E.shape
+    nd, ng = dc.size, gc.size
+    q = np.empty(M)
+    for m in range(M):
+        u = 0.0
+        v = 0.0
+        for j in range(s):
+            c = x[j] - x[s + j]
+            u += E[m, j] * c
+            v += ED[m, j] * c
+        v *= w
+        D = dc[nd - 1]
+        dD = 0.0
+        for i in range(nd - 2, -1, -1):
+            dD = dD * u + D
+            D = D * u + dc[i]
+        G = gc[ng - 1]
+        dG = 0.0
+        for i in range(ng - 2, -1, -1):
+            dG = dG * u + G
+            G = G * u + gc[i]
+        q[m] = D * v + G
+        g[m] = dD * v + dG
+        h[m] = w * D
+    w2 = w * w
+    for i in range(s):
+        qc = 0.0
+        for m in range(M):
+            qc += P[i, m] * q[m]
+        R[i] = m1 * w2 * d2[i] * x[i] + qc - f[i]
+        R[s + i] = m2 * w2 * d2[i] * x[s + i] - qc + kb * x[s + i]
+    if free:
+        R[s] = gs * (m1 * x[0] + m2 * x[s])
+
+
+def _step(x, w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step):  # pragma: no cover
+    """The relative-motion Newton step ``J^-1 R`` (2s,); False where the kernel cannot take it."""
+    L, M = GT.shape
+    s = d2.size
+    spec = np.empty(2 * L)
+    for p in range(L):
+        a = 0.0
+        b = 0.0
+        for m in range(M):
+            a += GT[p, m] * g[m]
+            b += GT[p, m] * h[m]
+        spec[p] = a
+        spec[L + p] = b
+    S = np.empty((s, s))
+    for i in range(s):
+        for j in range(s):
+            e = i * s + j
+            acc = 0.0
+            for t in range(Lidx.shape[1]):
+                acc += spec[Lidx[e, t]] * Lval[e, t]
+            S[i, j] = acc
+    w2 = w * w
+    A1 = np.empty(s)
+    tot = np.empty(s)
+    rhs = np.empty(s)
+    for i in range(s):
+        a1 = m1 * w2 * d2[i]
+        a2 = m2 * w2 * d2[i] + kb
+        t = a1 + a2
+        if free and i == 0:
+            t = 1.0
+        elif abs(t) <= 1e-9 * (abs(a1) + abs(a2)):
+            return False                     # a rigid-body resonance: the full solve's case
+        A1[i], tot[i] = a1, t
+        r1, r2 = R[i], R[s + i]
+        if free and i == 0:
+            rhs[i] = r1
+        else:
+            S[i, i] += a1 * a2 / t
+            rhs[i] = (a2 * r1 - a1 * r2) / t
+    for k in range(s):                       # Gaussian elimination, partial pivoting
+        p = k
+        big = abs(S[k, k])
+        for i in range(k + 1, s):
+            if abs(S[i, k]) > big:
+                big, p = abs(S[i, k]), i
+        if not big > 0.0:
+            return False
+        if p != k:
+            for j in range(s):
+                S[k, j], S[p, j] = S[p, j], S[k, j]
+            rhs[k], rhs[p] = rhs[p], rhs[k]
+        for i in range(k + 1, s):
+            fct = S[i, k] / S[k, k]
+            for j in range(k + 1, s):
+                S[i, j] -= fct * S[k, j]
+            rhs[i] -= fct * rhs[k]
+    for k in range(s - 1, -1, -1):
+        acc = rhs[k]
+        for j in range(k + 1, s):
+            acc -= S[k, j] * rhs[j]
+        rhs[k] = acc / S[k, k]
+    for i in range(s):
+        du = rhs[i]
+        if free and i == 0:
+            db = (R[s] / gs - m1 * du) / (m1 + m2)
+        else:
+            db = (R[i] + R[s + i] - A1[i] * du) / tot[i]
+        step[i] = db + du
+        step[s + i] = db
+    for i in range(2 * s):
+        if not np.isfinite(step[i]):
+            return False
+    return True
+
+
+def _sweep(X, iters, start, omega, E, ED, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb,
+           free, gs, fs, tol, max_steps):                    # pragma: no cover - compiled
+    """Fill ``X[j]``, ``iters[j]`` for ``j = start, ...`` from ``X[j - 1]``; the first ``j`` not taken."""
+    K, n = X.shape
+    M = E.shape[0]
+    R, Rt, step, xt, x = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    g, h = np.empty(M), np.empty(M)
+    for k in range(start, K):
+        w = omega[k]
+        for i in range(n):
+            x[i] = X[k - 1, i]
+        _residual(x, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h)
+        merit = 0.0
+        big = 0.0
+        for i in range(n):
+            merit += (R[i] / fs) ** 2
+            big = max(big, abs(R[i] / fs))
+        it = 0
+        while not big <= tol:
+            if it >= max_steps or not np.isfinite(merit):
+                return k
+            if not _step(x, w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step):
+                return k
+            for i in range(n):
+                xt[i] = x[i] - step[i]
+            _residual(xt, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, Rt, g, h)
+            trial = 0.0
+            big = 0.0
+            for i in range(n):
+                trial += (Rt[i] / fs) ** 2
+                big = max(big, abs(Rt[i] / fs))
+            if not (np.isfinite(trial) and trial <= (1.0 - 1e-4) * merit):
+                return k                         # newton would backtrack here
+            for i in range(n):
+                x[i] = xt[i]
+                R[i] = Rt[i]
+            merit = trial
+            it += 1
+        for i in range(n):
+            X[k, i] = x[i]
+        iters[k] = it
+    return K
+
+
+if numba is not None:
+    _jit = numba.njit(cache=True, error_model="numpy")
+    _residual, _step = _jit(_residual), _jit(_step)
+    _sweep = _jit(_sweep)
+
+
+def force_polynomials(model, scale: float) -> tuple[np.ndarray, np.ndarray] | None:
+    """Coefficients of ``D(u)`` and ``G(u)`` (ascending powers) of a polynomial model, or None.
+
+    ``D`` has degree ``< d`` and ``G`` degree ``<= d`` for ``Q = D(u) u' + G(u)``
+    of total degree ``d = model.polynomial_degree``; both are interpolated at
+    ``d + 1`` Chebyshev points of ``[-scale, scale]`` and checked against
+    :meth:`~biqs.models.base.Isolator.force_derivatives` at other points (None
+    when they disagree by more than 1e-11 of the force's size, or the model is
+    not polynomial).
+    """
+    d = model.polynomial_degree
+    if d is None:
+        return None
+    k = np.arange(d + 1)
+    nodes = scale * np.cos(np.pi * (k + 0.5) / (d + 1))
+    with np.errstate(all="ignore"):
+        D = np.asarray(model.damping(nodes), dtype=float)
+        G = np.asarray(model.elastic_force(nodes), dtype=float)
+        dc = np.polynomial.polynomial.polyfit(nodes / scale, D, max(d - 1, 0)) \
+            / scale ** np.arange(max(d, 1))
+        gc = np.polynomial.polynomial.polyfit(nodes / scale, G, d) / scale ** np.arange(d + 1)
+        u = scale * np.linspace(-0.93, 0.97, 7)
+        v = scale * np.linspace(1.1, -0.9, 7)
+        q, qu, qv = (np.asarray(a, dtype=float) for a in model.force_derivatives(u, v))
+        P = np.polynomial.polynomial
+        mine = (P.polyval(u, dc) * v + P.polyval(u, gc),
+                P.polyval(u, P.polyder(dc)) * v + P.polyval(u, P.polyder(gc)), P.polyval(u, dc))
+    for theirs, ours in zip((q, qu, qv), mine):
+        size = max(float(np.max(np.abs(theirs))), 1e-300)
+        if not np.all(np.abs(ours - theirs) <= 1e-11 * size):
+            return None
+    return np.ascontiguousarray(dc), np.ascontiguousarray(gc)
+
+
+class SweepKernel:
+    """The compiled sequential sweep of one :class:`HarmonicBalance`.
+
+    Build it with :meth:`of`, which returns None where the kernel does not
+    apply (no numba, or a force that is not a polynomial).
+    """
+
+    def __init__(self, hb, coefficients: tuple[np.ndarray, np.ndarray]) -> None:
+        basis = hb.basis
+        N, s = hb.harmonics, basis.size
+        T = product_tensor(N)                      # (2L, s*s), at most 4 entries a column
+        count = int(np.max(np.count_nonzero(T, axis=0)))
+        idx = np.zeros((s * s, count), dtype=np.int64)
+        val = np.zeros((s * s, count))
+        for e in range(s * s):
+            rows = np.flatnonzero(T[:, e])
+            idx[e, :rows.size], val[e, :rows.size] = rows, T[rows, e]
+        c = np.ascontiguousarray
+        self.hb = hb
+        self._args = (c(basis.synthesis), c(basis.synthesis_derivative), c(basis.projection),
+                      c(basis.product_analysis.T), idx, val, c(basis.derivative2_diagonal),
+                      c(hb.forcing(), dtype=float), coefficients[0], coefficients[1],
+                      hb.m1, hb.m2, hb.kb, bool(hb.free), float(hb.gauge_scale),
+                      max(abs(float(hb.force_amplitude)), 1e-300))
+
+    @classmethod
+    def of(cls, hb) -> "SweepKernel | None":
+        """The kernel of ``hb``, or None where it does not apply."""
+        if numba is None:
+            return None
+        lo, hi = float(hb.model.u_min), float(hb.model.u_max)
+        span = min(abs(lo), abs(hi))
+        coefficients = force_polynomials(hb.model, span if np.isfinite(span) and span > 0
+                                         else 1.0)
+        return None if coefficients is None else cls(hb, coefficients)
+
+    def run(self, omega: np.ndarray, X: np.ndarray, iters: np.ndarray, start: int,
+            tol: float) -> int:
+        """Sweep on from ``X[start - 1]``: fills ``X[j]``, ``iters[j]`` (in place) for
+        ``j = start, ...`` and returns the first ``j`` it did not take (``K`` when all).
+
+        ``X`` (K, n) float64 C-contiguous, ``iters`` (K,) int64, ``omega`` (K,).
+        """
+        return int(_sweep(X, iters, int(start), np.ascontiguousarray(omega, dtype=float),
+                          *self._args, float(tol), MAX_STEPS))
