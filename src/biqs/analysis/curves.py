@@ -29,7 +29,7 @@ from scipy.optimize import minimize_scalar
 
 from ..errors import ParameterError
 from ..solvers.continuation import Fold, ScaledCurve, correct
-from ..solvers.harmonic_balance import HarmonicBalance, half_peak_to_peak
+from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.stability import is_stable, multipliers
 
 __all__ = ["Peak", "CurveRefiner", "Extremum", "refine_extremum", "QUANTITIES",
@@ -184,8 +184,10 @@ def response_quantities(hb: HarmonicBalance, X: np.ndarray) -> dict[str, np.ndar
     Half peak-to-peak amplitudes ``A_y1``, ``A_y2`` and ``T_d = A_y2 / A_y1``
     (Section 4.4.4), each of shape (P,).
     """
+    from ..design.batch_amplitude import half_peak_to_peak_many   # compiled; same procedure
+
     a, b = hb.split(X)
-    amp1, amp2 = half_peak_to_peak(a, hb.harmonics), half_peak_to_peak(b, hb.harmonics)
+    amp1, amp2 = half_peak_to_peak_many(a, hb.harmonics), half_peak_to_peak_many(b, hb.harmonics)
     with np.errstate(divide="ignore", invalid="ignore"):
         td = amp2 / amp1
     return {"amplitude_y1": amp1, "amplitude_y2": amp2, "transmissibility": td}

@@ -33,6 +33,8 @@ numpy path, which decides it with the full sweep semantics.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from .hb_jacobian import product_tensor
@@ -42,7 +44,7 @@ try:
 except ImportError:              # the numpy path stays available without numba
     numba = None
 
-__all__ = ["SweepKernel", "MAX_STEPS", "force_polynomials"]
+__all__ = ["SweepKernel", "MAX_STEPS", "force_polynomials", "product_entries"]
 
 #: Full Newton steps the kernel takes at one frequency before handing it back.
 MAX_STEPS = 8
@@ -179,7 +181,7 @@ def _sweep(X, iters, start, omega, E, ED, P, GT, Lidx, Lval, d2, f, dc, gc, m1, 
             merit += (R[i] / fs) ** 2
             big = max(big, abs(R[i] / fs))
         it = 0
-        while not big <= tol:
+        while not (big <= tol and np.isfinite(merit)):
             if it >= max_steps or not np.isfinite(merit):
                 return k
             if not _step(x, w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step):
@@ -206,9 +208,30 @@ def _sweep(X, iters, start, omega, E, ED, P, GT, Lidx, Lval, d2, f, dc, gc, m1, 
 
 
 if numba is not None:
-    _jit = numba.njit(cache=True, error_model="numpy")
+    # reassociation lets the compiler vectorise the sums; NaN and inf keep their meaning
+    _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
     _residual, _step = _jit(_residual), _jit(_step)
     _sweep = _jit(_sweep)
+
+
+@lru_cache(maxsize=64)
+def product_entries(harmonics: int) -> tuple[np.ndarray, np.ndarray]:
+    """The nonzero entries of :func:`~biqs.solvers.hb_jacobian.product_tensor` by column.
+
+    ``(rows, values)``, each of shape ``((2N+1)**2, c)`` (``c <= 4``, padded
+    with zeros): entry ``e`` of the AFT Jacobian is
+    ``sum_t spec[rows[e, t]] * values[e, t]`` (built once per order, read-only).
+    """
+    s = 2 * harmonics + 1
+    T = product_tensor(harmonics)
+    count = int(np.max(np.count_nonzero(T, axis=0)))
+    rows = np.zeros((s * s, count), dtype=np.int64)
+    values = np.zeros((s * s, count))
+    for e in range(s * s):
+        nz = np.flatnonzero(T[:, e])
+        rows[e, :nz.size], values[e, :nz.size] = nz, T[nz, e]
+    rows.flags.writeable = values.flags.writeable = False
+    return rows, values
 
 
 def force_polynomials(model, scale: float) -> tuple[np.ndarray, np.ndarray] | None:
@@ -254,14 +277,7 @@ class SweepKernel:
 
     def __init__(self, hb, coefficients: tuple[np.ndarray, np.ndarray]) -> None:
         basis = hb.basis
-        N, s = hb.harmonics, basis.size
-        T = product_tensor(N)                      # (2L, s*s), at most 4 entries a column
-        count = int(np.max(np.count_nonzero(T, axis=0)))
-        idx = np.zeros((s * s, count), dtype=np.int64)
-        val = np.zeros((s * s, count))
-        for e in range(s * s):
-            rows = np.flatnonzero(T[:, e])
-            idx[e, :rows.size], val[e, :rows.size] = rows, T[rows, e]
+        idx, val = product_entries(hb.harmonics)
         c = np.ascontiguousarray
         self.hb = hb
         self._args = (c(basis.synthesis), c(basis.synthesis_derivative), c(basis.projection),

@@ -1,0 +1,49 @@
+"""The compiled sequential sweep agrees with the batched numpy sweep (issue 11, Performance)."""
+
+import numpy as np
+import pytest
+
+import biqs
+from biqs.analysis.sweep import sweep
+from biqs.solvers.harmonic_balance import HarmonicBalance
+from biqs.solvers.hb_sweep_kernel import SweepKernel, force_polynomials
+
+pytest.importorskip("numba")
+
+SOFT = biqs.Params(c=0.02, Cd=0.0)   # lightly damped: the response folds back at F = 0.5
+
+
+def both(model, N, force, omega):
+    hb = HarmonicBalance(model, N, force)
+    assert SweepKernel.of(hb) is not None
+    fast, _ = sweep(hb, omega, "newton", 1e-10)
+    ref, _ = sweep(hb, omega, "newton", 1e-10, compiled=False)
+    return fast, ref
+
+
+@pytest.mark.parametrize("N", [1, 3, 7])
+def test_reference_curve_agrees_with_numpy(N):
+    fast, ref = both(biqs.BIQS(biqs.Params(), form="taylor"), N, 2.0,
+                     np.linspace(0.3, 30.0, 1000))
+    assert np.max(np.abs(fast - ref)) <= 1e-10 * np.max(np.abs(ref))
+
+
+@pytest.mark.parametrize("direction", [1, -1])
+def test_folds_jump_at_the_same_points(direction):
+    omega = np.linspace(4.0, 9.0, 300)[::direction]
+    fast, ref = both(biqs.BIQS(SOFT, form="taylor"), 3, 0.5, omega)
+    amplitude = np.hypot(ref[:, 1] - ref[:, 8], ref[:, 2] - ref[:, 9])
+    jumps = np.flatnonzero(np.abs(np.diff(amplitude)) > 0.1 * np.max(amplitude))
+    assert jumps.size >= 1                         # the design does fold
+    fast_amplitude = np.hypot(fast[:, 1] - fast[:, 8], fast[:, 2] - fast[:, 9])
+    assert np.array_equal(
+        jumps, np.flatnonzero(np.abs(np.diff(fast_amplitude)) > 0.1 * np.max(amplitude)))
+    assert np.max(np.abs(fast - ref)) <= 1e-10 * np.max(np.abs(ref))
+
+
+def test_force_polynomials_of_the_taylor_form_and_none_for_the_exact_form():
+    taylor = biqs.BIQS(biqs.Params(), form="taylor")
+    dc, gc = force_polynomials(taylor, 0.5)
+    assert np.allclose(dc, [float(g) for g in taylor.gammas], rtol=1e-12, atol=0)
+    assert np.allclose(gc[1:], [float(a) for a in taylor.alphas], rtol=1e-12, atol=1e-12)
+    assert force_polynomials(biqs.BIQS(biqs.Params()), 0.5) is None
