@@ -175,8 +175,7 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
 
     def solve(hb_: HarmonicBalance) -> tuple:
         if strategy == "sweep":
-            X_, iters_ = sweep(hb_, omega, solver, tol, on_points=solved)
-            hb_.check_orbit(X_, omega)
+            X_, iters_ = sweep(hb_, omega, solver, tol, on_points=solved)   # orbits checked
             return X_, omega, iters_, (), "ok"
         return follow_path(hb_, omega, tol, ds, ds_max, max_points,
                              (lambda _w: bar.advance(1)) if bar.enabled else None)

@@ -432,7 +432,8 @@ class HarmonicBalance:
 
     def _orbit_u(self, x: np.ndarray) -> np.ndarray:
         a, b = self.split(np.atleast_2d(x))
-        fine = HarmonicBasis(self.harmonics, max(64 * self.harmonics + 1, self.basis.samples))
+        N, M = self.harmonics, self.basis.samples
+        fine = _fine_basis(N) if M <= 64 * N + 1 else HarmonicBasis(N, M)   # built once
         return (a - b) @ fine.synthesis.T
 
     def orbit_inside(self, x: np.ndarray) -> np.ndarray:

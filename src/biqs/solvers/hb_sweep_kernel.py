@@ -214,6 +214,12 @@ if numba is not None:
     _sweep = _jit(_sweep)
 
 
+@lru_cache(maxsize=16)
+def _remembered_polynomials(model, scale: float):
+    """:func:`force_polynomials` of the last few models (by identity)."""
+    return force_polynomials(model, scale)
+
+
 @lru_cache(maxsize=64)
 def product_entries(harmonics: int) -> tuple[np.ndarray, np.ndarray]:
     """The nonzero entries of :func:`~biqs.solvers.hb_jacobian.product_tensor` by column.
@@ -293,8 +299,9 @@ class SweepKernel:
             return None
         lo, hi = float(hb.model.u_min), float(hb.model.u_max)
         span = min(abs(lo), abs(hi))
-        coefficients = force_polynomials(hb.model, span if np.isfinite(span) and span > 0
-                                         else 1.0)
+        scale = span if np.isfinite(span) and span > 0 else 1.0
+        polynomials = force_polynomials if hb.model.__hash__ is None else _remembered_polynomials
+        coefficients = polynomials(hb.model, scale)
         return None if coefficients is None else cls(hb, coefficients)
 
     def run(self, omega: np.ndarray, X: np.ndarray, iters: np.ndarray, start: int,
