@@ -55,8 +55,12 @@ def _linearisation(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray):
     du = omega[:, None] * (cu @ basis.synthesis_derivative.T)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         _, q_u, q_v = hb.model.force_derivatives(u, du)
-    E, P = basis.synthesis, basis.projection
-    return (P * q_u[:, None, :]) @ E, (P * q_v[:, None, :]) @ E
+    # P diag(w) E from the Fourier sums of the weight w (HarmonicBasis.product_tensor)
+    G, s = basis.product_analysis, basis.size
+    Tu = basis.product_tensor[:G.shape[1]]
+    sums = np.stack([q_u, q_v]) @ G
+    Ku, Cu = (sums @ Tu).reshape(2, -1, s, s)
+    return Ku, Cu
 
 
 def _hill_matrices(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray):
