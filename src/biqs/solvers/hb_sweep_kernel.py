@@ -50,11 +50,11 @@ __all__ = ["SweepKernel", "MAX_STEPS", "force_polynomials", "product_entries"]
 MAX_STEPS = 8
 
 
-def _residual(x, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h):  # pragma: no cover
-    """``R`` (2s,) at ``x``; leaves ``g = dQ/du`` and ``h = w dQ/du'`` (M,) on the grid."""
+def _residual(x, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q
+              ):                                             # pragma: no cover - compiled
+    """``R`` (2s,) at ``x``; leaves ``Q``, ``g = dQ/du`` and ``h = w dQ/du'`` (M,) on the grid."""
     M, s = E.shape
     nd, ng = dc.size, gc.size
-    q = np.empty(M)
     for m in range(M):
         u = 0.0
         v = 0.0
@@ -87,11 +87,14 @@ def _residual(x, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h):  # 
         R[s] = gs * (m1 * x[0] + m2 * x[s])
 
 
-def _step(x, w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step):  # pragma: no cover
-    """The relative-motion Newton step ``J^-1 R`` (2s,); False where the kernel cannot take it."""
+def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A1, tot, rhs
+          ):                                                 # pragma: no cover - compiled
+    """The relative-motion Newton step ``J^-1 R`` (2s,); False where the kernel cannot take it.
+
+    ``spec`` (2L,), ``S`` (s, s), ``A1``, ``tot``, ``rhs`` (s,) are work space.
+    """
     L, M = GT.shape
     s = d2.size
-    spec = np.empty(2 * L)
     for p in range(L):
         a = 0.0
         b = 0.0
@@ -109,9 +112,6 @@ def _step(x, w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step):  # pra
                 acc += spec[Lidx[e, t]] * Lval[e, t]
             S[i, j] = acc
     w2 = w * w
-    A1 = np.empty(s)
-    tot = np.empty(s)
-    rhs = np.empty(s)
     for i in range(s):
         a1 = m1 * w2 * d2[i]
         a2 = m2 * w2 * d2[i] + kb
@@ -168,13 +168,16 @@ def _sweep(X, iters, start, omega, E, ED, P, GT, Lidx, Lval, d2, f, dc, gc, m1, 
     """Fill ``X[j]``, ``iters[j]`` for ``j = start, ...`` from ``X[j - 1]``; the first ``j`` not taken."""
     K, n = X.shape
     M = E.shape[0]
+    s = n // 2
     R, Rt, step, xt, x = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    g, h = np.empty(M), np.empty(M)
+    g, h, q = np.empty(M), np.empty(M), np.empty(M)
+    spec, S = np.empty(2 * GT.shape[0]), np.empty((s, s))
+    A1, tot, rhs = np.empty(s), np.empty(s), np.empty(s)
     for k in range(start, K):
         w = omega[k]
         for i in range(n):
             x[i] = X[k - 1, i]
-        _residual(x, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h)
+        _residual(x, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q)
         merit = 0.0
         big = 0.0
         for i in range(n):
@@ -184,11 +187,12 @@ def _sweep(X, iters, start, omega, E, ED, P, GT, Lidx, Lval, d2, f, dc, gc, m1, 
         while not (big <= tol and np.isfinite(merit)):
             if it >= max_steps or not np.isfinite(merit):
                 return k
-            if not _step(x, w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step):
+            if not _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S,
+                         A1, tot, rhs):
                 return k
             for i in range(n):
                 xt[i] = x[i] - step[i]
-            _residual(xt, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, Rt, g, h)
+            _residual(xt, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, Rt, g, h, q)
             trial = 0.0
             big = 0.0
             for i in range(n):
