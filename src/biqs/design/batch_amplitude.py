@@ -22,16 +22,21 @@ __all__ = ["half_peak_to_peak_many"]
 _POLISH_STEPS, _POLISH_CLIP = 6, 0.05
 
 
-def _kernel(c, S, phases, N, out):                         # pragma: no cover - compiled
+def _kernel(c, ST, phases, N, out):                        # pragma: no cover - compiled
     R, n = c.shape
-    M = S.shape[0]
+    M = ST.shape[1]
+    values = np.empty(M)
     for r in range(R):
         imax, imin = 0, 0
         vmax, vmin = -np.inf, np.inf
         for m in range(M):
-            v = 0.0
-            for j in range(n):
-                v += c[r, j] * S[m, j]
+            values[m] = 0.0
+        for j in range(n):            # the samples together (vector instructions), each
+            cj = c[r, j]              # summed over j in the same order as a dot product
+            for m in range(M):
+                values[m] += cj * ST[j, m]
+        for m in range(M):
+            v = values[m]
             if v > vmax:             # the first extreme sample, as numpy's argmax / argmin
                 vmax, imax = v, m
             if v < vmin:
@@ -78,6 +83,6 @@ def half_peak_to_peak_many(coefficients: np.ndarray, harmonics: int) -> np.ndarr
     basis = HarmonicBasis(harmonics, 64 * harmonics + 1)
     flat = np.ascontiguousarray(c.reshape(-1, c.shape[-1]))
     out = np.empty(flat.shape[0])
-    _compiled(flat, np.ascontiguousarray(basis.synthesis), np.ascontiguousarray(basis.phases),
+    _compiled(flat, np.ascontiguousarray(basis.synthesis.T), np.ascontiguousarray(basis.phases),
               int(harmonics), out)
     return out.reshape(c.shape[:-1])
