@@ -50,19 +50,25 @@ __all__ = ["SweepKernel", "MAX_STEPS", "force_polynomials", "product_entries"]
 MAX_STEPS = 8
 
 
-def _residual(x, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q
+def _residual(x, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q, us, vs
               ):                                             # pragma: no cover - compiled
-    """``R`` (2s,) at ``x``; leaves ``Q``, ``g = dQ/du`` and ``h = w dQ/du'`` (M,) on the grid."""
-    M, s = E.shape
+    """``R`` (2s,) at ``x``; leaves ``Q``, ``g = dQ/du`` and ``h = w dQ/du'`` (M,) on the grid.
+
+    ``ET = E^T``, ``EDT = (E D1)^T`` (s, M); ``us``, ``vs`` (M,) work space.
+    """
+    s, M = ET.shape
     nd, ng = dc.size, gc.size
     for m in range(M):
-        u = 0.0
-        v = 0.0
-        for j in range(s):
-            c = x[j] - x[s + j]
-            u += E[m, j] * c
-            v += ED[m, j] * c
-        v *= w
+        us[m] = 0.0
+        vs[m] = 0.0
+    for j in range(s):                       # all samples at once (vector instructions)
+        c = x[j] - x[s + j]
+        for m in range(M):
+            us[m] += ET[j, m] * c
+            vs[m] += EDT[j, m] * c
+    for m in range(M):
+        u = us[m]
+        v = w * vs[m]
         D = dc[nd - 1]
         dD = 0.0
         for i in range(nd - 2, -1, -1):
@@ -163,21 +169,21 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
     return True
 
 
-def _sweep(X, iters, start, omega, E, ED, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb,
+def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb,
            free, gs, fs, tol, max_steps):                    # pragma: no cover - compiled
     """Fill ``X[j]``, ``iters[j]`` for ``j = start, ...`` from ``X[j - 1]``; the first ``j`` not taken."""
     K, n = X.shape
-    M = E.shape[0]
+    M = ET.shape[1]
     s = n // 2
     R, Rt, step, xt, x = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    g, h, q = np.empty(M), np.empty(M), np.empty(M)
+    g, h, q, us, vs = np.empty(M), np.empty(M), np.empty(M), np.empty(M), np.empty(M)
     spec, S = np.empty(2 * GT.shape[0]), np.empty((s, s))
     A1, tot, rhs = np.empty(s), np.empty(s), np.empty(s)
     for k in range(start, K):
         w = omega[k]
         for i in range(n):
             x[i] = X[k - 1, i]
-        _residual(x, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q)
+        _residual(x, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q, us, vs)
         merit = 0.0
         big = 0.0
         for i in range(n):
@@ -192,7 +198,7 @@ def _sweep(X, iters, start, omega, E, ED, P, GT, Lidx, Lval, d2, f, dc, gc, m1, 
                 return k
             for i in range(n):
                 xt[i] = x[i] - step[i]
-            _residual(xt, w, E, ED, P, d2, f, dc, gc, m1, m2, kb, free, gs, Rt, g, h, q)
+            _residual(xt, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, Rt, g, h, q, us, vs)
             trial = 0.0
             big = 0.0
             for i in range(n):
@@ -290,7 +296,7 @@ class SweepKernel:
         idx, val = product_entries(hb.harmonics)
         c = np.ascontiguousarray
         self.hb = hb
-        self._args = (c(basis.synthesis), c(basis.synthesis_derivative), c(basis.projection),
+        self._args = (c(basis.synthesis.T), c(basis.synthesis_derivative.T), c(basis.projection),
                       c(basis.product_analysis.T), idx, val, c(basis.derivative2_diagonal),
                       c(hb.forcing(), dtype=float), coefficients[0], coefficients[1],
                       hb.m1, hb.m2, hb.kb, bool(hb.free), float(hb.gauge_scale),
