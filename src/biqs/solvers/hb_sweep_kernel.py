@@ -285,10 +285,19 @@ def force_polynomials(model, scale: float) -> tuple[np.ndarray, np.ndarray] | No
 
 
 class SweepKernel:
-    """The compiled sequential sweep of one :class:`HarmonicBalance`.
+    """The compiled sequential sweep of one
+    :class:`~biqs.solvers.harmonic_balance.HarmonicBalance`.
 
     Build it with :meth:`of`, which returns None where the kernel does not
-    apply (no numba, or a force that is not a polynomial).
+    apply (no numba, or a force that is not a polynomial: the exact BIQS
+    keeps the numpy path).
+
+    Parameters
+    ----------
+    hb : HarmonicBalance
+        The HB equations (order ``N``, AFT grid, masses, gauge, forcing).
+    coefficients : tuple of two ndarray
+        ``D`` and ``G`` in ascending powers of ``u`` (:func:`force_polynomials`).
     """
 
     def __init__(self, hb, coefficients: tuple[np.ndarray, np.ndarray]) -> None:
