@@ -47,3 +47,10 @@ def test_force_polynomials_of_the_taylor_form_and_none_for_the_exact_form():
     assert np.allclose(dc, [float(g) for g in taylor.gammas], rtol=1e-12, atol=0)
     assert np.allclose(gc[1:], [float(a) for a in taylor.alphas], rtol=1e-12, atol=1e-12)
     assert force_polynomials(biqs.BIQS(biqs.Params()), 0.5) is None
+
+
+def test_grounded_platform_agrees_with_numpy():
+    """``kb > 0``: no gauge row, and the rigid-body resonance is the numpy path's."""
+    fast, ref = both(biqs.BIQS(SOFT.replace(kb=300.0), form="taylor"), 3, 0.5,
+                     np.linspace(0.5, 12.0, 300))
+    assert np.max(np.abs(fast - ref)) <= 1e-10 * np.max(np.abs(ref))
