@@ -22,17 +22,13 @@ compiled loop: per frequency, Newton from the previous solution with
   (the common motion eliminated, Gaussian elimination with partial pivoting
   on the ``2N + 1`` relative coefficients).
 
-The first step at a frequency is Newton's from the previous solution, the
-step :func:`~biqs.solvers.nonlinear.newton` takes from there; the later steps
-reuse its factors (chord steps, :data:`CHORD_CONTRACTION`).  A point is
-accepted only where every step is taken in full (the sufficient decrease of
-``newton``'s line search holds at ``lam = 1``), each chord step shrinks the
-residual four-fold and the point converges within :data:`MAX_STEPS` steps:
-the iterates then stay in the quadratic basin of the solution ``newton``
-reaches from the same start, and land on it (to the tolerance).  Anywhere else
-(a backtrack, a fold, a rigid-body resonance with ``kb > 0``, a non-finite
-value) the kernel stops and hands the point back to the numpy path, which
-decides it with the full sweep semantics.
+It accepts a point only where Newton takes full steps (the sufficient
+decrease of :func:`~biqs.solvers.nonlinear.newton`'s line search holds at
+``lam = 1``) and converges within :data:`MAX_STEPS` steps: there
+``newton`` from the same start takes the same steps and lands on the same
+solution.  Anywhere else (a backtrack, a fold, a rigid-body resonance with
+``kb > 0``, a non-finite value) it stops and hands the point back to the
+numpy path, which decides it with the full sweep semantics.
 """
 
 from __future__ import annotations
@@ -48,13 +44,10 @@ try:
 except ImportError:              # the numpy path stays available without numba
     numba = None
 
-__all__ = ["SweepKernel", "MAX_STEPS", "CHORD_CONTRACTION", "force_polynomials", "product_entries"]
+__all__ = ["SweepKernel", "MAX_STEPS", "force_polynomials", "product_entries"]
 
-#: Steps the kernel takes at one frequency before handing it back.
+#: Full Newton steps the kernel takes at one frequency before handing it back.
 MAX_STEPS = 8
-#: After the first (Newton) step, each step reuses its factors (a chord step) and must
-#: bring the squared residual down by this factor (four-fold in the residual).
-CHORD_CONTRACTION = 1.0 / 16
 
 
 def _residual(x, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q, us, vs
@@ -100,12 +93,11 @@ def _residual(x, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q,
         R[s] = gs * (m1 * x[0] + m2 * x[s])
 
 
-def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A1, tot, rhs,
-          piv):                                              # pragma: no cover - compiled
+def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A1, tot, rhs
+          ):                                                 # pragma: no cover - compiled
     """The relative-motion Newton step ``J^-1 R`` (2s,); False where the kernel cannot take it.
 
-    ``spec`` (2L,), ``S`` (s, s), ``A1``, ``tot``, ``rhs`` (s,) are work space;
-    ``S`` and ``piv`` (s,) keep the LU factors for :func:`_chord`.
+    ``spec`` (2L,), ``S`` (s, s), ``A1``, ``tot``, ``rhs`` (s,) are work space.
     """
     L, M = GT.shape
     s = d2.size
@@ -117,6 +109,7 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
             b += GT[p, m] * h[m]
         spec[p] = a
         spec[L + p] = b
+    S = np.empty((s, s))
     for i in range(s):
         for j in range(s):
             e = i * s + j
@@ -148,7 +141,6 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
                 big, p = abs(S[i, k]), i
         if not big > 0.0:
             return False
-        piv[k] = p
         if p != k:
             for j in range(s):
                 S[k, j], S[p, j] = S[p, j], S[k, j]
@@ -158,13 +150,6 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
             for j in range(k + 1, s):
                 S[i, j] -= fct * S[k, j]
             rhs[i] -= fct * rhs[k]
-            S[i, k] = fct
-    return _finish_step(R, S, A1, tot, rhs, m1, m2, free, gs, step)
-
-
-def _finish_step(R, S, A1, tot, rhs, m1, m2, free, gs, step):  # pragma: no cover - compiled
-    """Back substitution of the eliminated ``rhs`` and the common motion: ``step`` (2s,)."""
-    s = rhs.size
     for k in range(s - 1, -1, -1):
         acc = rhs[k]
         for j in range(k + 1, s):
@@ -184,26 +169,6 @@ def _finish_step(R, S, A1, tot, rhs, m1, m2, free, gs, step):  # pragma: no cove
     return True
 
 
-def _chord(w, R, d2, m1, m2, kb, free, gs, step, S, A1, tot, rhs, piv
-           ):                                                # pragma: no cover - compiled
-    """The step ``J0^-1 R`` with the factors :func:`_step` left (``J0`` of the first step)."""
-    s = d2.size
-    w2 = w * w
-    for i in range(s):
-        if free and i == 0:
-            rhs[i] = R[i]
-        else:
-            a2 = m2 * w2 * d2[i] + kb
-            rhs[i] = (a2 * R[i] - A1[i] * R[s + i]) / tot[i]
-    for k in range(s):
-        p = piv[k]
-        rhs[k], rhs[p] = rhs[p], rhs[k]
-    for k in range(s):
-        for i in range(k + 1, s):
-            rhs[i] -= S[i, k] * rhs[k]
-    return _finish_step(R, S, A1, tot, rhs, m1, m2, free, gs, step)
-
-
 def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb,
            free, gs, fs, tol, max_steps):                    # pragma: no cover - compiled
     """Fill ``X[j]``, ``iters[j]`` for ``j = start, ...`` from ``X[j - 1]``; the first ``j`` not taken."""
@@ -214,7 +179,6 @@ def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1
     g, h, q, us, vs = np.empty(M), np.empty(M), np.empty(M), np.empty(M), np.empty(M)
     spec, S = np.empty(2 * GT.shape[0]), np.empty((s, s))
     A1, tot, rhs = np.empty(s), np.empty(s), np.empty(s)
-    piv = np.empty(s, dtype=np.int64)
     for k in range(start, K):
         w = omega[k]
         for i in range(n):
@@ -229,12 +193,8 @@ def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1
         while not (big <= tol and np.isfinite(merit)):
             if it >= max_steps or not np.isfinite(merit):
                 return k
-            if it == 0:
-                ok = _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S,
-                           A1, tot, rhs, piv)
-            else:
-                ok = _chord(w, R, d2, m1, m2, kb, free, gs, step, S, A1, tot, rhs, piv)
-            if not ok:
+            if not _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S,
+                         A1, tot, rhs):
                 return k
             for i in range(n):
                 xt[i] = x[i] - step[i]
@@ -246,8 +206,6 @@ def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1
                 big = max(big, abs(Rt[i] / fs))
             if not (np.isfinite(trial) and trial <= (1.0 - 1e-4) * merit):
                 return k                         # newton would backtrack here
-            if it > 0 and not trial <= CHORD_CONTRACTION * merit:
-                return k                         # not in the first step's quadratic basin
             for i in range(n):
                 x[i] = xt[i]
                 R[i] = Rt[i]
@@ -262,8 +220,7 @@ def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1
 if numba is not None:
     # reassociation lets the compiler vectorise the sums; NaN and inf keep their meaning
     _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
-    _residual, _finish_step = _jit(_residual), _jit(_finish_step)
-    _step, _chord = _jit(_step), _jit(_chord)
+    _residual, _step = _jit(_residual), _jit(_step)
     _sweep = _jit(_sweep)
 
 
