@@ -173,7 +173,7 @@ def test_batched_force_homotopy_is_the_single_design_one(force):
 
 @pytest.mark.parametrize("harmonics", [1, 3, 5])
 def test_compiled_amplitudes_are_half_peak_to_peak(harmonics):
-    from biqs.design.batch_amplitude import half_peak_to_peak_many
+    from biqs.solvers.hb_amplitude import half_peak_to_peak_many
     from biqs.solvers.harmonic_balance import half_peak_to_peak
     rng = np.random.default_rng(harmonics)
     c = rng.normal(size=(30, 4, 2 * harmonics + 1)) / (1 + np.arange(2 * harmonics + 1))

@@ -184,7 +184,7 @@ def response_quantities(hb: HarmonicBalance, X: np.ndarray) -> dict[str, np.ndar
     Half peak-to-peak amplitudes ``A_y1``, ``A_y2`` and ``T_d = A_y2 / A_y1``
     (Section 4.4.4), each of shape (P,).
     """
-    from ..design.batch_amplitude import half_peak_to_peak_many   # compiled; same procedure
+    from ..solvers.hb_amplitude import half_peak_to_peak_many     # compiled; same procedure
 
     a, b = hb.split(X)
     amp1, amp2 = half_peak_to_peak_many(a, hb.harmonics), half_peak_to_peak_many(b, hb.harmonics)

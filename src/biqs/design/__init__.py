@@ -11,8 +11,8 @@
   (HB equations of many designs), :mod:`~biqs.design.batch_force` (the exact
   force, compiled), :mod:`~biqs.design.batch_newton` (Newton on them,
   compiled), :mod:`~biqs.design.batch_sweep` (sweeps),
-  :mod:`~biqs.design.batch_refine` (refined maxima),
-  :mod:`~biqs.design.batch_amplitude` (the curves' amplitudes, compiled) and
+  :mod:`~biqs.design.batch_refine` (refined maxima, with the curves' amplitudes
+  compiled in :mod:`~biqs.solvers.hb_amplitude`) and
   :mod:`~biqs.design.batch_periodic` (a chunk's metrics).
 * :mod:`biqs.design.space` — :class:`DesignSpace`: which designs, chunk by chunk.
 * :mod:`biqs.design.config` — :class:`StudyConfig` and its TOML file.

@@ -25,7 +25,7 @@ import numpy as np
 
 from ..analysis.curves import JUMP_FRACTION, PROBE_RESIDUAL
 from ..solvers.nonlinear import newton
-from .batch_amplitude import half_peak_to_peak_many
+from ..solvers.hb_amplitude import half_peak_to_peak_many
 from .batch_hb import BatchHarmonicBalance
 from .batch_newton import compiled_newton
 

@@ -14,8 +14,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..solvers.harmonic_balance import HarmonicBasis, half_peak_to_peak
-from .batch_force import numba
+from .harmonic_balance import HarmonicBasis, half_peak_to_peak
+
+try:
+    import numba
+except ImportError:              # the numpy path stays available without numba
+    numba = None
 
 __all__ = ["half_peak_to_peak_many"]
 
