@@ -38,6 +38,7 @@ from .hb_jacobian import relative_newton_step
 __all__ = ["HarmonicBasis", "HarmonicBalance", "Evaluation", "default_samples", "half_peak_to_peak"]
 
 
+@dataclass(frozen=True)
 class Evaluation:
     """The HB equations at ``K`` points: what :meth:`HarmonicBalance.evaluate` returns.
 
@@ -56,7 +57,6 @@ class Evaluation:
     d_omega: np.ndarray | None = None
 
 
-@dataclass(frozen=True)
 class HarmonicBalance:
     """HB equations of an isolator under ``F(t) = A cos(w t)`` or a multi-tone force.
 
