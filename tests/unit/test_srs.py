@@ -52,6 +52,35 @@ def test_half_sine_srs_matches_direct_integration(fn):
     assert s.pseudo_velocity[0] == pytest.approx(pv, rel=5e-3)
 
 
+def undamped_half_sine_srs(fn, duration=T, peak=1.0):
+    """The classical closed form: maximax absolute acceleration of an undamped SDOF
+    (natural frequency ``fn``) on a base half-sine ``peak sin(pi t / duration)``.
+
+    With ``beta = omega / Omega`` (``Omega = pi / duration``), from rest,
+    during the pulse ``a(t) = peak beta^2 / (beta^2 - 1) [sin(Omega t) -
+    sin(beta Omega t) / beta]``; after it a free vibration whose acceleration
+    amplitude follows from ``a`` and ``da/dt`` at the pulse's end.
+    """
+    omega, big_omega = 2 * math.pi * fn, math.pi / duration
+    beta = omega / big_omega
+    gain = peak * beta ** 2 / (beta ** 2 - 1)
+    t = np.linspace(0.0, duration, 200001)
+    primary = np.max(np.abs(gain * (np.sin(big_omega * t) - np.sin(omega * t) / beta)))
+    acc_end = gain * (math.sin(math.pi) - math.sin(beta * math.pi) / beta)
+    jerk_end = gain * big_omega * (math.cos(math.pi) - math.cos(beta * math.pi))
+    residual = math.hypot(acc_end, jerk_end / omega)
+    return max(primary, residual)
+
+
+@pytest.mark.parametrize("fn", [3.0, 20.0, 40.0, 100.0, 300.0])
+def test_half_sine_srs_matches_the_undamped_closed_form(fn):
+    """biqs.srs with a negligible damping (Q = 1e5) against the classical closed form."""
+    dt = T / 400
+    t = np.arange(0, T + dt / 2, dt)
+    s = srs(half_sine(t), dt, [fn], q=1e5)
+    assert s.srs[0] == pytest.approx(undamped_half_sine_srs(fn), rel=2e-4)   # measured <= 6e-5
+
+
 def test_srs_limits():
     dt = T / 400
     t = np.arange(0, T + dt / 2, dt)
