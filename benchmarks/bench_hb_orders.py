@@ -26,6 +26,8 @@ import biqs
 from biqs.analysis.frequency_response import frequency_response
 from biqs.solvers.harmonic_balance import HarmonicBalance, half_peak_to_peak
 
+from bench_frf import best_time   # the one timer of the HB benchmarks (benchmarks/ is on the path)
+
 OMEGA = np.linspace(0.3, 30.0, 1000)
 FORCE = 2.0
 ORDERS = tuple(range(1, 8))
@@ -86,16 +88,6 @@ def baseline_sweep(p: biqs.Params, N: int, omega: np.ndarray) -> tuple[np.ndarra
         solutions[k] = x
     # the amplitude (half peak-to-peak of y1) of every solution at once, as biqs computes it
     return half_peak_to_peak(solutions[:, :s], N), total
-
-
-def best_time(call, repeats: int) -> float:
-    """The shortest of ``repeats`` wall-clock times of ``call()`` (seconds)."""
-    best = np.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        call()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def orders(p: biqs.Params) -> dict:
