@@ -88,7 +88,7 @@ def test_hill_agrees_with_rk4_floquet_through_a_period_doubling():
 
 @pytest.mark.parametrize("case", ["sweep", "folds", "folds-kb", "period-doubling"])
 def test_followed_exponents_are_the_full_computation(case, monkeypatch):
-    """Hill's exponents followed by Newton between anchors equal the full eigenvalues."""
+    """Hill's exponents followed from orbit to orbit equal the full eigenvalues."""
     from biqs.solvers import stability
 
     from .test_bifurcations import HELMHOLTZ
@@ -102,10 +102,21 @@ def test_followed_exponents_are_the_full_computation(case, monkeypatch):
     hb = HarmonicBalance(model, N, force)
     full = hill_exponents(hb, f.coefficients, f.omega, tracked=False)
     rows = []
-    eigenvalues = stability._eigenvalues
-    monkeypatch.setattr(stability, "_eigenvalues",
-                        lambda L0, L1, m: rows.append(L0.shape[0]) or eigenvalues(L0, L1, m))
+    eigenpairs = stability._eigenpairs
+    monkeypatch.setattr(stability, "_eigenpairs",
+                        lambda L0, L1, m: rows.append(L0.shape[0]) or eigenpairs(L0, L1, m))
     followed = hill_exponents(hb, f.coefficients, f.omega)
-    if case == "sweep":                       # most orbits were followed (not near resonance)
-        assert sum(rows) < 0.6 * f.omega.size
+    assert sum(rows) < 0.05 * f.omega.size   # nearly every orbit was followed
     assert np.max(np.abs(followed - full) / np.maximum(np.abs(full), 1.0)) < 1e-10
+
+
+def test_centred_members_agree_with_rk4_at_low_frequency():
+    """Below w_n / N the member of smallest |Im| is an edge copy of its family (truncated
+    harmonics); the centred one keeps the RK4 multipliers (HB5, w = 0.5..2)."""
+    model = biqs.BIQS(biqs.Params(), form="taylor")
+    omega = np.linspace(0.5, 2.0, 12)
+    f = frequency_response(model, omega, 2.0, harmonics=5, stability=None)
+    hb = HarmonicBalance(model, 5, 2.0)
+    rk4 = floquet_multipliers(hb, f.coefficients, f.omega, steps=4000)
+    hill = hill_multipliers(hb, f.coefficients, f.omega)
+    assert np.max(_matched_distance(hill, rk4)) < 1e-7

@@ -11,11 +11,17 @@ Section 3.2), one per :data:`STABILITY_METHODS` entry:
   ``L1 = 2 w M D1 + C`` (``C`` the AFT projection of ``dQ/du'``) and ``L2 = M``.
   Of its ``2 d (2N+1)`` eigenvalues, ``d`` are the Floquet exponents, one per
   family ``lambda + i k w`` (the truncated Hill matrix holds ``2N+1`` copies of
-  each, the central ones accurate): the smallest ``|Im lambda|`` (the
-  imaginary-part criterion), one member per family.  ``mu = exp(lambda T)``.
-  Along a curve the eigenvalues are computed in full at every
-  :data:`ANCHOR_STRIDE`-th orbit and followed by Newton on the Hill problem
-  between (where that is certain; elsewhere in full): the same exponents
+  each, the central ones accurate): the member whose eigenvector is centred
+  on the harmonic 0 (the symmetric-eigenvector criterion of Guillot et al.
+  2020, :func:`~biqs.solvers.hill_kernel.centroid`), one member per family,
+  reported as the member of the strip ``|Im| <= w/2``.  ``mu = exp(lambda T)``.
+  The member of smallest ``|Im|`` (the imaginary-part criterion) is the same
+  one except below ``w_n / N``, where the truncated harmonics make it an edge
+  copy (at HB5, ``w = 1``: multipliers off by ``1e-5``; centred: ``4e-9``).
+  Along a curve the exponents are followed from orbit to orbit
+  (:func:`~biqs.solvers.hill_kernel.follow`: Newton on Hill's problem, Muller
+  on its determinant where two exponents collide) and computed in full only
+  at the first orbit and where following is not certain: the same exponents
   at a fraction of the cost.
 * ``"floquet"`` (:func:`floquet_multipliers`, the reference): the monodromy matrix
   from the variational equations ``x' = A(t) x`` (``A`` the Jacobian of Eq. (18)
@@ -37,6 +43,7 @@ from ..errors import ParameterError
 from ..models.equations import CentreOfMass, tangent_matrix
 from .blas import one_blas_thread
 from .harmonic_balance import HarmonicBalance, HarmonicBasis
+from .hill_kernel import available, follow
 from .rk import RK4
 
 __all__ = ["floquet_multipliers", "hill_exponents", "hill_multipliers", "multipliers",
@@ -46,8 +53,8 @@ __all__ = ["floquet_multipliers", "hill_exponents", "hill_multipliers", "multipl
 STABILITY_METHODS = ("hill", "floquet")
 
 
-def _linearisation(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray):
-    """``(Ku, Cu)`` (K, s, s): AFT projections of ``dQ/du`` and ``dQ/du'`` along the orbits."""
+def _fourier_sums(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """``[q_u, q_v] @ G`` (2, K, 4N+1): harmonics ``0..2N`` of ``dQ/du``, ``dQ/du'`` per orbit."""
     basis = hb.basis
     a, b = hb.split(x)
     cu = a - b
@@ -55,11 +62,16 @@ def _linearisation(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray):
     du = omega[:, None] * (cu @ basis.synthesis_derivative.T)
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         _, q_u, q_v = hb.model.force_derivatives(u, du)
+    return np.stack([q_u, q_v]) @ basis.product_analysis
+
+
+def _linearisation(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray):
+    """``(Ku, Cu)`` (K, s, s): AFT projections of ``dQ/du`` and ``dQ/du'`` along the orbits."""
     # P diag(w) E from the Fourier sums of the weight w (HarmonicBasis.product_tensor)
+    basis = hb.basis
     G, s = basis.product_analysis, basis.size
     Tu = basis.product_tensor[:G.shape[1]]
-    sums = np.stack([q_u, q_v]) @ G
-    Ku, Cu = (sums @ Tu).reshape(2, -1, s, s)
+    Ku, Cu = (_fourier_sums(hb, x, omega) @ Tu).reshape(2, -1, s, s)
     return Ku, Cu
 
 
@@ -102,17 +114,22 @@ SAME_FAMILY = 1e-7
 SAME_FAMILY_TURNS = 1e-4
 
 
-def _select(lam: np.ndarray, omega: np.ndarray, d: int) -> np.ndarray:
-    """The ``d`` Floquet exponents (K, d) among the Hill eigenvalues ``lam`` (K, m).
+def _select(lam: np.ndarray, kappa: np.ndarray, omega: np.ndarray, d: int
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """The ``d`` Floquet exponents (K, d) among the Hill eigenvalues ``lam`` (K, m), and their
+    columns (K, d).
 
-    Candidates in order of ``|Im lambda|`` (the family member in the strip
-    ``|Im| <= w / 2``); a candidate of a family already chosen (``lambda`` and
-    ``lambda + i w`` when a real multiplier is negative) is passed over.
+    Candidates in order of ``|kappa|`` (the centroid of each eigenvector,
+    :func:`~biqs.solvers.hill_kernel.centroid`: the family member whose
+    eigenvector is centred on the harmonic 0); a candidate of a family
+    already chosen (``lambda`` and ``lambda + i w`` when a real multiplier is
+    negative: both have ``|kappa| = 1/2``) is passed over.
     """
     K, m = lam.shape
-    order = np.argsort(np.abs(lam.imag), axis=1, kind="stable")
+    order = np.argsort(np.abs(kappa), axis=1, kind="stable")
     cand = np.take_along_axis(lam, order, axis=1)
     chosen = np.zeros((K, d), dtype=complex)
+    columns = np.zeros((K, d), dtype=int)
     count = np.zeros(K, dtype=int)
     rows = np.arange(K)
     w = omega[:, None]
@@ -125,8 +142,89 @@ def _select(lam: np.ndarray, omega: np.ndarray, d: int) -> np.ndarray:
                 & (np.abs(np.round(turns)) >= 1) & (np.arange(d)[None, :] < count[:, None]))
         take = (count < d) & ~np.any(same, axis=1)
         chosen[rows[take], count[take]] = c[take]
+        columns[rows[take], count[take]] = order[take, j]
         count += take
-    return chosen
+        if np.all(count == d):
+            break
+    return chosen, columns
+
+
+def _eigenpairs(L0: np.ndarray, L1: np.ndarray, m: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """All eigenvalues (K, 2 d') of ``L0 + lambda L1 + lambda**2 diag(m)`` (companion form)
+    and their eigenvectors ``q`` (K, d', 2 d')."""
+    K, dq = L0.shape[0], L0.shape[1]
+    companion = np.zeros((K, 2 * dq, 2 * dq))
+    companion[:, :dq, dq:] = np.eye(dq)
+    companion[:, dq:, :dq] = -L0 / m[:, None]
+    companion[:, dq:, dq:] = -L1 / m[:, None]
+    with np.errstate(invalid="ignore", over="ignore"):
+        if not np.all(np.isfinite(companion)):
+            bad = ~np.all(np.isfinite(companion), axis=(1, 2))
+            companion[bad] = 0.0
+            lam, vec = np.linalg.eig(companion)
+            lam[bad], vec[bad] = np.nan, np.nan
+        else:
+            lam, vec = np.linalg.eig(companion)
+    return lam, vec[:, :dq, :]
+
+
+def _full(L0: np.ndarray, L1: np.ndarray, m: np.ndarray, omega: np.ndarray, d: int,
+          harmonics: int) -> tuple[np.ndarray, np.ndarray]:
+    """The centred exponents (K, d) from all eigenvalues, and their eigenvectors (K, d, d')."""
+    lam, vec = _eigenpairs(L0, L1, m)
+    kappa = _centroids(vec, harmonics)
+    chosen, columns = _select(lam, kappa, omega, d)
+    vectors = np.take_along_axis(vec, columns[:, None, :], axis=2).transpose(0, 2, 1)
+    return chosen, np.ascontiguousarray(vectors)
+
+
+def _centroids(vec: np.ndarray, harmonics: int) -> np.ndarray:
+    """:func:`~biqs.solvers.hill_kernel.centroid` of every eigenvector ``vec`` (K, d', m)."""
+    K, dq, m = vec.shape
+    s = 2 * harmonics + 1
+    q = vec.reshape(K, dq // s, s, m)
+    a, b = q[:, :, 1::2], q[:, :, 2::2]
+    plus = 0.25 * np.abs(a - 1j * b) ** 2
+    minus = 0.25 * np.abs(a + 1j * b) ** 2
+    k = np.arange(1, harmonics + 1)[None, None, :, None]
+    num = np.sum(k * (plus - minus), axis=(1, 2))
+    den = np.sum(np.abs(q[:, :, 0]) ** 2, axis=1) + np.sum(plus + minus, axis=(1, 2))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(den > 0, num / den, 0.0)
+
+
+def _pairs(lam: np.ndarray, omega: float) -> np.ndarray:
+    """``pair[i] = j`` (d,) when ``lam[j]`` is the conjugate of ``lam[i]`` (a complex pair)."""
+    d = lam.size
+    pair = np.full(d, -1, dtype=np.int64)
+    for i in range(d):
+        for j in range(i + 1, d):
+            scale = max(abs(lam[i]), omega)
+            if (pair[i] < 0 and pair[j] < 0 and abs(lam[j] - np.conj(lam[i])) <= 1e-12 * scale
+                    and abs(lam[i].imag) > SAME_FAMILY_TURNS * omega):
+                pair[i], pair[j] = j, i
+    return pair
+
+
+def _canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """The same exponents (K, d) as the members of the strip ``|Im| <= w/2`` (equal
+    multipliers), ``Im >= 0`` for a lone member at the strip's edge (a negative real
+    multiplier), sorted by real part (largest first), then imaginary part."""
+    w = omega[:, None]
+    out = lam - 1j * w * np.round(lam.imag / w)
+    edge = np.abs(np.abs(out.imag) / w - 0.5) <= SAME_FAMILY_TURNS
+    if edge.any():
+        partner = np.zeros(lam.shape, dtype=bool)
+        for i in range(lam.shape[1]):
+            scale = np.maximum(np.abs(lam[:, i]), omega)
+            close = np.abs(lam - np.conj(lam[:, i:i + 1])) <= 1e-12 * scale[:, None]
+            close[:, i] = False
+            partner[:, i] = np.any(close, axis=1)
+        flip = edge & ~partner
+        out[flip] = out[flip].real + 1j * np.abs(out[flip].imag)
+    order = np.lexsort((-out.imag, -out.real), axis=-1)
+    return np.take_along_axis(out, order, axis=1)
 
 
 @one_blas_thread()
@@ -134,137 +232,39 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
                    tracked: bool = True) -> np.ndarray:
     """Floquet exponents ``lambda`` (K, d) of the HB orbits ``x`` (K, n) at ``omega`` (K,).
 
-    ``d = 2`` for ``kb = 0`` (relative motion), 4 otherwise; sorted by real part,
-    largest first.  See the module docstring for the selection.  With
-    ``tracked`` (default) the Hill eigenvalues of a batch of neighbouring
-    orbits (a curve) are computed in full only at every :data:`ANCHOR_STRIDE`-th
-    orbit; between, each exponent is followed by Newton on the Hill problem
-    (:func:`_follow`), and every orbit where that is not certain gets the full
-    computation (``tracked=False`` everywhere; the two agree to rounding).
+    ``d = 2`` for ``kb = 0`` (relative motion), 4 otherwise.  Each is the
+    eigenvalue of Hill's problem whose eigenvector is centred on the harmonic
+    0 (:func:`~biqs.solvers.hill_kernel.centroid`), reported as the member of
+    its family ``lambda + i k w`` in the strip ``|Im| <= w/2`` (the same
+    multiplier); sorted by real part, largest first.  With ``tracked``
+    (default, and numba) the exponents of a batch of neighbouring orbits (a
+    curve) are followed from orbit to orbit
+    (:func:`~biqs.solvers.hill_kernel.follow`) and computed in full only where
+    following is not certain; ``tracked=False`` computes every orbit in full.
+    The two agree to rounding (tested).
     """
     x = np.atleast_2d(np.asarray(x, dtype=float))
-    omega = np.broadcast_to(np.asarray(omega, dtype=float), x.shape[:1])
-    L0, L1, m = _hill_matrices(hb, x, omega)
+    omega = np.ascontiguousarray(np.broadcast_to(np.asarray(omega, dtype=float), x.shape[:1]))
     d = 2 if hb.free else 4
-    if tracked and omega.size > 2 * ANCHOR_STRIDE:
-        chosen = _follow(L0, L1, m, omega, d)
-    else:
-        chosen = _select(_eigenvalues(L0, L1, m), omega, d)
-    order = np.argsort(-chosen.real, axis=1, kind="stable")
-    return np.take_along_axis(chosen, order, axis=1)
-
-
-#: Hill's eigenvalues are computed in full at every ``ANCHOR_STRIDE``-th orbit of a curve.
-ANCHOR_STRIDE = 8
-#: A followed exponent is kept when it lies closer to its anchors' interpolated value than
-#: this fraction of its anchors' distance to their other eigenvalues ...
-TRACK_GAP_FRACTION = 0.25
-#: ... and Newton's last correction is below this (relative to ``max(|lambda|, w)``).
-TRACK_TOL = 1e-12
-#: Newton iterations on the Hill problem from the interpolated exponent.
-TRACK_ITERATIONS = 3
-
-
-def _eigenvalues(L0: np.ndarray, L1: np.ndarray, m: np.ndarray) -> np.ndarray:
-    """All eigenvalues (K, 2 d') of ``L0 + lambda L1 + lambda**2 diag(m)`` (companion form)."""
-    K, dq = L0.shape[0], L0.shape[1]
-    companion = np.zeros((K, 2 * dq, 2 * dq))
-    companion[:, :dq, dq:] = np.eye(dq)
-    companion[:, dq:, :dq] = -L0 / m[:, None]
-    companion[:, dq:, dq:] = -L1 / m[:, None]
-    with np.errstate(invalid="ignore", over="ignore"):
-        return np.linalg.eigvals(companion)
-
-
-def _follow(L0: np.ndarray, L1: np.ndarray, m: np.ndarray, omega: np.ndarray, d: int
-            ) -> np.ndarray:
-    """The exponents (K, d) along a curve: full at anchors, followed by Newton between.
-
-    Between two anchors whose exponents match one to one (each moved by less
-    than :data:`TRACK_GAP_FRACTION` of its distance to the other eigenvalues),
-    each exponent starts from the linear interpolation of the anchors' and is
-    corrected by Newton on ``[T(lambda) v; c.v - 1] = 0``,
-    ``T = L0 + lambda L1 + lambda**2 diag(m)``.  It is kept when it converged,
-    stayed that close to its start, and lies inside the strip
-    ``|Im| < w/2`` by that margin (so it is the family member :func:`_select`
-    picks); every other orbit gets the full eigenvalues.
-    """
+    N = hb.harmonics
     K = omega.size
-    anchors = np.unique(np.r_[np.arange(0, K, ANCHOR_STRIDE), K - 1])
-    lam_a = _eigenvalues(L0[anchors], L1[anchors], m)
-    chosen = np.full((K, d), np.nan, dtype=complex)
-    chosen[anchors] = _select(lam_a, omega[anchors], d)
-    with np.errstate(invalid="ignore"):
-        gap = np.sort(np.abs(lam_a[:, None, :] - chosen[anchors][:, :, None]), axis=2)[:, :, 1]
-    lo, hi = chosen[anchors[:-1]], chosen[anchors[1:]]
-    rows = np.arange(lo.shape[0])
-    matched, limit = np.empty_like(lo), np.empty(lo.shape)
-    used = np.zeros(lo.shape, dtype=bool)
-    for i in range(d):                        # pair each exponent with its nearest successor
-        dist = np.where(used, np.inf, np.abs(hi - lo[:, i:i + 1]))
-        j = np.argmin(dist, axis=1)
-        matched[:, i], used[rows, j] = hi[rows, j], True
-        limit[:, i] = TRACK_GAP_FRACTION * np.minimum(gap[:-1, i], gap[1:][rows, j])
-    with np.errstate(invalid="ignore"):
-        intervals = np.all(np.abs(matched - lo) < limit, axis=1)
-    k = np.setdiff1d(np.arange(K), anchors)
-    j = np.searchsorted(anchors, k, side="right") - 1
-    k, j = k[intervals[j]], j[intervals[j]]
-    t = ((k - anchors[j]) / (anchors[j + 1] - anchors[j]))[:, None]
-    guess = lo[j] + t * (matched[j] - lo[j])
-    # a complex-conjugate pair (d = 2, both anchors) is followed by one member: Hill's
-    # matrices are real, so the other is its conjugate
-    pair = np.zeros(k.size, dtype=bool)
-    if d == 2:
-        both = [(np.abs(z[:, 0] - np.conj(z[:, 1])) <= 1e-9 * np.maximum(np.abs(z[:, 0]), 1.0))
-                & (np.abs(z[:, 0].imag) > limit[:, 0]) for z in (lo, matched)]
-        pair = (both[0] & both[1])[j]
-    solo = np.ones((k.size, d), dtype=bool)
-    solo[pair, 1:] = False
-    found, conv = _newton_on_hill(L0, L1, m, np.broadcast_to(k[:, None], (k.size, d))[solo],
-                                  guess[solo])
-    lam, ok = np.empty_like(guess), np.empty(guess.shape, dtype=bool)
-    lam[solo], ok[solo] = found, conv
-    lam[pair, 1], ok[pair, 1] = np.conj(lam[pair, 0]), ok[pair, 0]
-    with np.errstate(invalid="ignore"):
-        inside = np.abs(lam.imag) < 0.5 * omega[k, None] - limit[j]
-        ok &= (np.abs(lam - guess) < limit[j]) & inside
-    keep = np.all(ok, axis=1)
-    chosen[k[keep]] = lam[keep]
-    rest = np.flatnonzero(np.isnan(chosen[:, 0]) & ~np.isin(np.arange(K), anchors))
-    if rest.size:
-        chosen[rest] = _select(_eigenvalues(L0[rest], L1[rest], m), omega[rest], d)
-    return chosen
-
-
-def _newton_on_hill(L0, L1, m, k, lam):
-    """Eigenvalues of ``T_k(lambda)`` (P,) near ``lam`` (P,) for the orbits ``k`` (P,), and
-    whether Newton converged (:data:`TRACK_TOL`)."""
-    if k.size == 0:
-        return lam, np.zeros(0, dtype=bool)
-    A0, A1 = L0[k].astype(complex), L1[k].astype(complex)
-    dq, M = A0.shape[1], np.diag(m)
-
-    def T(lam):
-        return A0 + lam[:, None, None] * A1 + (lam**2)[:, None, None] * M
-    try:
-        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-            v = np.linalg.solve(T(lam), np.ones((k.size, dq, 1), dtype=complex))[..., 0]
-            c = np.conj(v) / np.sum(np.abs(v) ** 2, axis=1, keepdims=True)     # c.v = 1
-            J = np.zeros((k.size, dq + 1, dq + 1), dtype=complex)
-            J[:, dq, :dq] = c
-            for _ in range(TRACK_ITERATIONS):
-                Tl = T(lam)
-                J[:, :dq, :dq] = Tl
-                J[:, :dq, dq] = ((A1 + 2 * lam[:, None, None] * M) @ v[..., None])[..., 0]
-                F = np.concatenate([(Tl @ v[..., None])[..., 0],
-                                    np.sum(c * v, axis=1, keepdims=True) - 1.0], axis=1)
-                step = np.linalg.solve(J, F[..., None])[..., 0]
-                v, lam = v - step[:, :dq], lam - step[:, dq]
-    except np.linalg.LinAlgError:
-        return lam, np.zeros(k.size, dtype=bool)
-    scale = np.maximum(np.abs(lam), 1.0)
-    return lam, np.isfinite(lam) & (np.abs(step[:, dq]) <= TRACK_TOL * scale)
+    if not (tracked and available and K > 1):
+        L0, L1, m = _hill_matrices(hb, x, omega)
+        return _canonical(_full(L0, L1, m, omega, d, N)[0], omega)
+    spec = np.ascontiguousarray(_fourier_sums(hb, x, omega).transpose(1, 0, 2))
+    masses = np.array([hb.m1 * hb.m2 / (hb.m1 + hb.m2)] if hb.free else [hb.m1, hb.m2])
+    lam = np.empty((K, d), dtype=complex)
+    k = 0
+    while k < K:
+        L0, L1, m = _hill_matrices(hb, x[k:k + 1], omega[k:k + 1])
+        one, vectors = _full(L0, L1, m, omega[k:k + 1], d, N)
+        lam[k] = one[0]
+        if k + 1 == K or not np.all(np.isfinite(one)):
+            k += 1
+            continue
+        k = follow(spec, omega, N, masses, hb.kb, lam, vectors[0].copy(),
+                   _pairs(lam[k], omega[k]), k + 1)
+    return _canonical(lam, omega)
 
 
 def hill_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray) -> np.ndarray:
