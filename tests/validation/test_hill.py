@@ -112,11 +112,12 @@ def test_followed_exponents_are_the_full_computation(case, monkeypatch):
 
 def test_centred_members_agree_with_rk4_at_low_frequency():
     """Below w_n / N the member of smallest |Im| is an edge copy of its family (truncated
-    harmonics); the centred one keeps the RK4 multipliers (HB5, w = 0.5..2)."""
+    harmonics); the centred one keeps the RK4 multipliers (HB5, w = 0.5..2), where the
+    smallest |Im| was off by 6e-4 (multipliers of size 2e-3 at w = 1.5)."""
     model = biqs.BIQS(biqs.Params(), form="taylor")
     omega = np.linspace(0.5, 2.0, 12)
     f = frequency_response(model, omega, 2.0, harmonics=5, stability=None)
     hb = HarmonicBalance(model, 5, 2.0)
     rk4 = floquet_multipliers(hb, f.coefficients, f.omega, steps=4000)
     hill = hill_multipliers(hb, f.coefficients, f.omega)
-    assert np.max(_matched_distance(hill, rk4)) < 1e-7
+    assert np.max(_matched_distance(hill, rk4)) < 1e-9

@@ -33,7 +33,11 @@ that orbit in full and calls it again from there.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
+
+from .hb_jacobian import product_tensor
 
 try:
     import numba
@@ -166,8 +170,10 @@ def _residual(L0, L1, m, lam, q, c, F):                     # pragma: no cover -
     F[n] = acc - 1.0
 
 
-def _newton(L0, L1, m, lam, q, w, J, piv, F):                # pragma: no cover - compiled
-    """The eigenpair of ``T`` near ``(lam, q)``: (lambda, converged); ``q`` updated in place."""
+def _newton(L0, L1, m, lam, q, w, J, piv, F, stats):         # pragma: no cover - compiled
+    """The eigenpair of ``T`` near ``(lam, q)``: (lambda, converged); ``q`` updated in place.
+
+    ``stats[0]``, ``stats[1]`` count the factorisations and the chord steps."""
     n = q.size
     norm = 0.0
     for i in range(n):
@@ -188,10 +194,12 @@ def _newton(L0, L1, m, lam, q, w, J, piv, F):                # pragma: no cover 
             J[i, n] = d + 2.0 * lam * m[i] * q[i]
             J[n, i] = c[i]
         J[n, n] = 0.0
+        stats[0] += 1
         if not _lu(J, piv):
             return lam, False
         previous = np.inf
         for _ in range(CHORD_STEPS):
+            stats[1] += 1
             _residual(L0, L1, m, lam, q, c, F)
             _lu_solve(J, piv, F)
             for i in range(n):
@@ -200,42 +208,48 @@ def _newton(L0, L1, m, lam, q, w, J, piv, F):                # pragma: no cover 
             size = abs(F[n])
             if not np.isfinite(size):
                 return lam, False
-            if size <= TOL * max(abs(lam), w):
-                return lam, True
+            tol = TOL * max(abs(lam), w)
+            if size <= tol or (previous < np.inf and size * size <= 0.1 * tol * previous):
+                return lam, True                   # (the rest: about size**2 / previous)
             if size > 0.3 * previous:              # the chord stalls: refactorise here
                 break
             previous = size
     return lam, False
 
 
-def _matrices(spec, w, idx, val, masses, kb, L0, L1):        # pragma: no cover - compiled
+def _matrices(spec, w, iu, vu, iv, vv, masses, kb, L0, L1):  # pragma: no cover - compiled
     """Hill's ``L0``, ``L1`` (d', d') of one orbit from the Fourier sums ``spec`` (2, L) of
     ``dQ/du`` and ``dQ/du'`` (``HarmonicBasis.product_analysis``), as
-    :func:`biqs.solvers.stability.hill_matrices` builds them.
+    :func:`biqs.solvers.stability._hill_matrices` builds them.
 
-    ``idx``, ``val`` are :func:`~biqs.solvers.hb_sweep_kernel.product_entries`;
+    ``(iu, vu)`` and ``(iv, vv)`` (s*s, c) are the nonzero entries of the two halves of
+    :func:`~biqs.solvers.hb_jacobian.product_tensor` (:func:`_split_entries`);
     ``masses`` (1,) holds ``m_eq`` (relative motion) or (2,) ``m1, m2``.
     """
-    L = spec.shape[1]
-    s = int(np.sqrt(idx.shape[0]) + 0.5)
+    s = int(np.sqrt(iu.shape[0]) + 0.5)
     blocks = masses.size
     for i in range(s):
         for j in range(s):
             e = i * s + j
             stiff = 0.0
             damp = 0.0
-            for t in range(idx.shape[1]):
-                r = idx[e, t]
-                if r < L:
-                    stiff += spec[0, r] * val[e, t]
-                    damp += spec[1, r] * val[e, t]
-                else:
-                    stiff += w * spec[1, r - L] * val[e, t]
-            for bi in range(blocks):
-                for bj in range(blocks):
-                    sign = 1.0 if bi == bj else -1.0
-                    L0[bi * s + i, bj * s + j] = sign * stiff
-                    L1[bi * s + i, bj * s + j] = sign * damp
+            for t in range(iu.shape[1]):
+                r = iu[e, t]
+                stiff += spec[0, r] * vu[e, t]
+                damp += spec[1, r] * vu[e, t]
+            turn = 0.0
+            for t in range(iv.shape[1]):
+                turn += spec[1, iv[e, t]] * vv[e, t]
+            stiff += w * turn
+            if blocks == 1:
+                L0[i, j] = stiff
+                L1[i, j] = damp
+            else:
+                for bi in range(2):
+                    for bj in range(2):
+                        sign = 1.0 if bi == bj else -1.0
+                        L0[bi * s + i, bj * s + j] = sign * stiff
+                        L1[bi * s + i, bj * s + j] = sign * damp
     for bi in range(blocks):
         mi = masses[bi]
         o = bi * s
@@ -332,7 +346,7 @@ def _self_conjugate(lam, w):                                # pragma: no cover -
 NOT_CENTRED = 1 << 30
 
 
-def _centre(L0, L1, m, N, w, x, q, moved, J, piv, F):       # pragma: no cover - compiled
+def _centre(L0, L1, m, N, w, x, q, moved, J, piv, F, stats):  # pragma: no cover - compiled
     """The centred member of ``x``'s family: ``(lambda, j)`` with ``lambda = x + i j w``
     (``q`` its eigenvector, in place), ``j = 0`` when ``x`` is; ``j = NOT_CENTRED`` when
     neither ``x`` nor its neighbour is."""
@@ -341,7 +355,7 @@ def _centre(L0, L1, m, N, w, x, q, moved, J, piv, F):       # pragma: no cover -
         return x, 0
     jj = int(np.floor(kappa + 0.5))
     _shift(q, N, jj, moved)
-    y, ok = _newton(L0, L1, m, x + 1j * jj * w, moved, w, J, piv, F)
+    y, ok = _newton(L0, L1, m, x + 1j * jj * w, moved, w, J, piv, F, stats)
     if ok and abs(_centroid(moved, N)) < abs(kappa):
         for j in range(q.size):
             q[j] = moved[j]
@@ -351,7 +365,8 @@ def _centre(L0, L1, m, N, w, x, q, moved, J, piv, F):       # pragma: no cover -
     return x, NOT_CENTRED
 
 
-def _eigenvector(L0, L1, m, r, w, v, polished, J, piv, work, A):  # pragma: no cover - compiled
+def _eigenvector(L0, L1, m, r, w, v, polished, J, piv, work, A, stats
+                 ):                                           # pragma: no cover - compiled
     """The eigenvector ``v`` (in place, from the start in ``v``) of the root ``r`` of
     ``det T`` by one inverse iteration, then ``(r, v)`` polished by :func:`_newton` where it
     converges nearby: (lambda, ok)."""
@@ -373,7 +388,7 @@ def _eigenvector(L0, L1, m, r, w, v, polished, J, piv, work, A):  # pragma: no c
     for a in range(n):
         v[a] /= np.sqrt(norm)
         polished[a] = v[a]
-    y, ok = _newton(L0, L1, m, r, polished, w, J, piv, work)
+    y, ok = _newton(L0, L1, m, r, polished, w, J, piv, work, stats)
     if ok and abs(y - r) <= 1e-6 * max(abs(y), w):
         for a in range(n):
             v[a] = polished[a]
@@ -381,7 +396,7 @@ def _eigenvector(L0, L1, m, r, w, v, polished, J, piv, work, A):  # pragma: no c
     return r, True
 
 
-def _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A
+def _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A, stats
              ):                                               # pragma: no cover - compiled
     """Both exponents (``d = 2``) near their guesses where following failed (a collision):
     roots of ``det T`` by :func:`_muller` (the second deflated by the first and its
@@ -411,10 +426,10 @@ def _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A
         v = Qnew[i]
         for a in range(n):
             v[a] = Q[i, a]
-        r, ok = _eigenvector(L0, L1, m, r, w, v, polished, J, piv, work, A)
+        r, ok = _eigenvector(L0, L1, m, r, w, v, polished, J, piv, work, A, stats)
         if not ok:
             return False
-        r, jj = _centre(L0, L1, m, N, w, r, v, polished, J, piv, work)
+        r, jj = _centre(L0, L1, m, N, w, r, v, polished, J, piv, work, stats)
         if jj == NOT_CENTRED:
             return False
         if abs(r.imag) <= 1e-12 * max(abs(r), w):
@@ -432,11 +447,10 @@ def _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A
     return True
 
 
-def _follow(spec, omega, idx, val, masses, kb, m, N, lam, Q, pair, start, why
+def _follow(spec, omega, iu, vu, iv, vv, masses, kb, m, N, lam, Q, pair, start, why
             ):                                                # pragma: no cover - compiled
     """Fill ``lam[k]`` (K, d) for ``k = start, ...`` from ``lam[start - 1]`` and its
-    eigenvectors ``Q`` (d, d'); the first orbit not taken (``why[0]``: 1 Newton, 2 centring,
-    3 the gap)."""
+    eigenvectors ``Q`` (d, d'); the first orbit not taken (``why``: see :func:`follow`)."""
     K, d = lam.shape
     n = m.size
     L0 = np.empty((n, n))
@@ -452,9 +466,10 @@ def _follow(spec, omega, idx, val, masses, kb, m, N, lam, Q, pair, start, why
     A = np.empty((n, n), dtype=np.complex128)
     recovered = 0
     why[0] = 0
+    stats = why[2:4]
     for k in range(start, K):
         w = omega[k]
-        _matrices(spec[k], w, idx, val, masses, kb, L0, L1)
+        _matrices(spec[k], w, iu, vu, iv, vv, masses, kb, L0, L1)
         for i in range(d):                         # extrapolated in the orbit index
             g = lam[k - 1, i]
             if k - 2 >= start - 1:
@@ -471,11 +486,11 @@ def _follow(spec, omega, idx, val, masses, kb, m, N, lam, Q, pair, start, why
                 continue                           # the conjugate of a followed exponent
             for j in range(n):
                 q[j] = Q[i, j]
-            x, ok = _newton(L0, L1, m, guess[i], q, w, J, piv, F)
+            x, ok = _newton(L0, L1, m, guess[i], q, w, J, piv, F, stats)
             if not ok:
                 why[0] = 1
                 break
-            y, jj = _centre(L0, L1, m, N, w, x, q, moved, J, piv, F)
+            y, jj = _centre(L0, L1, m, N, w, x, q, moved, J, piv, F, stats)
             if jj == NOT_CENTRED:
                 why[0] = 2
                 break
@@ -497,7 +512,7 @@ def _follow(spec, omega, idx, val, masses, kb, m, N, lam, Q, pair, start, why
             for i in range(d):
                 if pair[i] >= 0 and pair[i] < i:
                     guess[i] = np.conj(guess[pair[i]])
-            if not _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A):
+            if not _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A, stats):
                 return k
             recovered += 1
             why[0] = 0
@@ -511,13 +526,32 @@ def _follow(spec, omega, idx, val, masses, kb, m, N, lam, Q, pair, start, why
 
 available = numba is not None
 if available:
-    _jit = numba.njit(cache=True, error_model="numpy")
+    _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
     _centroid, _shift, _lu, _lu_solve = _jit(_centroid), _jit(_shift), _jit(_lu), _jit(_lu_solve)
     _residual, _newton, _gap = _jit(_residual), _jit(_newton), _jit(_gap)
     _matrices, _det, _muller, _recover = _jit(_matrices), _jit(_det), _jit(_muller), _jit(_recover)
     _self_conjugate, _centre = _jit(_self_conjugate), _jit(_centre)
     _eigenvector = _jit(_eigenvector)
     _follow = _jit(_follow)
+
+
+@lru_cache(maxsize=32)
+def _split_entries(harmonics: int) -> tuple[np.ndarray, ...]:
+    """The nonzero entries of the ``dQ/du`` and ``dQ/du'`` halves of
+    :func:`~biqs.solvers.hb_jacobian.product_tensor` by column: ``(iu, vu, iv, vv)``, each
+    ``((2N+1)**2, c)`` (zero-padded; rows of ``iv`` counted within its half)."""
+    T = product_tensor(harmonics)
+    L = T.shape[0] // 2
+    out = []
+    for half in (T[:L], T[L:]):
+        count = max(int(np.max(np.count_nonzero(half, axis=0))), 1)
+        rows = np.zeros((half.shape[1], count), dtype=np.int64)
+        values = np.zeros((half.shape[1], count))
+        for e in range(half.shape[1]):
+            nz = np.flatnonzero(half[:, e])
+            rows[e, :nz.size], values[e, :nz.size] = nz, half[nz, e]
+        out += [rows, values]
+    return tuple(out)
 
 
 def follow(spec: np.ndarray, omega: np.ndarray, harmonics: int, masses: np.ndarray, kb: float,
@@ -545,15 +579,16 @@ def follow(spec: np.ndarray, omega: np.ndarray, harmonics: int, masses: np.ndarr
         ``pair[i] = j`` when ``lam[:, j]`` is the conjugate of ``lam[:, i]``, else ``-1``.
     start : int
         ``1 <= start < K``.
-    why : ndarray (1,), int, optional
-        Where the following stopped, why: 1 Newton did not converge, 2 no centred member,
-        3 an exponent too far from its guess for its gap.
+    why : ndarray (4,), int, optional
+        Diagnostics: ``why[0]``, where the following stopped, why (1 Newton did not
+        converge, 2 no centred member, 3 an exponent too far from its guess for its gap,
+        and :func:`_recover` failed too); ``why[1]`` orbits recovered by Muller;
+        ``why[2]``, ``why[3]`` factorisations and chord steps (added to).
     """
-    from .hb_sweep_kernel import product_entries
-    idx, val = product_entries(int(harmonics))
     c = np.ascontiguousarray
     masses = c(masses, dtype=float)
     m = np.repeat(masses, 2 * int(harmonics) + 1)
-    return int(_follow(c(spec, dtype=float), c(omega, dtype=float), idx, val, masses, float(kb),
+    return int(_follow(c(spec, dtype=float), c(omega, dtype=float), *_split_entries(int(harmonics)),
+                       masses, float(kb),
                        m, int(harmonics), lam, Q, c(pair, dtype=np.int64), int(start),
-                       np.zeros(2, dtype=np.int64) if why is None else why))
+                       np.zeros(4, dtype=np.int64) if why is None else why))

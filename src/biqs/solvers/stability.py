@@ -17,7 +17,8 @@ Section 3.2), one per :data:`STABILITY_METHODS` entry:
   reported as the member of the strip ``|Im| <= w/2``.  ``mu = exp(lambda T)``.
   The member of smallest ``|Im|`` (the imaginary-part criterion) is the same
   one except below ``w_n / N``, where the truncated harmonics make it an edge
-  copy (at HB5, ``w = 1``: multipliers off by ``1e-5``; centred: ``4e-9``).
+  copy (reference curve at HB5, ``w = 1.5``: multipliers of size ``1.8e-3`` off by
+  ``6e-4`` against RK4; the centred ones by ``8e-12``).
   Along a curve the exponents are followed from orbit to orbit
   (:func:`~biqs.solvers.hill_kernel.follow`: Newton on Hill's problem, Muller
   on its determinant where two exponents collide) and computed in full only
