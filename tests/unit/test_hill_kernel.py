@@ -1,0 +1,93 @@
+"""The compiled follower of Hill's exponents (solvers/hill_kernel.py)."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import biqs
+from biqs.analysis.frequency_response import frequency_response
+from biqs.solvers import hill_kernel, stability
+from biqs.solvers.harmonic_balance import HarmonicBalance
+
+pytestmark = pytest.mark.skipif(not hill_kernel.available, reason="numba is not installed")
+
+
+def _exponential(q: np.ndarray, N: int) -> np.ndarray:
+    """``p_k`` for ``k = -N..N`` of the real-basis coefficients ``q`` (2N+1,)."""
+    a, b = q[1::2], q[2::2]
+    return np.concatenate([((a + 1j * b) / 2)[::-1], q[:1], (a - 1j * b) / 2])
+
+
+@settings(max_examples=40, deadline=None)
+@given(N=st.integers(2, 9), j=st.integers(-2, 2), seed=st.integers(0, 2**32 - 1))
+def test_shift_moves_the_harmonics_and_the_centroid(N, j, seed):
+    """The member ``lambda + i j w`` has ``p'_k = p_{k+j}`` and centroid ``kappa - j`` (exact
+    when the vector's harmonics stay inside the window)."""
+    rng = np.random.default_rng(seed)
+    k = np.arange(-N, N + 1)
+    p = np.where(np.abs(k) <= N - 2, rng.standard_normal(k.size) + 1j * rng.standard_normal(k.size),
+                 0.0)
+    q = np.empty(2 * N + 1, dtype=complex)            # back to [c0, a1, b1, ...]
+    q[0] = p[N]
+    q[1::2] = p[N + 1:] + p[N - 1::-1]
+    q[2::2] = 1j * (p[N + 1:] - p[N - 1::-1])
+    assert np.allclose(_exponential(q, N), p)
+    kappa = hill_kernel.centroid(q, N)
+    assert kappa == pytest.approx(np.sum(k * np.abs(p) ** 2) / np.sum(np.abs(p) ** 2))
+    moved = np.empty_like(q)
+    hill_kernel._shift(q, N, j, moved)
+    expected = np.zeros_like(p)
+    for i, kk in enumerate(k):
+        if -N <= kk + j <= N:
+            expected[i] = p[kk + j + N]
+    assert np.allclose(_exponential(moved, N), expected)
+    assert hill_kernel.centroid(moved, N) == pytest.approx(kappa - j, abs=1e-12)
+
+
+def test_a_real_eigenvector_is_centred():
+    q = np.array([1.0, 0.3, -0.2, 0.05, 0.01], dtype=complex)
+    assert hill_kernel.centroid(q, 2) == 0.0
+
+
+def _reference_curve(N):
+    iso = biqs.BIQS(biqs.Params(), form="taylor")
+    omega = np.linspace(0.3, 30, 1000)
+    f = frequency_response(iso, omega, 2.0, harmonics=N, stability=None)
+    return HarmonicBalance(iso, N, 2.0), f.coefficients, omega
+
+
+def test_collisions_are_recovered_without_a_full_decomposition(monkeypatch):
+    """The reference curve at HB5: two exponents collide on the real axis near 6.7 rad/s and
+    at Im = w/2 near 13.7 rad/s; Muller's method on det T takes those orbits, so the whole
+    curve is followed from one full decomposition, and equals the full computation."""
+    hb, x, omega = _reference_curve(5)
+    calls, why = [], np.zeros(4, dtype=np.int64)
+    follow = hill_kernel.follow
+
+    def counted(*args, **kwargs):
+        calls.append(args[-1])
+        return follow(*args, why=why)
+    monkeypatch.setattr(stability, "follow", counted)
+    followed = stability.hill_exponents(hb, x, omega)
+    assert calls == [1] and why[1] >= 4       # one call from orbit 1; collisions recovered
+    assert why[2] < 1.3 * omega.size          # about one factorisation per orbit
+    full = stability.hill_exponents(hb, x, omega, tracked=False)
+    assert np.max(np.abs(followed - full) / np.maximum(np.abs(full), 1.0)) < 1e-10
+
+
+def test_without_numba_every_orbit_is_computed_in_full(monkeypatch):
+    hb, x, omega = _reference_curve(3)
+    followed = stability.hill_exponents(hb, x[::10], omega[::10])
+    monkeypatch.setattr(stability, "available", False)
+    full = stability.hill_exponents(hb, x[::10], omega[::10])
+    assert np.max(np.abs(followed - full) / np.maximum(np.abs(full), 1.0)) < 1e-10
+
+
+def test_a_non_finite_orbit_is_computed_in_full_and_the_rest_followed():
+    hb, x, omega = _reference_curve(3)
+    x = x[::20].copy()
+    x[10] = np.nan
+    lam = stability.hill_exponents(hb, x, omega[::20])
+    assert np.all(np.isnan(lam[10]))
+    assert np.all(np.isfinite(np.delete(lam, 10, axis=0)))
