@@ -216,13 +216,10 @@ def _canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
     out = lam - 1j * w * np.round(lam.imag / w)
     edge = np.abs(np.abs(out.imag) / w - 0.5) <= SAME_FAMILY_TURNS
     if edge.any():
-        partner = np.zeros(lam.shape, dtype=bool)
-        for i in range(lam.shape[1]):
-            scale = np.maximum(np.abs(lam[:, i]), omega)
-            close = np.abs(lam - np.conj(lam[:, i:i + 1])) <= 1e-12 * scale[:, None]
-            close[:, i] = False
-            partner[:, i] = np.any(close, axis=1)
-        flip = edge & ~partner
+        scale = np.maximum(np.abs(lam), w)[:, :, None]
+        close = np.abs(lam[:, :, None] - np.conj(lam[:, None, :])) <= 1e-12 * scale
+        close[:, np.arange(lam.shape[1]), np.arange(lam.shape[1])] = False
+        flip = edge & ~np.any(close, axis=2)
         out[flip] = out[flip].real + 1j * np.abs(out[flip].imag)
     order = np.lexsort((-out.imag, -out.real), axis=-1)
     return np.take_along_axis(out, order, axis=1)
