@@ -44,8 +44,16 @@ try:
 except ImportError:              # the full computation stays available without numba
     numba = None
 
-__all__ = ["follow", "centroid", "TOL", "GAP_FRACTION", "CENTRE_SLACK", "EDGE_SLACK", "available"]
+__all__ = ["follow", "centroid", "matrices", "select", "canonical", "SAME_FAMILY",
+           "SAME_FAMILY_TURNS", "TOL", "GAP_FRACTION", "CENTRE_SLACK", "EDGE_SLACK", "available"]
 
+#: Two Hill eigenvalues belong to one family ``lambda + i k w`` when their real parts agree
+#: to this (relative to ``max(|lambda|, w)``) ...
+SAME_FAMILY = 1e-7
+#: ... and ``Im / w`` modulo 1 to this: the truncated Hill matrix places a negative real
+#: multiplier's exponents at ``Im = +-w/2`` only to its truncation error (e.g. ``0.24999991``
+#: for ``w/2 = 0.25`` at HB9), while the real parts of such a conjugate pair agree to rounding.
+SAME_FAMILY_TURNS = 1e-4
 #: Newton's last correction of ``lambda`` relative to ``max(|lambda|, w)`` at convergence.
 TOL = 1e-12
 #: A followed exponent must lie closer to its guess than this fraction of its gap.
@@ -171,7 +179,8 @@ def _residual(L0, L1, m, lam, q, c, F):                     # pragma: no cover -
 
 
 def _newton(L0, L1, m, lam, q, w, J, piv, F, stats):         # pragma: no cover - compiled
-    """The eigenpair of ``T`` near ``(lam, q)``: (lambda, converged); ``q`` updated in place.
+    """The eigenpair of ``T`` near ``(lam, q)``: (lambda, converged); ``q`` updated in place
+    (``F`` (2 d' + 1,) is work space).
 
     ``stats[0]``, ``stats[1]`` count the factorisations and the chord steps."""
     n = q.size
@@ -180,7 +189,7 @@ def _newton(L0, L1, m, lam, q, w, J, piv, F, stats):         # pragma: no cover 
         norm += q[i].real ** 2 + q[i].imag ** 2
     if not norm > 0.0:
         return lam, False
-    c = np.empty(n, dtype=np.complex128)
+    c = F[n + 1:2 * n + 1]                         # the normalisation, in F's work space
     for i in range(n):
         c[i] = np.conj(q[i]) / norm
     for _ in range(REFACTORISATIONS + 1):
@@ -406,7 +415,7 @@ def _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A, stats
     if d != 2:
         return False
     polished = np.empty(n, dtype=np.complex128)
-    work = np.empty(n + 1, dtype=np.complex128)
+    work = np.empty(2 * n + 1, dtype=np.complex128)
     scale = 0.0
     for i in range(n):
         for j in range(n):
@@ -457,7 +466,7 @@ def _follow(spec, omega, iu, vu, iv, vv, masses, kb, m, N, lam, Q, pair, start, 
     L1 = np.empty((n, n))
     J = np.empty((n + 1, n + 1), dtype=np.complex128)
     piv = np.empty(n + 1, dtype=np.int64)
-    F = np.empty(n + 1, dtype=np.complex128)
+    F = np.empty(2 * n + 1, dtype=np.complex128)
     q = np.empty(n, dtype=np.complex128)
     moved = np.empty(n, dtype=np.complex128)
     new = np.empty(d, dtype=np.complex128)
@@ -524,6 +533,63 @@ def _follow(spec, omega, iu, vu, iv, vv, masses, kb, m, N, lam, Q, pair, start, 
     return K
 
 
+def _select_one(lam, vec, w, d, N, chosen, columns):         # pragma: no cover - compiled
+    """:func:`biqs.solvers.stability._select` for one orbit: the ``d`` exponents among the
+    eigenvalues ``lam`` (m,) with eigenvectors ``vec`` (d', m), into ``chosen`` (d,) and
+    ``columns`` (d,); how many were found."""
+    m = lam.size
+    kappa = np.empty(m)
+    for j in range(m):
+        kappa[j] = abs(_centroid(vec[:, j], N))
+    order = np.argsort(kappa, kind="mergesort")
+    count = 0
+    for t in range(m):
+        j = order[t]
+        c = lam[j]
+        scale = max(abs(c), w)
+        same = False
+        for i in range(count):
+            turns = (c.imag - chosen[i].imag) / w
+            whole = np.floor(turns + 0.5)
+            if (abs(c.real - chosen[i].real) <= SAME_FAMILY * scale
+                    and abs(turns - whole) <= SAME_FAMILY_TURNS and abs(whole) >= 1):
+                same = True
+        if not same:
+            chosen[count] = c
+            columns[count] = j
+            count += 1
+            if count == d:
+                break
+    return count
+
+
+def _canonical(lam, omega, out):                            # pragma: no cover - compiled
+    """:func:`biqs.solvers.stability._canonical` of ``lam`` (K, d) into ``out``."""
+    K, d = lam.shape
+    for k in range(K):
+        w = omega[k]
+        for i in range(d):
+            x = lam[k, i]
+            x = x - 1j * w * np.floor(x.imag / w + 0.5)
+            if abs(abs(x.imag) / w - 0.5) <= SAME_FAMILY_TURNS:
+                partner = False
+                for j in range(d):
+                    if j != i and abs(lam[k, j] - np.conj(lam[k, i])) <= \
+                            1e-12 * max(abs(lam[k, i]), w):
+                        partner = True
+                if not partner:
+                    x = x.real + 1j * abs(x.imag)
+            out[k, i] = x
+        for i in range(1, d):                      # by real part, then imaginary, descending
+            x = out[k, i]
+            j = i - 1
+            while j >= 0 and (out[k, j].real < x.real or
+                              (out[k, j].real == x.real and out[k, j].imag < x.imag)):
+                out[k, j + 1] = out[k, j]
+                j -= 1
+            out[k, j + 1] = x
+
+
 available = numba is not None
 if available:
     _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
@@ -532,6 +598,7 @@ if available:
     _matrices, _det, _muller, _recover = _jit(_matrices), _jit(_det), _jit(_muller), _jit(_recover)
     _self_conjugate, _centre = _jit(_self_conjugate), _jit(_centre)
     _eigenvector = _jit(_eigenvector)
+    _select_one, _canonical = _jit(_select_one), _jit(_canonical)
     _follow = _jit(_follow)
 
 
@@ -592,3 +659,33 @@ def follow(spec: np.ndarray, omega: np.ndarray, harmonics: int, masses: np.ndarr
                        masses, float(kb),
                        m, int(harmonics), lam, Q, c(pair, dtype=np.int64), int(start),
                        np.zeros(4, dtype=np.int64) if why is None else why))
+
+
+def matrices(spec: np.ndarray, omega: float, harmonics: int, masses: np.ndarray, kb: float
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """Hill's ``L0``, ``L1`` (d', d') of one orbit from its Fourier sums ``spec`` (2, 4N+1)
+    (as :func:`follow` builds them; ``masses`` as there)."""
+    masses = np.ascontiguousarray(masses, dtype=float)
+    n = masses.size * (2 * int(harmonics) + 1)
+    L0, L1 = np.empty((n, n)), np.empty((n, n))
+    _matrices(np.ascontiguousarray(spec, dtype=float), float(omega),
+              *_split_entries(int(harmonics)), masses, float(kb), L0, L1)
+    return L0, L1
+
+
+def select(lam: np.ndarray, vec: np.ndarray, omega: float, d: int, harmonics: int
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """The ``d`` centred exponents among one orbit's Hill eigenvalues ``lam`` (m,) with
+    eigenvectors ``vec`` (d', m): ``(exponents (d,), columns (d,))`` (NaN where fewer)."""
+    chosen = np.full(d, np.nan, dtype=complex)
+    columns = np.zeros(d, dtype=np.int64)
+    _select_one(np.ascontiguousarray(lam, dtype=complex), np.ascontiguousarray(vec, dtype=complex),
+                float(omega), int(d), int(harmonics), chosen, columns)
+    return chosen, columns
+
+
+def canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """:func:`biqs.solvers.stability._canonical` (compiled): the strip members (K, d), sorted."""
+    out = np.empty_like(lam)
+    _canonical(np.ascontiguousarray(lam), np.ascontiguousarray(omega, dtype=float), out)
+    return out

@@ -44,7 +44,8 @@ from ..errors import ParameterError
 from ..models.equations import CentreOfMass, tangent_matrix
 from .blas import one_blas_thread
 from .harmonic_balance import HarmonicBalance, HarmonicBasis
-from .hill_kernel import available, follow
+from .hill_kernel import SAME_FAMILY, SAME_FAMILY_TURNS, available, follow
+from . import hill_kernel
 from .rk import RK4
 
 __all__ = ["floquet_multipliers", "hill_exponents", "hill_multipliers", "multipliers",
@@ -104,15 +105,6 @@ def _hill_matrices(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray):
     L1[:, :s, s:] = L1[:, s:, :s] = -Cu
     L0[:, s:, s:] += hb.kb * np.eye(s)
     return L0, L1, np.concatenate([np.full(s, hb.m1), np.full(s, hb.m2)])
-
-
-#: Two Hill eigenvalues belong to one family ``lambda + i k w`` when their real parts agree
-#: to this (relative to ``max(|lambda|, w)``) ...
-SAME_FAMILY = 1e-7
-#: ... and ``Im / w`` modulo 1 to this: the truncated Hill matrix places a negative real
-#: multiplier's exponents at ``Im = +-w/2`` only to its truncation error (e.g. ``0.24999991``
-#: for ``w/2 = 0.25`` at HB9), while the real parts of such a conjugate pair agree to rounding.
-SAME_FAMILY_TURNS = 1e-4
 
 
 def _select(lam: np.ndarray, kappa: np.ndarray, omega: np.ndarray, d: int
@@ -251,18 +243,19 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
         return _canonical(_full(L0, L1, m, omega, d, N)[0], omega)
     spec = np.ascontiguousarray(_fourier_sums(hb, x, omega).transpose(1, 0, 2))
     masses = np.array([hb.m1 * hb.m2 / (hb.m1 + hb.m2)] if hb.free else [hb.m1, hb.m2])
+    m = np.repeat(masses, hb.basis.size)
     lam = np.empty((K, d), dtype=complex)
     k = 0
-    while k < K:
-        L0, L1, m = _hill_matrices(hb, x[k:k + 1], omega[k:k + 1])
-        one, vectors = _full(L0, L1, m, omega[k:k + 1], d, N)
-        lam[k] = one[0]
-        if k + 1 == K or not np.all(np.isfinite(one)):
+    while k < K:                   # in full at the first orbit and where following stops
+        L0, L1 = hill_kernel.matrices(spec[k], omega[k], N, masses, hb.kb)
+        values, vectors = _eigenpairs(L0[None], L1[None], m)
+        lam[k], columns = hill_kernel.select(values[0], vectors[0], omega[k], d, N)
+        if k + 1 == K or not np.all(np.isfinite(lam[k])):
             k += 1
             continue
-        k = follow(spec, omega, N, masses, hb.kb, lam, vectors[0].copy(),
+        k = follow(spec, omega, N, masses, hb.kb, lam, np.ascontiguousarray(vectors[0][:, columns].T),
                    _pairs(lam[k], omega[k]), k + 1)
-    return _canonical(lam, omega)
+    return hill_kernel.canonical(lam, omega)
 
 
 def hill_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray) -> np.ndarray:
