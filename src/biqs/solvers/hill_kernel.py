@@ -118,6 +118,11 @@ def _shift(q, N, j, out):                                   # pragma: no cover -
             out[o + 2 * k] = 1j * (plus - minus)
 
 
+def _modulus(z):                                            # pragma: no cover - compiled
+    """``|z|`` without ``hypot``'s care for overflow (the values here are far from it)."""
+    return np.sqrt(z.real * z.real + z.imag * z.imag)
+
+
 def _lu(A, piv):                                            # pragma: no cover - compiled
     """In-place LU with partial pivoting of the complex ``A`` (n, n); False when singular."""
     n = A.shape[0]
@@ -134,7 +139,9 @@ def _lu(A, piv):                                            # pragma: no cover -
         if p != k:
             for j in range(n):
                 A[k, j], A[p, j] = A[p, j], A[k, j]
-        inv = 1.0 / A[k, k]
+        pr, pi = A[k, k].real, A[k, k].imag
+        den = pr * pr + pi * pi
+        inv = complex(pr / den, -pi / den)
         for i in range(k + 1, n):
             f = A[i, k] * inv
             A[i, k] = f
@@ -159,7 +166,9 @@ def _lu_solve(A, piv, b):                                   # pragma: no cover -
         acc = b[i]
         for j in range(i + 1, n):
             acc -= A[i, j] * b[j]
-        b[i] = acc / A[i, i]
+        pr, pi = A[i, i].real, A[i, i].imag
+        den = pr * pr + pi * pi
+        b[i] = acc * complex(pr / den, -pi / den)
 
 
 def _residual(L0, L1, m, lam, q, c, F):                     # pragma: no cover - compiled
@@ -214,10 +223,10 @@ def _newton(L0, L1, m, lam, q, w, J, piv, F, stats):         # pragma: no cover 
             for i in range(n):
                 q[i] -= F[i]
             lam -= F[n]
-            size = abs(F[n])
+            size = _modulus(F[n])
             if not np.isfinite(size):
                 return lam, False
-            tol = TOL * max(abs(lam), w)
+            tol = TOL * max(_modulus(lam), w)
             if size <= tol or (previous < np.inf and size * size <= 0.1 * tol * previous):
                 return lam, True                   # (the rest: about size**2 / previous)
             if size > 0.3 * previous:              # the chord stalls: refactorise here
@@ -285,7 +294,7 @@ def _gap(lam, pair, i, d, w):                               # pragma: no cover -
                 continue               # the partner's conjugate: itself
             mu = np.conj(lam[j]) if conj else lam[j]
             k = np.floor((lam[i].imag - mu.imag) / w + 0.5)
-            gap = min(gap, abs(lam[i] - mu - 1j * k * w))
+            gap = min(gap, _modulus(lam[i] - mu - 1j * k * w))
     return gap
 
 
@@ -483,11 +492,11 @@ def _follow(spec, omega, iu, vu, iv, vv, masses, kb, m, N, lam, Q, pair, start, 
             g = lam[k - 1, i]
             if k - 2 >= start - 1:
                 step = lam[k - 1, i] - lam[k - 2, i]
-                if abs(step) < GAP_FRACTION * w:
+                if _modulus(step) < GAP_FRACTION * w:
                     g = g + step
                     if k - 3 >= start - 1:
                         before = lam[k - 2, i] - lam[k - 3, i]
-                        if abs(before) < GAP_FRACTION * w:
+                        if _modulus(before) < GAP_FRACTION * w:
                             g = g + (step - before)
             guess[i] = g
         for i in range(d):
@@ -515,7 +524,7 @@ def _follow(spec, omega, iu, vu, iv, vv, masses, kb, m, N, lam, Q, pair, start, 
                     Qnew[pair[i], j] = np.conj(q[j])
         if why[0] == 0:
             for i in range(d):
-                if not abs(new[i] - guess[i]) < GAP_FRACTION * _gap(new, pair, i, d, w):
+                if not _modulus(new[i] - guess[i]) < GAP_FRACTION * _gap(new, pair, i, d, w):
                     why[0] = 3
         if why[0] != 0:
             for i in range(d):
@@ -593,6 +602,7 @@ def _canonical(lam, omega, out):                            # pragma: no cover -
 available = numba is not None
 if available:
     _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+    _modulus = _jit(_modulus)
     _centroid, _shift, _lu, _lu_solve = _jit(_centroid), _jit(_shift), _jit(_lu), _jit(_lu_solve)
     _residual, _newton, _gap = _jit(_residual), _jit(_newton), _jit(_gap)
     _matrices, _det, _muller, _recover = _jit(_matrices), _jit(_det), _jit(_muller), _jit(_recover)
