@@ -219,7 +219,7 @@ def _canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
 
 @one_blas_thread()
 def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
-                   tracked: bool = True) -> np.ndarray:
+                   tracked: bool = True, *, sums: np.ndarray | None = None) -> np.ndarray:
     """Floquet exponents ``lambda`` (K, d) of the HB orbits ``x`` (K, n) at ``omega`` (K,).
 
     ``d = 2`` for ``kb = 0`` (relative motion), 4 otherwise.  Each is the
@@ -231,7 +231,9 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
     curve) are followed from orbit to orbit
     (:func:`~biqs.solvers.hill_kernel.follow`) and computed in full only where
     following is not certain; ``tracked=False`` computes every orbit in full.
-    The two agree to rounding (tested).
+    The two agree to rounding (tested).  ``sums`` (K, 2, 4N+1), when the solver
+    has them, are the Fourier sums of ``dQ/du`` and ``dQ/du'`` along the orbits
+    (:func:`_fourier_sums`, transposed; the compiled sweep keeps them).
     """
     x = np.atleast_2d(np.asarray(x, dtype=float))
     omega = np.ascontiguousarray(np.broadcast_to(np.asarray(omega, dtype=float), x.shape[:1]))
@@ -241,7 +243,8 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
     if not (tracked and available and K > 1):
         L0, L1, m = _hill_matrices(hb, x, omega)
         return _canonical(_full(L0, L1, m, omega, d, N)[0], omega)
-    spec = np.ascontiguousarray(_fourier_sums(hb, x, omega).transpose(1, 0, 2))
+    spec = np.ascontiguousarray(_fourier_sums(hb, x, omega).transpose(1, 0, 2)
+                                if sums is None else sums)
     masses = np.array([hb.m1 * hb.m2 / (hb.m1 + hb.m2)] if hb.free else [hb.m1, hb.m2])
     m = np.repeat(masses, hb.basis.size)
     lam = np.empty((K, d), dtype=complex)
@@ -273,10 +276,11 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
     return hill_kernel.canonical(lam, omega)
 
 
-def hill_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray) -> np.ndarray:
+def hill_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray, *,
+                     sums: np.ndarray | None = None) -> np.ndarray:
     """Floquet multipliers ``exp(lambda T)`` (K, d) by Hill's method (:func:`hill_exponents`)."""
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
-    lam = hill_exponents(hb, x, omega)
+    lam = hill_exponents(hb, x, omega, sums=sums)
     T = 2 * np.pi / np.broadcast_to(omega, lam.shape[:1])
     with np.errstate(over="ignore", invalid="ignore"):
         return np.exp(lam * T[:, None])
@@ -331,10 +335,11 @@ def floquet_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
 
 
 def multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
-                method: str = "hill") -> np.ndarray:
-    """Floquet multipliers (K, d) of the HB orbits by ``method`` (:data:`STABILITY_METHODS`)."""
+                method: str = "hill", *, sums: np.ndarray | None = None) -> np.ndarray:
+    """Floquet multipliers (K, d) of the HB orbits by ``method`` (:data:`STABILITY_METHODS`);
+    ``sums`` as in :func:`hill_exponents` (Hill's method only)."""
     if method == "hill":
-        return hill_multipliers(hb, x, omega)
+        return hill_multipliers(hb, x, omega, sums=sums)
     if method == "floquet":
         return floquet_multipliers(hb, x, omega)
     raise ParameterError(f"stability must be one of {', '.join(STABILITY_METHODS)} or None, "
