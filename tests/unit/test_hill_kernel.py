@@ -59,36 +59,21 @@ def _reference_curve(N):
 
 def test_collisions_are_recovered_without_a_full_decomposition(monkeypatch):
     """The reference curve at HB5: two exponents collide on the real axis near 6.7 rad/s and
-    at Im = w/2 near 13.7 rad/s; Muller's method on det T takes those orbits, so each
-    segment is followed from its first orbit's full decomposition, and the exponents equal
-    the full computation's."""
+    at Im = w/2 near 13.7 rad/s; Muller's method on det T takes those orbits, so the whole
+    curve is followed from one full decomposition, and equals the full computation."""
     hb, x, omega = _reference_curve(5)
-    calls = []
-    follow_segments = hill_kernel.follow_segments
+    calls, why = [], np.zeros(4, dtype=np.int64)
+    follow = hill_kernel.follow
 
-    def counted(*args):
-        stops, whys = follow_segments(*args)
-        calls.append((stops, args[-1], whys))
-        return stops, whys
-    monkeypatch.setattr(hill_kernel, "follow_segments", counted)
+    def counted(*args, **kwargs):
+        calls.append(args[-1])
+        return follow(*args, why=why)
+    monkeypatch.setattr(stability, "follow", counted)
     followed = stability.hill_exponents(hb, x, omega)
-    assert len(calls) == 1                           # no segment stopped
-    stops, ends, whys = calls[0]
-    assert np.array_equal(stops, ends) and ends[-1] == omega.size
-    assert whys[:, 1].sum() >= 4                     # collisions recovered
-    assert whys[:, 2].sum() < 1.3 * omega.size       # about one factorisation per orbit
+    assert calls == [1] and why[1] >= 4       # one call from orbit 1; collisions recovered
+    assert why[2] < 1.3 * omega.size          # about one factorisation per orbit
     full = stability.hill_exponents(hb, x, omega, tracked=False)
     assert np.max(np.abs(followed - full) / np.maximum(np.abs(full), 1.0)) < 1e-10
-
-
-@pytest.mark.parametrize("threads", [1, 2])
-def test_segments_give_the_same_exponents(threads, monkeypatch):
-    """One segment per thread, each from its own full decomposition: the same exponents."""
-    hb, x, omega = _reference_curve(3)
-    one = stability.hill_exponents(hb, x, omega)
-    monkeypatch.setattr(hill_kernel, "segments", lambda count: threads * 3)
-    many = stability.hill_exponents(hb, x, omega)
-    assert np.max(np.abs(one - many) / np.maximum(np.abs(one), 1.0)) < 1e-10
 
 
 def test_without_numba_every_orbit_is_computed_in_full(monkeypatch):

@@ -44,7 +44,7 @@ try:
 except ImportError:              # the full computation stays available without numba
     numba = None
 
-__all__ = ["follow", "follow_segments", "segments", "MIN_SEGMENT", "centroid", "matrices", "select", "canonical", "SAME_FAMILY",
+__all__ = ["follow", "centroid", "matrices", "select", "canonical", "SAME_FAMILY",
            "SAME_FAMILY_TURNS", "TOL", "GAP_FRACTION", "CENTRE_SLACK", "EDGE_SLACK", "available"]
 
 #: Two Hill eigenvalues belong to one family ``lambda + i k w`` when their real parts agree
@@ -542,17 +542,6 @@ def _follow(spec, omega, iu, vu, iv, vv, masses, kb, m, N, lam, Q, pair, start, 
     return K
 
 
-def _follow_segments(spec, omega, iu, vu, iv, vv, masses, kb, m, N, lam, Qs, pairs, anchors,
-                     ends, stops, whys):                      # pragma: no cover - compiled
-    """:func:`_follow` on the segments ``anchors[g] + 1 .. ends[g] - 1`` in parallel, each from
-    its anchor's exponents ``lam[anchors[g]]`` and eigenvectors ``Qs[g]``; ``stops[g]``, the
-    first orbit of the segment not taken."""
-    for g in numba.prange(anchors.size):
-        a, b = anchors[g], ends[g]
-        stops[g] = a + _follow(spec[a:b], omega[a:b], iu, vu, iv, vv, masses, kb, m, N,
-                               lam[a:b], Qs[g], pairs[g], 1, whys[g])
-
-
 def _select_one(lam, vec, w, d, N, chosen, columns):         # pragma: no cover - compiled
     """:func:`biqs.solvers.stability._select` for one orbit: the ``d`` exponents among the
     eigenvalues ``lam`` (m,) with eigenvectors ``vec`` (d', m), into ``chosen`` (d,) and
@@ -621,7 +610,6 @@ if available:
     _eigenvector = _jit(_eigenvector)
     _select_one, _canonical = _jit(_select_one), _jit(_canonical)
     _follow = _jit(_follow)
-    _follow_segments = numba.njit(cache=True, error_model="numpy", parallel=True)(_follow_segments)
 
 
 @lru_cache(maxsize=32)
@@ -711,37 +699,3 @@ def canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
     out = np.empty_like(lam)
     _canonical(np.ascontiguousarray(lam), np.ascontiguousarray(omega, dtype=float), out)
     return out
-
-
-#: Orbits per segment below which a curve is followed on one thread.
-MIN_SEGMENT = 128
-
-
-def segments(count: int) -> int:
-    """Segments a curve of ``count`` orbits is followed in: one per numba thread, each of at
-    least :data:`MIN_SEGMENT` orbits."""
-    threads = numba.get_num_threads() if available else 1
-    return max(1, min(threads, count // MIN_SEGMENT))
-
-
-def follow_segments(spec: np.ndarray, omega: np.ndarray, harmonics: int, masses: np.ndarray,
-                    kb: float, lam: np.ndarray, Qs: np.ndarray, pairs: np.ndarray,
-                    anchors: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`follow` on several segments of one curve at once (numba threads).
-
-    Segment ``g`` follows the orbits ``anchors[g] + 1 .. ends[g] - 1`` from
-    ``lam[anchors[g]]`` (given) and its eigenvectors ``Qs[g]`` (d, d') and ``pairs[g]`` (d,);
-    ``lam`` (K, d) is filled in place.  Returns, per segment, the first orbit not taken
-    (``ends[g]`` when all were) and the diagnostics (S, 4) of :func:`follow`'s ``why``.  The
-    segments are independent: the exponents are those of one :func:`follow` over the whole
-    curve (to rounding).
-    """
-    c = np.ascontiguousarray
-    masses = c(masses, dtype=float)
-    m = np.repeat(masses, 2 * int(harmonics) + 1)
-    stops = np.empty(anchors.size, dtype=np.int64)
-    whys = np.zeros((anchors.size, 4), dtype=np.int64)
-    _follow_segments(c(spec, dtype=float), c(omega, dtype=float), *_split_entries(int(harmonics)),
-                     masses, float(kb), m, int(harmonics), lam, Qs, c(pairs, dtype=np.int64),
-                     c(anchors, dtype=np.int64), c(ends, dtype=np.int64), stops, whys)
-    return stops, whys

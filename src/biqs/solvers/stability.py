@@ -44,7 +44,7 @@ from ..errors import ParameterError
 from ..models.equations import CentreOfMass, tangent_matrix
 from .blas import one_blas_thread
 from .harmonic_balance import HarmonicBalance, HarmonicBasis
-from .hill_kernel import SAME_FAMILY, SAME_FAMILY_TURNS, available
+from .hill_kernel import SAME_FAMILY, SAME_FAMILY_TURNS, available, follow
 from . import hill_kernel
 from .rk import RK4
 
@@ -248,31 +248,16 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
     masses = np.array([hb.m1 * hb.m2 / (hb.m1 + hb.m2)] if hb.free else [hb.m1, hb.m2])
     m = np.repeat(masses, hb.basis.size)
     lam = np.empty((K, d), dtype=complex)
-    # segments (one per numba thread) that each start from a full computation at their
-    # first orbit; a segment whose following stops there goes on from a full computation
-    bounds = np.linspace(0, K, hill_kernel.segments(K) + 1).astype(int)
-    pending = list(zip(bounds[:-1], bounds[1:]))
-    while pending:
-        anchors, ends, Qs, pairs, later = [], [], [], [], []
-        for k, end in pending:
-            L0, L1 = hill_kernel.matrices(spec[k], omega[k], N, masses, hb.kb)
-            values, vectors = _eigenpairs(L0[None], L1[None], m)
-            lam[k], columns = hill_kernel.select(values[0], vectors[0], omega[k], d, N)
-            if k + 1 == end:
-                continue
-            if not np.all(np.isfinite(lam[k])):
-                later.append((k + 1, end))
-                continue
-            anchors.append(k)
-            ends.append(end)
-            Qs.append(vectors[0][:, columns].T)
-            pairs.append(_pairs(lam[k], omega[k]))
-        pending = later
-        if anchors:
-            stops, _ = hill_kernel.follow_segments(spec, omega, N, masses, hb.kb, lam,
-                                                np.ascontiguousarray(np.stack(Qs)),
-                                                np.stack(pairs), np.array(anchors), np.array(ends))
-            pending += [(int(s), int(e)) for s, e in zip(stops, ends) if s < e]
+    k = 0
+    while k < K:                   # in full at the first orbit and where following stops
+        L0, L1 = hill_kernel.matrices(spec[k], omega[k], N, masses, hb.kb)
+        values, vectors = _eigenpairs(L0[None], L1[None], m)
+        lam[k], columns = hill_kernel.select(values[0], vectors[0], omega[k], d, N)
+        if k + 1 == K or not np.all(np.isfinite(lam[k])):
+            k += 1
+            continue
+        k = follow(spec, omega, N, masses, hb.kb, lam, np.ascontiguousarray(vectors[0][:, columns].T),
+                   _pairs(lam[k], omega[k]), k + 1)
     return hill_kernel.canonical(lam, omega)
 
 
