@@ -124,7 +124,9 @@ def _modulus(z):                                            # pragma: no cover -
 
 
 def _lu(A, piv):                                            # pragma: no cover - compiled
-    """In-place LU with partial pivoting of the complex ``A`` (n, n); False when singular."""
+    """In-place LU with partial pivoting of the complex ``A`` (n, n); False when singular.
+
+    The diagonal holds the reciprocals of ``U``'s diagonal (the solves multiply)."""
     n = A.shape[0]
     for k in range(n):
         p = k
@@ -142,6 +144,7 @@ def _lu(A, piv):                                            # pragma: no cover -
         pr, pi = A[k, k].real, A[k, k].imag
         den = pr * pr + pi * pi
         inv = complex(pr / den, -pi / den)
+        A[k, k] = inv
         for i in range(k + 1, n):
             f = A[i, k] * inv
             A[i, k] = f
@@ -166,9 +169,7 @@ def _lu_solve(A, piv, b):                                   # pragma: no cover -
         acc = b[i]
         for j in range(i + 1, n):
             acc -= A[i, j] * b[j]
-        pr, pi = A[i, i].real, A[i, i].imag
-        den = pr * pr + pi * pi
-        b[i] = acc * complex(pr / den, -pi / den)
+        b[i] = acc * A[i, i]
 
 
 def _residual(L0, L1, m, lam, q, c, F):                     # pragma: no cover - compiled
@@ -308,12 +309,12 @@ def _det(L0, L1, m, lam, scale, A, piv):                    # pragma: no cover -
         A[i, i] += lam2 * m[i] / scale
     if not _lu(A, piv):
         return 0.0 + 0.0j
-    det = 1.0 + 0.0j
+    inverse = 1.0 + 0.0j                           # the product of U's reciprocal diagonal
     for i in range(n):
-        det *= A[i, i]
+        inverse *= A[i, i]
         if piv[i] != i:
-            det = -det
-    return det
+            inverse = -inverse
+    return 1.0 / inverse
 
 
 def _muller(L0, L1, m, g, h, roots, count, w, scale, A, piv):  # pragma: no cover - compiled
