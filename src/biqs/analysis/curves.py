@@ -186,8 +186,9 @@ def response_quantities(hb: HarmonicBalance, X: np.ndarray) -> dict[str, np.ndar
     """
     from ..solvers.hb_amplitude import half_peak_to_peak_many     # compiled; same procedure
 
-    a, b = hb.split(X)
-    amp1, amp2 = half_peak_to_peak_many(a, hb.harmonics), half_peak_to_peak_many(b, hb.harmonics)
+    X = np.asarray(X, dtype=float)
+    both = half_peak_to_peak_many(X.reshape(X.shape[0], 2, hb.basis.size), hb.harmonics)
+    amp1, amp2 = both[:, 0], both[:, 1]            # y1 and y2 in one pass
     with np.errstate(divide="ignore", invalid="ignore"):
         td = amp2 / amp1
     return {"amplitude_y1": amp1, "amplitude_y2": amp2, "transmissibility": td}

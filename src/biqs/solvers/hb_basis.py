@@ -21,7 +21,8 @@ from ..errors import ParameterError
 from ..models.base import Isolator
 from .hb_jacobian import product_tensor
 
-__all__ = ["HarmonicBasis", "default_samples", "half_peak_to_peak"]
+__all__ = ["HarmonicBasis", "default_samples", "half_peak_to_peak", "amplitude_grid",
+           "candidate_margin", "parabola_offset", "AMPLITUDE_SAMPLES", "POLISH_STEPS", "POLISH_CLIP"]
 
 
 def default_samples(model: Isolator, harmonics: int) -> int:
@@ -160,36 +161,102 @@ class HarmonicBasis:
 
 @lru_cache(maxsize=64)
 def _fine_basis(harmonics: int) -> HarmonicBasis:
-    """The grid of :func:`half_peak_to_peak`: ``64 N + 1`` phases (built once per order)."""
+    """The grid of the orbit range check: ``64 N + 1`` phases (built once per order)."""
     return HarmonicBasis(harmonics, 64 * harmonics + 1)
 
 
-def half_peak_to_peak(coefficients: np.ndarray, harmonics: int) -> np.ndarray:
-    """``(max y - min y) / 2`` over a period of trigonometric polynomials.
+#: Samples per period and per harmonic of the grid on which :func:`half_peak_to_peak`
+#: brackets the extrema (``16 N``: the nearest sample is within ``pi / (16 N)`` of each).
+AMPLITUDE_SAMPLES = 16
+#: Newton steps on ``dy/d(theta) = 0`` that polish each candidate, each clipped to this (rad).
+POLISH_STEPS, POLISH_CLIP = 6, 0.05
 
-    Exact for ``N = 1`` (the first-harmonic magnitude); otherwise the extrema
-    on a fine grid are polished by Newton's method on ``dy/d(theta) = 0``.
+
+@lru_cache(maxsize=64)
+def amplitude_grid(harmonics: int) -> HarmonicBasis:
+    """The grid of :func:`half_peak_to_peak`: :data:`AMPLITUDE_SAMPLES` ``N`` phases."""
+    return HarmonicBasis(harmonics, max(AMPLITUDE_SAMPLES * harmonics, 2 * harmonics + 1))
+
+
+def candidate_margin(coefficients: np.ndarray, harmonics: int, samples: int) -> np.ndarray:
+    """How far below the best sample the sample nearest the true maximum can lie (...,).
+
+    With ``y'(theta*) = 0`` and ``|y''| <= sum_i i**2 r_i`` (``r_i`` the
+    magnitude of harmonic ``i``), a sample within ``h / 2 = pi / M`` of
+    ``theta*`` is below ``y(theta*)`` by at most ``(pi / M)**2 / 2 sum_i i**2 r_i``.
+    """
+    c = coefficients
+    i = np.arange(1, harmonics + 1)
+    curvature = np.sum(i**2 * np.hypot(c[..., 1::2], c[..., 2::2]), axis=-1)
+    return 0.5 * (np.pi / samples) ** 2 * curvature
+
+
+def parabola_offset(before, at, after, spacing: float):
+    """Where the parabola through three samples peaks, from the middle one (rad).
+
+    For a sample ``at`` no lower than its neighbours ``before`` and ``after``
+    (``spacing`` apart), the vertex offset ``spacing / 2 (before - after) /
+    (before - 2 at + after)``, within half a spacing; 0 for any other sample.
+    The start of each polish: ``O(spacing**3)`` from a smooth maximum.
+    """
+    den = before - 2.0 * at + after
+    peak = (at >= before) & (at >= after) & (den < 0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(peak, 0.5 * spacing * (before - after) / np.where(peak, den, -1.0), 0.0)
+
+
+def half_peak_to_peak(coefficients: np.ndarray, harmonics: int) -> np.ndarray:
+    """``(max y - min y) / 2`` over a period of trigonometric polynomials (Section 4.4.4).
+
+    Exact for ``N = 1`` (the first-harmonic magnitude).  Otherwise ``y`` is
+    sampled on :func:`amplitude_grid` (``16 N`` phases); every sample within
+    :func:`candidate_margin` of the best one is a candidate (the sample nearest
+    the global maximum always is), started at the vertex of the parabola
+    through it and its neighbours where it is a discrete maximum
+    (:func:`parabola_offset`) and polished by :data:`POLISH_STEPS` Newton
+    steps on ``dy/d(theta) = 0`` (each clipped to :data:`POLISH_CLIP`); the
+    maximum is the largest of the polished values and the best sample (the
+    minimum likewise).  This is the reference of the compiled
+    :func:`~biqs.solvers.hb_amplitude.half_peak_to_peak_many`.
 
     Parameters
     ----------
     coefficients : ndarray (..., 2N+1)
+
+    Returns
+    -------
+    ndarray (...)
+        NaN where a coefficient is not finite.
     """
     c = np.asarray(coefficients, dtype=float)
     if harmonics == 1:
         return np.hypot(c[..., 1], c[..., 2])
-    basis = _fine_basis(harmonics)
-    values = c @ basis.synthesis.T
+    lead = c.shape[:-1]
+    flat = c.reshape(-1, c.shape[-1])
+    grid = amplitude_grid(harmonics)
+    values = flat @ grid.synthesis.T
+    margin = candidate_margin(flat, harmonics, grid.samples)
     i = np.arange(1, harmonics + 1)
-    cos_c, sin_c = c[..., 1::2], c[..., 2::2]
-    # the maxima and the minima (first axis) polished together
-    theta = basis.phases[np.stack([np.argmax(values, axis=-1), np.argmin(values, axis=-1)])]
-    for _ in range(6):
-        ct, st = np.cos(theta[..., None] * i), np.sin(theta[..., None] * i)
-        d1 = np.sum(i * (-cos_c * st + sin_c * ct), axis=-1)
-        d2 = np.sum(i**2 * (-cos_c * ct - sin_c * st), axis=-1)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            delta = np.where(d2 != 0, d1 / d2, 0.0)
-        theta = theta - np.clip(delta, -0.05, 0.05)
-    ct, st = np.cos(theta[..., None] * i), np.sin(theta[..., None] * i)
-    extremes = c[..., 0] + np.sum(cos_c * ct + sin_c * st, axis=-1)
-    return 0.5 * (extremes[0] - extremes[1])
+    extremes = []
+    with np.errstate(invalid="ignore"):
+        for sign in (1.0, -1.0):                     # the maxima of y, then those of -y
+            v = sign * values
+            best = np.max(v, axis=1)
+            rows, cols = np.nonzero(v >= (best - margin)[:, None])
+            cos_c, sin_c = flat[rows, 1::2], flat[rows, 2::2]
+            M = grid.samples
+            theta = grid.phases[cols] + parabola_offset(
+                v[rows, (cols - 1) % M], v[rows, cols], v[rows, (cols + 1) % M], 2 * np.pi / M)
+            for _ in range(POLISH_STEPS):
+                ct, st = np.cos(theta[:, None] * i), np.sin(theta[:, None] * i)
+                d1 = np.sum(i * (-cos_c * st + sin_c * ct), axis=-1)
+                d2 = np.sum(i**2 * (-cos_c * ct - sin_c * st), axis=-1)
+                with np.errstate(divide="ignore"):
+                    delta = np.where(d2 != 0, d1 / d2, 0.0)
+                theta = theta - np.clip(delta, -POLISH_CLIP, POLISH_CLIP)
+            ct, st = np.cos(theta[:, None] * i), np.sin(theta[:, None] * i)
+            polished = sign * (flat[rows, 0] + np.sum(cos_c * ct + sin_c * st, axis=-1))
+            top = best.copy()
+            np.maximum.at(top, rows, polished)
+            extremes.append(np.where(np.isfinite(best), sign * top, np.nan))
+    return (0.5 * (extremes[0] - extremes[1])).reshape(lead)
