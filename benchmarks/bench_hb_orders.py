@@ -2,7 +2,9 @@
 
 The alternative is what a good researcher writes from Section 3.2 for an HB
 of order ``N``: the same Galerkin/AFT formulation as biqs (Taylor form,
-Eqs. 19-20, ``M = 8N + 1`` samples, the gauge ``m1 a0 + m2 b0 = 0``), the
+Eqs. 19-20, the gauge ``m1 a0 + m2 b0 = 0``, and the same ``M = 5N + 1``
+samples as biqs: :func:`~biqs.solvers.hb_basis.default_samples`, the fewest
+for which the AFT of the degree-4 force is exact), the
 DFT matrices built once, and per frequency a Newton iteration with the
 analytic Jacobian ``dR/dx = [[m1 w^2 D2 + dQ, -dQ], [-dQ, m2 w^2 D2 + dQ]]``
 (``dQ = P diag(Q_u) E + w P diag(Q_u') E D1``), ``np.linalg.solve``, warm
@@ -40,7 +42,8 @@ def baseline_sweep(p: biqs.Params, N: int, omega: np.ndarray) -> tuple[np.ndarra
     g = [float(v) for v in iso.gammas]
     al = [float(v) for v in iso.alphas]
     m1, m2 = p.m1, p.m2
-    M, s = 8 * N + 1, 2 * N + 1
+    hb = HarmonicBalance(iso, N, FORCE)
+    M, s = hb.basis.samples, 2 * N + 1                # the same grid as biqs
     theta = 2 * np.pi * np.arange(M) / M
     i = np.arange(1, N + 1)
     E = np.ones((M, s))
@@ -73,7 +76,6 @@ def baseline_sweep(p: biqs.Params, N: int, omega: np.ndarray) -> tuple[np.ndarra
         J[s, 0], J[s, s] = m1, m2
         return np.concatenate([r1, r2]), J
 
-    hb = HarmonicBalance(iso, N, FORCE)
     x = hb.linear_guess(omega[:1])[0]              # the linear response at the first frequency
     solutions, total = np.empty((omega.size, 2 * s)), 0
     for k, w in enumerate(omega):

@@ -29,11 +29,36 @@ def test_bound_names_and_degrees_of_every_model(ref):
 
 
 @pytest.mark.parametrize("harmonics", [1, 3])
-def test_default_samples_keep_todays_counts(ref, harmonics):
+def test_default_samples_are_the_exact_aft_bound(ref, harmonics):
+    """``(d + 1) N + 1`` for a polynomial force of degree ``d``; ``32 N + 1`` otherwise."""
     N = harmonics
     assert default_samples(biqs.BIQS(ref), N) == 32 * N + 1
-    assert default_samples(biqs.BIQS(ref, form="taylor"), N) == 8 * N + 1
-    assert default_samples(biqs.SMD.equivalent(ref), N) == 8 * N + 1
+    assert default_samples(biqs.BIQS(ref, form="taylor"), N) == 5 * N + 1
+    assert default_samples(biqs.SMD.equivalent(ref), N) == 2 * N + 1
+
+
+@pytest.mark.parametrize("harmonics", [1, 3, 7])
+def test_the_fewest_exact_samples_give_the_finer_grids_equations(ref, harmonics):
+    """Residual, Jacobian and dR/dw on ``5N + 1`` samples equal those on ``8N + 1`` and ``301``."""
+    N = harmonics
+    model = biqs.BIQS(ref, form="taylor")
+    rng = np.random.default_rng(N)
+    x = 0.03 * rng.standard_normal((4, 2 * (2 * N + 1))) / np.tile(1 + np.arange(2 * N + 1), 2)
+    omega = np.array([0.5, 4.0, 7.0, 20.0])
+
+    def equations(samples):
+        ev = HarmonicBalance(model, N, 2.0, samples=samples).evaluate(x, omega,
+                                                                        omega_derivative=True)
+        return ev.residual, ev.jacobian, ev.d_omega
+
+    assert HarmonicBalance(model, N, 2.0).basis.samples == 5 * N + 1
+    for finer in (8 * N + 1, 301):
+        for ours, theirs in zip(equations(None), equations(finer)):
+            np.testing.assert_allclose(ours, theirs, rtol=0,
+                                       atol=1e-13 * np.max(np.abs(theirs)))
+    # one sample fewer aliases the degree-4 force
+    fewer, dense = equations(5 * N)[0], equations(301)[0]
+    assert np.max(np.abs(fewer - dense)) > 1e-11 * np.max(np.abs(dense))   # 100x the above
 
 
 def test_a_high_degree_polynomial_gets_enough_samples_for_an_exact_aft():

@@ -10,7 +10,7 @@ harmonics.  The internal force ``Q(u, u')`` is evaluated by alternating
 frequency-time (AFT): synthesise ``u`` and ``u'`` on ``M`` samples of one
 period, evaluate ``Q`` and its derivatives there, project back.  For the
 polynomial forms (degree <= 4 in ``u``, ``u'``) the AFT is exact with
-``M >= 8N + 1``; for the exact form ``M`` is larger (default ``32 N + 1``) and
+``M >= 5N + 1`` (the default, :func:`default_samples`); for the exact form ``M`` is larger (default ``32 N + 1``) and
 its accuracy in ``M`` is tested.
 
 With ``kb = 0`` a common translation of both masses changes nothing and the

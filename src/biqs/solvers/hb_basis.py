@@ -32,15 +32,18 @@ def default_samples(model: Isolator, harmonics: int) -> int:
     (:attr:`~biqs.models.base.Isolator.polynomial_degree`), ``Q`` and its
     derivatives along an orbit of order ``N`` are trigonometric polynomials of
     order at most ``d N``; their projection onto the harmonics ``0..N`` is free
-    of aliasing, hence exact, for ``M >= (d + 1) N + 1``.  The default is
-    ``max(8, d + 1) N + 1`` (``8N + 1`` up to ``d = 7``: every BIQS Taylor form
-    has ``d = 4``).  A model that is not polynomial (the exact BIQS) gets
-    ``32N + 1``, whose accuracy is tested.
+    of aliasing, hence exact, for ``M >= (d + 1) N + 1``, and so are the
+    harmonics ``0..2N`` of ``dQ/du`` and ``dQ/du'`` (order ``(d - 1) N``) that
+    the Jacobian and Hill's matrix take.  The default is that bound,
+    ``max(d + 1, 2) N + 1`` (``5N + 1`` for every BIQS Taylor form, ``d = 4``;
+    ``2N + 1`` for a linear model): the residual is then the exact Galerkin
+    residual, the same as on any finer grid to rounding.  A model that is not
+    polynomial (the exact BIQS) gets ``32N + 1``, whose accuracy is tested.
     """
     degree = model.polynomial_degree
     if degree is None:
         return 32 * harmonics + 1
-    return max(8, degree + 1) * harmonics + 1
+    return max(degree + 1, 2) * harmonics + 1
 
 
 @dataclass(frozen=True)
