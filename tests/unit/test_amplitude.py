@@ -71,3 +71,18 @@ def test_non_finite_coefficients_give_nan():
     for f in (half_peak_to_peak, half_peak_to_peak_many):
         out = f(c, 3)
         assert np.isnan(out[0]) and np.isnan(out[1]) and np.isfinite(out[2])
+
+
+def test_the_higher_of_two_close_maxima_of_an_hb5_orbit():
+    """y1 of the reference design (exact form, HB5) at w = 0.99032118: maxima 2.28403e-3
+    and 2.28393e-3 at 0.358 and 2.916 rad.  The 64N + 1 grid of the former procedure
+    polished the lower one (1.78996e-3 instead of 1.79001e-3), and the refined
+    transmissibility maximum of the README came out 1.3e-5 too high at this kink."""
+    c = np.array([0.0009999276267122494, -0.00021846366491606374, 0.0012097061577715181,
+                  0.001055778073759646, 0.00025091056445722973, 9.123876331632231e-05,
+                  5.1270145969527856e-05, 8.873711646960061e-06, 1.1431781187523898e-05,
+                  3.043959818543895e-07, 2.640355041121959e-06])
+    truth, err = fine_grid(c, 5)
+    assert truth == pytest.approx(1.790005308e-3, rel=1e-9)
+    for ours in (half_peak_to_peak(c, 5), half_peak_to_peak_many(c[None], 5)[0]):
+        assert truth - 1e-18 <= ours <= truth + err
