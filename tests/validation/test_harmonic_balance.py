@@ -109,10 +109,10 @@ def test_exact_form_accuracy_in_samples():
     assert diffs[1] < 1e-8                      # even 25 samples are within 1e-8
 
 
-def test_taylor_form_polynomial_aft_is_exact_at_8n_plus_1():
+def test_taylor_form_polynomial_aft_is_exact_at_5n_plus_1():
     iso = biqs.BIQS(REF, form="taylor")
     omega = np.array([3.0, 6.7, 12.0])
-    a = frequency_response(iso, omega, 2.0, harmonics=2, samples=17, stability=False)
+    a = frequency_response(iso, omega, 2.0, harmonics=2, samples=11, stability=False)
     b = frequency_response(iso, omega, 2.0, harmonics=2, samples=101, stability=False)
     np.testing.assert_allclose(a.coefficients, b.coefficients, rtol=1e-12, atol=1e-15)
 
@@ -258,6 +258,22 @@ def test_bad_input(kwargs, error, pattern):
     args = dict(force_amplitude=2.0) | kwargs
     with pytest.raises(error, match=pattern):
         frequency_response(biqs.BIQS(REF), **args)
+
+
+@pytest.mark.parametrize("harmonics", [1, 4])
+def test_orbits_near_the_range_limit_are_checked_sample_by_sample(harmonics):
+    """The bound ``|u - c0| <= sum |c_i|`` only skips orbits that are surely inside."""
+    hb = HarmonicBalance(biqs.BIQS(REF), harmonics, 2.0)
+    rng = np.random.default_rng(harmonics)
+    x = rng.standard_normal((400, hb.size)) / np.tile(1 + np.arange(hb.basis.size), 2)
+    u = hb._orbit_u(x)
+    x *= (rng.uniform(0.8, 1.2, 400) * float(hb.model.u_max) / np.max(np.abs(u), axis=1))[:, None]
+    by_samples = np.all(hb.model.inside(hb._orbit_u(x)), axis=1)
+    assert 50 < np.sum(by_samples) < 350
+    np.testing.assert_array_equal(hb.orbit_inside(x), by_samples)
+    hb.check_orbit(x[by_samples], np.ones(np.sum(by_samples)))
+    with pytest.raises(GeometryLimitError):
+        hb.check_orbit(x, np.ones(400))
 
 
 def test_unreachable_amplitude_raises_geometry_error():

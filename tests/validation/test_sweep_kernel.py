@@ -54,3 +54,29 @@ def test_grounded_platform_agrees_with_numpy():
     fast, ref = both(biqs.BIQS(SOFT.replace(kb=300.0), form="taylor"), 3, 0.5,
                      np.linspace(0.5, 12.0, 300))
     assert np.max(np.abs(fast - ref)) <= 1e-10 * np.max(np.abs(ref))
+
+
+@pytest.mark.parametrize("damping,force,N,direction", [
+    (0.02, 0.5, 1, -1),      # numpy's Newton leaves the branch 2 points before the fold
+    (0.02, 0.3, 3, 1), (0.02, 0.3, 5, -1), (0.05, 1.0, 1, -1), (0.05, 1.0, 1, 1)])
+def test_predicted_points_are_the_numpy_sweeps_near_folds(damping, force, N, direction):
+    """The quadratic predictor keeps only points on a smoothly continuing branch; near a
+    fold the kernel solves from the previous point like the numpy sweep, so both sweeps
+    visit the same solutions (not merely the same jumps)."""
+    omega = np.linspace(3.0, 12.0, 400)[::direction]
+    fast, ref = both(biqs.BIQS(biqs.Params(c=damping, Cd=0.0), form="taylor"), N, force, omega)
+    assert np.max(np.abs(fast - ref)) <= 1e-9 * np.max(np.abs(ref))
+
+
+def test_the_predictor_saves_newton_steps():
+    """Newton from the quadratic predictor against Newton from the previous point."""
+    hb = HarmonicBalance(biqs.BIQS(biqs.Params(), form="taylor"), 3, 2.0)
+    omega = np.linspace(0.3, 30.0, 1000)
+    ref, _ = sweep(hb, omega, "newton", 1e-10, compiled=False)
+    X, iters = np.empty_like(ref), np.zeros(omega.size, dtype=np.int64)
+    X[0] = ref[0]
+    assert SweepKernel.of(hb).run(omega, X, iters, 1, 1e-10, predict=False) == omega.size
+    assert np.max(np.abs(X - ref)) <= 1e-10 * np.max(np.abs(ref))
+    predicted = np.zeros(omega.size, dtype=np.int64)
+    assert SweepKernel.of(hb).run(omega, X.copy(), predicted, 1, 1e-10) == omega.size
+    assert predicted[3:].sum() < 0.7 * iters[3:].sum()           # fewer Newton steps

@@ -192,8 +192,10 @@ def compiled_sweep(hb: HarmonicBalance, kernel: SweepKernel, omega: np.ndarray, 
                    ) -> tuple[np.ndarray, np.ndarray]:
     """The sweep of :func:`sweep` by the compiled kernel, with numpy where it stops.
 
-    The first point as :func:`batched_sweep` finds it; then the kernel from
-    each solution to the next.  A point the kernel hands back is solved by
+    The first point as :func:`batched_sweep` finds it (Newton from the
+    linear response, by the kernel where it takes full steps there: then
+    the numpy Newton takes the same steps); then the kernel from each
+    solution to the next.  A point the kernel hands back is solved by
     :func:`solve_from` (Newton with its line search and split steps); where
     that fails too (a fold), :func:`batched_sweep` takes the rest of the
     curve from the last solution, with its jump semantics.  Orbits are
@@ -202,13 +204,18 @@ def compiled_sweep(hb: HarmonicBalance, kernel: SweepKernel, omega: np.ndarray, 
     done = on_points if on_points is not None else (lambda count: None)
     K = omega.size
     X, iters = np.empty((K, hb.size)), np.zeros(K, dtype=np.int64)
-    first = solve_points(hb, omega[:1], hb.linear_guess(omega[:1]), "newton", tol)
-    if not (first.success[0] and hb.orbit_inside(first.x)[0]):
-        first = solve_by_force_homotopy(hb, omega[:1], "newton", tol)
-        if not first.success[0]:
-            raise solve_failure(hb, float(omega[0]), first.x[0], first, "newton")
-        hb.check_orbit(first.x, omega[:1])
-    X[0], iters[0] = first.x[0], first.iterations[0]
+    guess = hb.linear_guess(omega[:1])
+    taken = kernel.solve(float(omega[0]), guess[0], tol)     # Newton's full steps, compiled
+    if taken is not None and hb.orbit_inside(taken[0][None])[0]:
+        X[0], iters[0] = taken
+    else:
+        first = solve_points(hb, omega[:1], guess, "newton", tol)
+        if not (first.success[0] and hb.orbit_inside(first.x)[0]):
+            first = solve_by_force_homotopy(hb, omega[:1], "newton", tol)
+            if not first.success[0]:
+                raise solve_failure(hb, float(omega[0]), first.x[0], first, "newton")
+            hb.check_orbit(first.x, omega[:1])
+        X[0], iters[0] = first.x[0], first.iterations[0]
     done(1)
     j = 1
     while j < K:

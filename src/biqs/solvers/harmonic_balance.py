@@ -265,13 +265,34 @@ class HarmonicBalance:
         fine = _fine_basis(N) if M <= 64 * N + 1 else HarmonicBasis(N, M)   # built once
         return (a - b) @ fine.synthesis.T
 
+    def _surely_inside(self, x: np.ndarray) -> np.ndarray:
+        """Per point: ``|u - c_0| <= sum_i |c_i|`` keeps every sample of ``u`` inside the range.
+
+        (with a margin of 1e-9 of that bound for rounding); the points where
+        it is False are checked sample by sample.
+        """
+        a, b = self.split(np.atleast_2d(x))
+        cu = a - b
+        reach = np.sum(np.hypot(cu[:, 1::2], cu[:, 2::2]), axis=1)
+        reach = reach + 1e-9 * (reach + np.abs(cu[:, 0]))
+        with np.errstate(invalid="ignore"):
+            return (cu[:, 0] - reach > self.model.u_min) & (cu[:, 0] + reach < self.model.u_max)
+
     def orbit_inside(self, x: np.ndarray) -> np.ndarray:
         """Per point: does the whole orbit stay inside the linkage's valid range?"""
-        with np.errstate(invalid="ignore"):
-            return np.all(self.model.inside(self._orbit_u(x)), axis=1)
+        x = np.atleast_2d(x)
+        ok = self._surely_inside(x)
+        rest = np.flatnonzero(~ok)
+        if rest.size:
+            with np.errstate(invalid="ignore"):
+                ok[rest] = np.all(self.model.inside(self._orbit_u(x[rest])), axis=1)
+        return ok
 
     def check_orbit(self, x: np.ndarray, omega: ArrayLike) -> None:
         """Raise :class:`GeometryLimitError` if an orbit leaves the linkage's valid range."""
+        x = np.atleast_2d(x)
+        if np.all(self._surely_inside(x)):
+            return
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
         u = self._orbit_u(x)
         ok = np.all(self.model.inside(u), axis=1)

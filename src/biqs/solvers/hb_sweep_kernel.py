@@ -22,13 +22,21 @@ compiled loop: per frequency, Newton from the previous solution with
   (the common motion eliminated, Gaussian elimination with partial pivoting
   on the ``2N + 1`` relative coefficients).
 
-It accepts a point only where Newton takes full steps (the sufficient
-decrease of :func:`~biqs.solvers.nonlinear.newton`'s line search holds at
-``lam = 1``) and converges within :data:`MAX_STEPS` steps: there
-``newton`` from the same start takes the same steps and lands on the same
-solution.  Anywhere else (a backtrack, a fold, a rigid-body resonance with
-``kb > 0``, a non-finite value) it stops and hands the point back to the
-numpy path, which decides it with the full sweep semantics.
+Newton starts from the parabola through the last three solutions (a
+quadratic predictor: about 1.1 steps per frequency instead of 2.1 from the
+previous solution); the solution is kept where it lies on the predicted
+branch (:data:`PREDICTOR_TRUST`), else the point is solved again from the
+previous solution.  That second solve is accepted only where Newton takes
+full steps (the sufficient decrease of
+:func:`~biqs.solvers.nonlinear.newton`'s line search holds at ``lam = 1``)
+and converges within :data:`MAX_STEPS` steps: there ``newton`` from the
+same start takes the same steps and lands on the same solution.  Anywhere
+else (a backtrack, a fold, a rigid-body resonance with ``kb > 0``, a
+non-finite value) it stops and hands the point back to the numpy path,
+which decides it with the full sweep semantics.  The solutions agree with
+the numpy sweep's to the solver's tolerance (both have residuals below
+``tol``; the predicted ones are not the same iterates), and the jumps are
+the same (tests).
 """
 
 from __future__ import annotations
@@ -44,10 +52,22 @@ try:
 except ImportError:              # the numpy path stays available without numba
     numba = None
 
-__all__ = ["SweepKernel", "MAX_STEPS", "force_polynomials", "product_entries"]
+__all__ = ["SweepKernel", "MAX_STEPS", "PREDICTOR_TRUST", "PREDICTOR_STEPS", "force_polynomials", "product_entries"]
 
 #: Full Newton steps the kernel takes at one frequency before handing it back.
 MAX_STEPS = 8
+#: A solution reached from the quadratic predictor is kept when it lies within this
+#: fraction of its distance from the previous solution of the prediction: the branch
+#: goes on smoothly there.  Otherwise (near a fold the prediction's error grows like
+#: ``h / (w_fold - w)``) the point is solved again from the previous solution, as
+#: the numpy sweep does.  On the reference curve 99 % of the points are within 0.03;
+#: the numpy Newton was seen to leave a branch 2 points before its fold, where the
+#: prediction was off by 0.047 (and took 3 steps: :data:`PREDICTOR_STEPS` guards too).
+PREDICTOR_TRUST = 0.01
+#: Newton steps from the predictor before the point is solved from the previous solution
+#: instead (a good prediction converges in one or two); after a prediction that is not
+#: kept, the next point starts from its previous solution directly.
+PREDICTOR_STEPS = 2
 
 
 def _residual(x, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q, us, vs
@@ -170,8 +190,14 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
 
 
 def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb,
-           free, gs, fs, tol, max_steps):                    # pragma: no cover - compiled
-    """Fill ``X[j]``, ``iters[j]`` for ``j = start, ...`` from ``X[j - 1]``; the first ``j`` not taken."""
+           free, gs, fs, tol, max_steps, predict):           # pragma: no cover - compiled
+    """Fill ``X[j]``, ``iters[j]`` for ``j = start, ...``; the first ``j`` not taken.
+
+    Per point, Newton while it takes full steps: first (with ``predict``,
+    from the third point on) from the parabola through ``X[j - 3..j - 1]``,
+    kept where it lands within :data:`PREDICTOR_TRUST` of its distance from
+    ``X[j - 1]`` of the prediction; otherwise from ``X[j - 1]``.
+    """
     K, n = X.shape
     M = ET.shape[1]
     s = n // 2
@@ -179,41 +205,76 @@ def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1
     g, h, q, us, vs = np.empty(M), np.empty(M), np.empty(M), np.empty(M), np.empty(M)
     spec, S = np.empty(2 * GT.shape[0]), np.empty((s, s))
     A1, tot, rhs = np.empty(s), np.empty(s), np.empty(s)
+    trust2 = PREDICTOR_TRUST * PREDICTOR_TRUST
+    missed = False                               # the last point's prediction was not kept
     for k in range(start, K):
         w = omega[k]
-        for i in range(n):
-            x[i] = X[k - 1, i]
-        _residual(x, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q, us, vs)
-        merit = 0.0
-        big = 0.0
-        for i in range(n):
-            merit += (R[i] / fs) ** 2
-            big = max(big, abs(R[i] / fs))
-        it = 0
-        while not (big <= tol and np.isfinite(merit)):
-            if it >= max_steps or not np.isfinite(merit):
-                return k
-            if not _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S,
-                         A1, tot, rhs):
-                return k
-            for i in range(n):
-                xt[i] = x[i] - step[i]
-            _residual(xt, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, Rt, g, h, q, us, vs)
-            trial = 0.0
+        spent = 0
+        # from three points of this run on, and not right after a prediction that missed
+        first = 0 if predict and k - start >= 2 and not missed else 1
+        missed = False
+        if first == 0:                           # Lagrange weights of the last three points
+            w1, w2, w3 = omega[k - 1], omega[k - 2], omega[k - 3]
+            l1 = (w - w2) * (w - w3) / ((w1 - w2) * (w1 - w3))
+            l2 = (w - w1) * (w - w3) / ((w2 - w1) * (w2 - w3))
+            l3 = (w - w1) * (w - w2) / ((w3 - w1) * (w3 - w2))
+        for attempt in range(first, 2):
+            if attempt == 0:                     # the parabola through the last three solutions
+                for i in range(n):
+                    x[i] = l1 * X[k - 1, i] + l2 * X[k - 2, i] + l3 * X[k - 3, i]
+            else:
+                for i in range(n):
+                    x[i] = X[k - 1, i]
+            _residual(x, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q, us, vs)
+            merit = 0.0
             big = 0.0
             for i in range(n):
-                trial += (Rt[i] / fs) ** 2
-                big = max(big, abs(Rt[i] / fs))
-            if not (np.isfinite(trial) and trial <= (1.0 - 1e-4) * merit):
-                return k                         # newton would backtrack here
-            for i in range(n):
-                x[i] = xt[i]
-                R[i] = Rt[i]
-            merit = trial
-            it += 1
+                merit += (R[i] / fs) ** 2
+                big = max(big, abs(R[i] / fs))
+            it = 0
+            taken = True
+            while not (big <= tol and np.isfinite(merit)):
+                if it >= (PREDICTOR_STEPS if attempt == 0 else max_steps) or \
+                        not np.isfinite(merit):
+                    taken = False
+                    break
+                if not _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec,
+                             S, A1, tot, rhs):
+                    taken = False
+                    break
+                for i in range(n):
+                    xt[i] = x[i] - step[i]
+                _residual(xt, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, Rt, g, h, q,
+                          us, vs)
+                trial = 0.0
+                big = 0.0
+                for i in range(n):
+                    trial += (Rt[i] / fs) ** 2
+                    big = max(big, abs(Rt[i] / fs))
+                if not (np.isfinite(trial) and trial <= (1.0 - 1e-4) * merit):
+                    taken = False                # newton would backtrack here
+                    break
+                for i in range(n):
+                    x[i] = xt[i]
+                    R[i] = Rt[i]
+                merit = trial
+                it += 1
+            spent += it
+            if taken and attempt == 0:           # on the branch the last two points predict?
+                off, away = 0.0, 0.0
+                for i in range(n):
+                    p = l1 * X[k - 1, i] + l2 * X[k - 2, i] + l3 * X[k - 3, i]
+                    off += (x[i] - p) ** 2
+                    away += (x[i] - X[k - 1, i]) ** 2
+                taken = off <= trust2 * away
+            if taken:
+                break
+            missed = attempt == 0
+        if not taken:
+            return k
         for i in range(n):
             X[k, i] = x[i]
-        iters[k] = it
+        iters[k] = spent
     return K
 
 
@@ -324,11 +385,24 @@ class SweepKernel:
         return None if coefficients is None else cls(hb, coefficients)
 
     def run(self, omega: np.ndarray, X: np.ndarray, iters: np.ndarray, start: int,
-            tol: float) -> int:
+            tol: float, predict: bool = True) -> int:
         """Sweep on from ``X[start - 1]``: fills ``X[j]``, ``iters[j]`` (in place) for
         ``j = start, ...`` and returns the first ``j`` it did not take (``K`` when all).
+
+        ``predict``: start Newton from the quadratic predictor where three
+        points of this run are known (module docstring); False: from
+        ``X[j - 1]`` only, the same steps as the numpy Newton.
 
         ``X`` (K, n) float64 C-contiguous, ``iters`` (K,) int64, ``omega`` (K,).
         """
         return int(_sweep(X, iters, int(start), np.ascontiguousarray(omega, dtype=float),
-                          *self._args, float(tol), MAX_STEPS))
+                          *self._args, float(tol), MAX_STEPS, bool(predict)))
+
+    def solve(self, omega: float, x0: np.ndarray, tol: float) -> tuple[np.ndarray, int] | None:
+        """Newton from ``x0`` (n,) at ``omega``: ``(x, iterations)``, or None where the
+        kernel hands the point back (where :meth:`run` would stop)."""
+        X = np.empty((2, x0.size))
+        X[0] = x0
+        iters = np.zeros(2, dtype=np.int64)
+        taken = self.run(np.array([omega, omega], dtype=float), X, iters, 1, tol, predict=False)
+        return (X[1], int(iters[1])) if taken == 2 else None
