@@ -80,3 +80,16 @@ def test_the_predictor_saves_newton_steps():
     predicted = np.zeros(omega.size, dtype=np.int64)
     assert SweepKernel.of(hb).run(omega, X.copy(), predicted, 1, 1e-10) == omega.size
     assert predicted[3:].sum() < 0.7 * iters[3:].sum()           # fewer Newton steps
+
+
+def test_residual_norms_are_numpys():
+    hb = HarmonicBalance(biqs.BIQS(biqs.Params(), form="taylor"), 4, 2.0)
+    omega = np.linspace(0.3, 30.0, 200)
+    X, _ = sweep(hb, omega, "newton", 1e-10)
+    X = X + 1e-6 * np.random.default_rng(1).standard_normal(X.shape)
+    X[7, 3] = np.nan
+    ref = np.max(np.abs(hb.evaluate(X, omega, jacobian=False).residual), axis=1) / 2.0
+    got = SweepKernel.of(hb).residual_norms(X, omega)
+    assert SweepKernel.of(hb) is SweepKernel.of(hb)              # built once per hb
+    assert np.isnan(got[7]) and np.isnan(ref[7])
+    np.testing.assert_allclose(np.delete(got, 7), np.delete(ref, 7), rtol=1e-9)

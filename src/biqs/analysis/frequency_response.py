@@ -47,7 +47,7 @@ from .harmonic_order import AUTO_TOLERANCE, select_order
 from .path_strategy import follow_path
 from .period_doubling import period_doubled_branches
 from .steady_state import SteadyState, SteadyStateComparison, steady_state_amplitudes
-from .sweep import sweep
+from .sweep import residual_norms, sweep
 
 __all__ = ["FrequencyResponse", "frequency_response", "transmissibility_db", "STRATEGIES", "Peak",
            "SteadyStateComparison",
@@ -187,8 +187,7 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
                 model, force, solve, strategy == "continuation", tol, harmonics_tolerance, samples)
         else:
             X, w, iters, folds, message = solve(hb)
-    R = hb.evaluate(X, w, jacobian=False).residual
-    residual = np.max(np.abs(R), axis=1) / abs(A)
+    residual = residual_norms(hb, X, w)
     a, b = hb.split(X)
     mu = stable = mult = None
     if stability is not None:

@@ -29,7 +29,7 @@ from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.hb_sweep_kernel import SweepKernel
 from ..solvers.nonlinear import SOLVERS, SolveResult
 
-__all__ = ["sweep", "compiled_sweep", "batched_sweep", "solve_points", "solve_failure", "solve_by_force_homotopy",
+__all__ = ["sweep", "compiled_sweep", "residual_norms", "batched_sweep", "solve_points", "solve_failure", "solve_by_force_homotopy",
            "reached_from_predecessors", "solve_from", "SAME_SOLUTION", "BASIN_CONTRACTION",
            "HOMOTOPY_START", "HOMOTOPY_MAX_STEP", "HOMOTOPY_MIN_STEP", "ALREADY_THERE",
            "SUBSTEP_HALVINGS"]
@@ -51,6 +51,20 @@ ALREADY_THERE = 1e-9
 #: A step that Newton cannot take from the predecessor is halved at most this many times
 #: (down to 1/32 of the grid's step) before the sweep treats it as a jump.
 SUBSTEP_HALVINGS = 5
+
+
+def residual_norms(hb: HarmonicBalance, X: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """``max |R(x, w)| / |A|`` (P,) of the solutions ``X`` (P, n) at ``omega`` (P,).
+
+    By the compiled kernel where it applies
+    (:meth:`~biqs.solvers.hb_sweep_kernel.SweepKernel.residual_norms`), else
+    :meth:`~biqs.solvers.harmonic_balance.HarmonicBalance.evaluate`; the same to rounding.
+    """
+    kernel = SweepKernel.of(hb)
+    if kernel is not None:
+        return kernel.residual_norms(X, omega)
+    R = hb.evaluate(X, omega, jacobian=False).residual
+    return np.max(np.abs(R), axis=1) / abs(hb.force_amplitude)
 
 
 def solve_points(hb: HarmonicBalance, omega: np.ndarray, x0: np.ndarray, solver: str, tol: float,

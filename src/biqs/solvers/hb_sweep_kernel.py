@@ -41,6 +41,7 @@ the same (tests).
 
 from __future__ import annotations
 
+import weakref
 from functools import lru_cache
 
 import numpy as np
@@ -278,11 +279,35 @@ def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1
     return K
 
 
+def _norms(X, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb, free, gs, fs, out
+           ):                                                # pragma: no cover - compiled
+    """``out[j] = max |R(X[j], omega[j])| / fs`` for every point (the residual of Section 3.2)."""
+    K, n = X.shape
+    M = ET.shape[1]
+    R, x = np.empty(n), np.empty(n)
+    g, h, q, us, vs = np.empty(M), np.empty(M), np.empty(M), np.empty(M), np.empty(M)
+    for k in range(K):
+        for i in range(n):
+            x[i] = X[k, i]
+        _residual(x, omega[k], ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q, us, vs)
+        big = 0.0
+        for i in range(n):
+            if R[i] != R[i]:                 # NaN, as numpy's max gives it
+                big = np.nan
+                break
+            big = max(big, abs(R[i]) / fs)
+        out[k] = big
+
+
 if numba is not None:
     # reassociation lets the compiler vectorise the sums; NaN and inf keep their meaning
     _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
     _residual, _step = _jit(_residual), _jit(_step)
-    _sweep = _jit(_sweep)
+    _sweep, _norms = _jit(_sweep), _jit(_norms)
+
+
+#: The kernel of each HarmonicBalance alive (sweep and residual norms share it).
+_KERNELS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
 @lru_cache(maxsize=16)
@@ -374,9 +399,22 @@ class SweepKernel:
 
     @classmethod
     def of(cls, hb) -> "SweepKernel | None":
-        """The kernel of ``hb``, or None where it does not apply."""
+        """The kernel of ``hb``, or None where it does not apply (built once per ``hb``)."""
         if numba is None:
             return None
+        try:
+            return _KERNELS[hb]
+        except (KeyError, TypeError):
+            pass
+        kernel = cls._build(hb)
+        try:
+            _KERNELS[hb] = kernel
+        except TypeError:                # not weakly referenceable: built each time
+            pass
+        return kernel
+
+    @classmethod
+    def _build(cls, hb) -> "SweepKernel | None":
         lo, hi = float(hb.model.u_min), float(hb.model.u_max)
         span = min(abs(lo), abs(hi))
         scale = span if np.isfinite(span) and span > 0 else 1.0
@@ -397,6 +435,17 @@ class SweepKernel:
         """
         return int(_sweep(X, iters, int(start), np.ascontiguousarray(omega, dtype=float),
                           *self._args, float(tol), MAX_STEPS, bool(predict)))
+
+    def residual_norms(self, X: np.ndarray, omega: np.ndarray) -> np.ndarray:
+        """``max |R| / |A|`` (K,) of the HB equations at the points ``X`` (K, n), ``omega`` (K,).
+
+        The residual of :meth:`~biqs.solvers.harmonic_balance.HarmonicBalance.evaluate`
+        to rounding (NaN where it is NaN).
+        """
+        out = np.empty(X.shape[0])
+        _norms(np.ascontiguousarray(X, dtype=float), np.ascontiguousarray(omega, dtype=float),
+               *self._args, out)
+        return out
 
     def solve(self, omega: float, x0: np.ndarray, tol: float) -> tuple[np.ndarray, int] | None:
         """Newton from ``x0`` (n,) at ``omega``: ``(x, iterations)``, or None where the
