@@ -1,7 +1,7 @@
 """Half peak-to-peak amplitudes find the global extrema of any trigonometric polynomial.
 
 :func:`~biqs.solvers.harmonic_balance.half_peak_to_peak` brackets the extrema
-on ``16 N`` samples and polishes every candidate within the curvature margin;
+on ``8 N`` samples and polishes every candidate within the curvature margin;
 the truth here is a grid of ``2**16 N`` phases, whose own error is at most
 :func:`~biqs.solvers.hb_basis.candidate_margin` of that grid.
 """

@@ -3,14 +3,16 @@
 The amplitudes ``A_y1, A_y2`` of every point of every swept curve
 (Section 4.4.4) are :func:`~biqs.solvers.harmonic_balance.half_peak_to_peak`
 of the HB coefficients: the extrema of a trigonometric polynomial of order
-``N``, bracketed on ``16 N`` samples per period
+``N``, bracketed on ``8 N`` samples per period
 (:func:`~biqs.solvers.hb_basis.amplitude_grid`), each candidate sample
 (within :func:`~biqs.solvers.hb_basis.candidate_margin` of the best)
 started at its parabola's vertex and polished by Newton's method on ``dy/d(theta) = 0`` (each step clipped to
 0.05 rad).  :func:`half_peak_to_peak_many` runs that same procedure for each
 orbit in one compiled loop (numba) instead of numpy passes; it stops a
 polish once its step is below :data:`CONVERGED_STEP` (the remaining steps of
-the reference move the extremum's value by less than rounding).  The tests
+the reference move the extremum's value by less than rounding), and polishes
+a candidate other than the best sample only where an extremum next to it
+could beat the polished best (the same extrema as polishing them all).  The tests
 check it against the reference to rounding.
 """
 
@@ -29,9 +31,10 @@ except ImportError:              # the numpy path stays available without numba
 
 __all__ = ["half_peak_to_peak_many", "CONVERGED_STEP"]
 
-#: A polish step below this (rad) ends the polish: Newton's next error is ``~ N d**2``
-#: and the value's ``~ y'' (N d**2)**2``, below rounding.
-CONVERGED_STEP = 1e-9
+#: A polish step ``d`` with ``N |d|`` below this ends the polish: Newton's remaining
+#: error in ``theta`` is then ``~ N d**2`` and the value's ``~ N**2 |c| (N d**2)**2 / 2``,
+#: below ``1e-16 |c|``: the further steps of the reference change nothing but rounding.
+CONVERGED_STEP = 1e-4
 
 
 def _polish(c, r, N, theta, steps, clip, converged):          # pragma: no cover - compiled
@@ -48,7 +51,7 @@ def _polish(c, r, N, theta, steps, clip, converged):          # pragma: no cover
         delta = d1 / d2 if d2 != 0 else 0.0
         delta = min(max(delta, -clip), clip)
         theta -= delta
-        if abs(delta) < converged:
+        if N * abs(delta) < converged:
             break
     y = c[r, 0]
     c1, s1 = np.cos(theta), np.sin(theta)
@@ -78,12 +81,13 @@ def _kernel(c, ST, phases, N, out):                        # pragma: no cover - 
             for m in range(M):
                 values[m] += cj * ST[j, m]
         vmax, vmin = -np.inf, np.inf
+        imax, imin = 0, 0
         for m in range(M):
             v = values[m]
             if v > vmax:
-                vmax = v
+                vmax, imax = v, m
             if v < vmin:
-                vmin = v
+                vmin, imin = v, m
         if not (np.isfinite(vmax) and np.isfinite(vmin)):
             out[r] = np.nan
             continue
@@ -91,15 +95,22 @@ def _kernel(c, ST, phases, N, out):                        # pragma: no cover - 
         for i in range(1, N + 1):
             curvature += i * i * np.hypot(c[r, 2 * i - 1], c[r, 2 * i])
         margin = 0.5 * half * half * curvature
-        top, bottom = vmax, vmin
+        # the best samples first; another candidate only where a maximum near it could
+        # beat the polished value (y(theta') <= y(sample) + margin): the same extrema as
+        # polishing every candidate, as the reference does
+        start = phases[imax] + _offset(values[imax - 1], vmax, values[(imax + 1) % M], 2 * half)
+        top = max(vmax, _polish(c, r, N, start, POLISH_STEPS, POLISH_CLIP, CONVERGED_STEP))
+        start = phases[imin] + _offset(-values[imin - 1], -vmin, -values[(imin + 1) % M],
+                                       2 * half)
+        bottom = min(vmin, _polish(c, r, N, start, POLISH_STEPS, POLISH_CLIP, CONVERGED_STEP))
         for m in range(M):
             v = values[m]
             before, after = values[m - 1], values[(m + 1) % M]     # values[-1]: the last
-            if v >= vmax - margin:
+            if m != imax and v + margin > top:
                 start = phases[m] + _offset(before, v, after, 2.0 * half)
                 top = max(top, _polish(c, r, N, start, POLISH_STEPS, POLISH_CLIP,
                                        CONVERGED_STEP))
-            if v <= vmin + margin:
+            if m != imin and v - margin < bottom:
                 start = phases[m] + _offset(-before, -v, -after, 2.0 * half)
                 bottom = min(bottom, _polish(c, r, N, start, POLISH_STEPS, POLISH_CLIP,
                                              CONVERGED_STEP))

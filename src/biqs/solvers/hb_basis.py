@@ -169,8 +169,8 @@ def _fine_basis(harmonics: int) -> HarmonicBasis:
 
 
 #: Samples per period and per harmonic of the grid on which :func:`half_peak_to_peak`
-#: brackets the extrema (``16 N``: the nearest sample is within ``pi / (16 N)`` of each).
-AMPLITUDE_SAMPLES = 16
+#: brackets the extrema (``8 N``: the nearest sample is within ``pi / (8 N)`` of each).
+AMPLITUDE_SAMPLES = 8
 #: Newton steps on ``dy/d(theta) = 0`` that polish each candidate, each clipped to this (rad).
 POLISH_STEPS, POLISH_CLIP = 6, 0.05
 
@@ -212,7 +212,7 @@ def half_peak_to_peak(coefficients: np.ndarray, harmonics: int) -> np.ndarray:
     """``(max y - min y) / 2`` over a period of trigonometric polynomials (Section 4.4.4).
 
     Exact for ``N = 1`` (the first-harmonic magnitude).  Otherwise ``y`` is
-    sampled on :func:`amplitude_grid` (``16 N`` phases); every sample within
+    sampled on :func:`amplitude_grid` (``8 N`` phases); every sample within
     :func:`candidate_margin` of the best one is a candidate (the sample nearest
     the global maximum always is), started at the vertex of the parabola
     through it and its neighbours where it is a discrete maximum
