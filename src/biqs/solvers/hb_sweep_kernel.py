@@ -131,13 +131,11 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
         spec[p] = a
         spec[L + p] = b
     S = np.empty((s, s))
-    for i in range(s):
+    for i in range(s):                       # four entries each (zero-padded: straight code)
         for j in range(s):
             e = i * s + j
-            acc = 0.0
-            for t in range(Lidx.shape[1]):
-                acc += spec[Lidx[e, t]] * Lval[e, t]
-            S[i, j] = acc
+            S[i, j] = (spec[Lidx[e, 0]] * Lval[e, 0] + spec[Lidx[e, 1]] * Lval[e, 1]
+                       + spec[Lidx[e, 2]] * Lval[e, 2] + spec[Lidx[e, 3]] * Lval[e, 3])
     w2 = w * w
     for i in range(s):
         a1 = m1 * w2 * d2[i]
@@ -320,15 +318,16 @@ def _remembered_polynomials(model, scale: float):
 def product_entries(harmonics: int) -> tuple[np.ndarray, np.ndarray]:
     """The nonzero entries of :func:`~biqs.solvers.hb_jacobian.product_tensor` by column.
 
-    ``(rows, values)``, each of shape ``((2N+1)**2, c)`` (``c <= 4``, padded
-    with zeros): entry ``e`` of the AFT Jacobian is
+    ``(rows, values)``, each of shape ``((2N+1)**2, 4)`` (at most four nonzero
+    entries, padded with zeros): entry ``e`` of the AFT Jacobian is
     ``sum_t spec[rows[e, t]] * values[e, t]`` (built once per order, read-only).
     """
     s = 2 * harmonics + 1
     T = product_tensor(harmonics)
-    count = int(np.max(np.count_nonzero(T, axis=0)))
-    rows = np.zeros((s * s, count), dtype=np.int64)
-    values = np.zeros((s * s, count))
+    if int(np.max(np.count_nonzero(T, axis=0))) > 4:     # product-to-sum: two terms each
+        raise AssertionError("an AFT Jacobian entry with more than four Fourier terms")
+    rows = np.zeros((s * s, 4), dtype=np.int64)
+    values = np.zeros((s * s, 4))
     for e in range(s * s):
         nz = np.flatnonzero(T[:, e])
         rows[e, :nz.size], values[e, :nz.size] = nz, T[nz, e]
