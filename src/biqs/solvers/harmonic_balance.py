@@ -32,7 +32,8 @@ from ..errors import GeometryLimitError, ParameterError
 from ..models.base import Isolator
 from ..models.equations import dynamic_stiffness
 from ..models.multitone import MultiTone, balance_tones
-from .hb_basis import HarmonicBasis, _fine_basis, default_samples, half_peak_to_peak
+from .hb_basis import (HarmonicBasis, _fine_basis, default_samples, half_peak_to_peak,
+                       shared_basis)
 from .hb_jacobian import relative_newton_step
 
 __all__ = ["HarmonicBasis", "HarmonicBalance", "Evaluation", "default_samples", "half_peak_to_peak"]
@@ -96,8 +97,8 @@ class HarmonicBalance:
                                 else self.load.amplitudes[0])
         self._forcing = self.load.spectrum(N)
         self._forcing.setflags(write=False)
-        self.basis = HarmonicBasis(N, default_samples(model, N) if samples is None
-                                   else check_positive_integer("samples", samples))
+        self.basis = shared_basis(N, default_samples(model, N) if samples is None
+                                  else check_positive_integer("samples", samples))
         self.harmonics = N
         self.m1, self.m2, self.kb = (float(v) for v in (model.m1, model.m2, model.kb))
         self.free = self.kb == 0.0

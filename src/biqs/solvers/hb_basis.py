@@ -21,7 +21,7 @@ from ..errors import ParameterError
 from ..models.base import Isolator
 from .hb_jacobian import product_tensor
 
-__all__ = ["HarmonicBasis", "default_samples", "half_peak_to_peak", "amplitude_grid",
+__all__ = ["HarmonicBasis", "shared_basis", "default_samples", "half_peak_to_peak", "amplitude_grid",
            "candidate_margin", "parabola_offset", "AMPLITUDE_SAMPLES", "POLISH_STEPS", "POLISH_CLIP"]
 
 
@@ -160,6 +160,13 @@ class HarmonicBasis:
     def derivative2_diagonal(self) -> np.ndarray:
         """The diagonal of ``D1 @ D1``: ``[0, -1, -1, -4, -4, ...]``."""
         return np.diag(self.derivative2).copy()
+
+
+@lru_cache(maxsize=128)
+def shared_basis(harmonics: int, samples: int) -> HarmonicBasis:
+    """The :class:`HarmonicBasis` ``(N, M)``, built once per grid and shared (its
+    matrices are computed on first use and must not be written)."""
+    return HarmonicBasis(harmonics, samples)
 
 
 @lru_cache(maxsize=64)

@@ -46,6 +46,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from .hb_basis import HarmonicBasis
 from .hb_jacobian import product_tensor
 
 try:
@@ -53,7 +54,7 @@ try:
 except ImportError:              # the numpy path stays available without numba
     numba = None
 
-__all__ = ["SweepKernel", "MAX_STEPS", "PREDICTOR_TRUST", "PREDICTOR_STEPS", "force_polynomials", "product_entries"]
+__all__ = ["SweepKernel", "grid_arrays", "MAX_STEPS", "PREDICTOR_TRUST", "PREDICTOR_STEPS", "force_polynomials", "product_entries"]
 
 #: Full Newton steps the kernel takes at one frequency before handing it back.
 MAX_STEPS = 8
@@ -315,6 +316,25 @@ def _remembered_polynomials(model, scale: float):
 
 
 @lru_cache(maxsize=64)
+def grid_arrays(harmonics: int, samples: int) -> tuple[np.ndarray, ...]:
+    """The basis arrays the kernel reads, C-contiguous and read-only (once per grid).
+
+    ``(E^T, (E D1)^T, P, G^T, rows, values, diag D2)`` of
+    :class:`~biqs.solvers.harmonic_balance.HarmonicBasis` ``(N, M)`` and
+    :func:`product_entries`.
+    """
+    basis = HarmonicBasis(harmonics, samples)
+    arrays = tuple(np.ascontiguousarray(a) for a in (
+        basis.synthesis.T, basis.synthesis_derivative.T, basis.projection,
+        basis.product_analysis.T))
+    for a in arrays:
+        a.flags.writeable = False
+    d2 = basis.derivative2_diagonal.copy()
+    d2.flags.writeable = False
+    return (*arrays, *product_entries(harmonics), d2)
+
+
+@lru_cache(maxsize=64)
 def product_entries(harmonics: int) -> tuple[np.ndarray, np.ndarray]:
     """The nonzero entries of :func:`~biqs.solvers.hb_jacobian.product_tensor` by column.
 
@@ -386,12 +406,9 @@ class SweepKernel:
     """
 
     def __init__(self, hb, coefficients: tuple[np.ndarray, np.ndarray]) -> None:
-        basis = hb.basis
-        idx, val = product_entries(hb.harmonics)
         c = np.ascontiguousarray
         self.hb = hb
-        self._args = (c(basis.synthesis.T), c(basis.synthesis_derivative.T), c(basis.projection),
-                      c(basis.product_analysis.T), idx, val, c(basis.derivative2_diagonal),
+        self._args = (*grid_arrays(hb.harmonics, hb.basis.samples),
                       c(hb.forcing(), dtype=float), coefficients[0], coefficients[1],
                       hb.m1, hb.m2, hb.kb, bool(hb.free), float(hb.gauge_scale),
                       max(abs(float(hb.force_amplitude)), 1e-300))
