@@ -93,3 +93,19 @@ def test_residual_norms_are_numpys():
     assert SweepKernel.of(hb) is SweepKernel.of(hb)              # built once per hb
     assert np.isnan(got[7]) and np.isnan(ref[7])
     np.testing.assert_allclose(np.delete(got, 7), np.delete(ref, 7), rtol=1e-9)
+
+
+@pytest.mark.parametrize("force", [2.0, 0.5])
+def test_a_sweeps_residuals_are_those_of_its_solutions(force):
+    """The residual norms the compiled sweep keeps (its last residuals; numpy's points
+    computed after) are those of HarmonicBalance.evaluate at the solutions."""
+    from biqs.analysis.frequency_response import frequency_response
+    model = biqs.BIQS(SOFT if force == 0.5 else biqs.Params(), form="taylor")
+    omega = np.linspace(4.0, 9.0, 300) if force == 0.5 else np.linspace(0.3, 30.0, 500)
+    f = frequency_response(model, omega, force, harmonics=3, stability=None)
+    hb = HarmonicBalance(model, 3, force)
+    ref = np.max(np.abs(hb.evaluate(f.coefficients, f.omega, jacobian=False).residual),
+                 axis=1) / force
+    # at converged solutions the residual is partly rounding: equal to 1e-12 of the force
+    np.testing.assert_allclose(f.residual_norm, ref, rtol=0, atol=1e-12)
+    assert np.all(f.residual_norm <= 1e-10)

@@ -173,9 +173,12 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
                    * (10 if auto else 1), desc="frequency response", unit="point")
     solved: Callable | None = (lambda n=1, *_: bar.advance(n)) if bar.enabled else None
 
+    residual = np.full(omega.size, np.nan)       # filled by a sweep at one order
+
     def solve(hb_: HarmonicBalance) -> tuple:
         if strategy == "sweep":
-            X_, iters_ = sweep(hb_, omega, solver, tol, on_points=solved)   # orbits checked
+            X_, iters_ = sweep(hb_, omega, solver, tol, on_points=solved,   # orbits checked
+                               residual_out=None if auto else residual)
             return X_, omega, iters_, (), "ok"
         return follow_path(hb_, omega, tol, ds, ds_max, max_points,
                              (lambda _w: bar.advance(1)) if bar.enabled else None)
@@ -187,7 +190,8 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
                 model, force, solve, strategy == "continuation", tol, harmonics_tolerance, samples)
         else:
             X, w, iters, folds, message = solve(hb)
-    residual = residual_norms(hb, X, w)
+    if auto or strategy != "sweep":
+        residual = residual_norms(hb, X, w)
     a, b = hb.split(X)
     mu = stable = mult = None
     if stability is not None:

@@ -180,8 +180,8 @@ def same_solution(x: np.ndarray, y: np.ndarray, scale: np.ndarray) -> np.ndarray
 
 @one_blas_thread()
 def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
-          on_points: Callable[[int], None] | None = None, compiled: bool = True
-          ) -> tuple[np.ndarray, np.ndarray]:
+          on_points: Callable[[int], None] | None = None, compiled: bool = True,
+          residual_out: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Solutions of a warm-started sweep: the point ``j`` is the one reached from ``j - 1``.
 
     With Newton on a polynomial force (and numba), the compiled sequential
@@ -192,18 +192,24 @@ def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
     solutions (to the solver's tolerance) and the same jumps.
 
     Returns the solutions (K, n) and the iterations per point (K,);
-    ``on_points(count)`` is told each time ``count`` more points are final.
+    ``on_points(count)`` is told each time ``count`` more points are final;
+    ``residual_out`` (K,), when given, gets :func:`residual_norms` of the
+    solutions (the compiled sweep has them from its last residuals).
     BLAS runs on one thread meanwhile (:func:`~biqs.solvers.blas.one_blas_thread`).
     """
     kernel = SweepKernel.of(hb) if compiled and solver == "newton" else None
     if kernel is not None:
-        return compiled_sweep(hb, kernel, omega, tol, on_points=on_points)
-    return batched_sweep(hb, omega, solver, tol, on_points=on_points)
+        return compiled_sweep(hb, kernel, omega, tol, on_points=on_points,
+                              residual_out=residual_out)
+    X, iters = batched_sweep(hb, omega, solver, tol, on_points=on_points)
+    if residual_out is not None:
+        residual_out[:] = residual_norms(hb, X, omega)
+    return X, iters
 
 
 def compiled_sweep(hb: HarmonicBalance, kernel: SweepKernel, omega: np.ndarray, tol: float, *,
-                   on_points: Callable[[int], None] | None = None
-                   ) -> tuple[np.ndarray, np.ndarray]:
+                   on_points: Callable[[int], None] | None = None,
+                   residual_out: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """The sweep of :func:`sweep` by the compiled kernel, with numpy where it stops.
 
     The first point as :func:`batched_sweep` finds it (Newton from the
@@ -214,14 +220,28 @@ def compiled_sweep(hb: HarmonicBalance, kernel: SweepKernel, omega: np.ndarray, 
     that fails too (a fold), :func:`batched_sweep` takes the rest of the
     curve from the last solution, with its jump semantics.  Orbits are
     checked against the linkage's range in the order of the sweep.
+    ``residual_out`` (K,) as in :func:`sweep`.
     """
     done = on_points if on_points is not None else (lambda count: None)
     K = omega.size
     X, iters = np.empty((K, hb.size)), np.zeros(K, dtype=np.int64)
+    norms = np.full(K, np.nan)                   # NaN: a point numpy solved (computed below)
+    X, iters = _compiled_sweep(hb, kernel, omega, tol, done, X, iters, norms)
+    if residual_out is not None:
+        numpy_points = np.flatnonzero(np.isnan(norms))
+        if numpy_points.size:
+            norms[numpy_points] = kernel.residual_norms(X[numpy_points], omega[numpy_points])
+        residual_out[:] = norms
+    return X, iters
+
+
+def _compiled_sweep(hb, kernel, omega, tol, done, X, iters, norms):
+    """The loop of :func:`compiled_sweep` (fills ``X``, ``iters`` and the kernel's ``norms``)."""
+    K = omega.size
     guess = hb.linear_guess(omega[:1])
     taken = kernel.solve(float(omega[0]), guess[0], tol)     # Newton's full steps, compiled
     if taken is not None and hb.orbit_inside(taken[0][None])[0]:
-        X[0], iters[0] = taken
+        X[0], iters[0], norms[0] = taken
     else:
         first = solve_points(hb, omega[:1], guess, "newton", tol)
         if not (first.success[0] and hb.orbit_inside(first.x)[0]):
@@ -233,7 +253,7 @@ def compiled_sweep(hb: HarmonicBalance, kernel: SweepKernel, omega: np.ndarray, 
     done(1)
     j = 1
     while j < K:
-        stop = kernel.run(omega, X, iters, j, tol)
+        stop = kernel.run(omega, X, iters, j, tol, norms=norms)
         hb.check_orbit(X[j:stop], omega[j:stop])
         done(stop - j)
         if stop == K:

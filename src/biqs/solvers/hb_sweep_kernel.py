@@ -189,9 +189,10 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
     return True
 
 
-def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb,
-           free, gs, fs, tol, max_steps, predict):           # pragma: no cover - compiled
-    """Fill ``X[j]``, ``iters[j]`` for ``j = start, ...``; the first ``j`` not taken.
+def _sweep(X, iters, norms, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2,
+           kb, free, gs, fs, tol, max_steps, predict):       # pragma: no cover - compiled
+    """Fill ``X[j]``, ``iters[j]``, ``norms[j]`` (``max |R| / fs`` there) for ``j = start,
+    ...``; the first ``j`` not taken.
 
     Per point, Newton while it takes full steps: first (with ``predict``,
     from the third point on) from the parabola through ``X[j - 3..j - 1]``,
@@ -275,6 +276,7 @@ def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1
         for i in range(n):
             X[k, i] = x[i]
         iters[k] = spent
+        norms[k] = big
     return K
 
 
@@ -439,7 +441,7 @@ class SweepKernel:
         return None if coefficients is None else cls(hb, coefficients)
 
     def run(self, omega: np.ndarray, X: np.ndarray, iters: np.ndarray, start: int,
-            tol: float, predict: bool = True) -> int:
+            tol: float, predict: bool = True, norms: np.ndarray | None = None) -> int:
         """Sweep on from ``X[start - 1]``: fills ``X[j]``, ``iters[j]`` (in place) for
         ``j = start, ...`` and returns the first ``j`` it did not take (``K`` when all).
 
@@ -447,9 +449,13 @@ class SweepKernel:
         points of this run are known (module docstring); False: from
         ``X[j - 1]`` only, the same steps as the numpy Newton.
 
-        ``X`` (K, n) float64 C-contiguous, ``iters`` (K,) int64, ``omega`` (K,).
+        ``X`` (K, n) float64 C-contiguous, ``iters`` (K,) int64, ``omega`` (K,);
+        ``norms`` (K,) float64, when given, gets ``max |R| / |A|`` at the points
+        taken (the residual of :meth:`residual_norms`, bit for bit).
         """
-        return int(_sweep(X, iters, int(start), np.ascontiguousarray(omega, dtype=float),
+        if norms is None:
+            norms = np.empty(X.shape[0])
+        return int(_sweep(X, iters, norms, int(start), np.ascontiguousarray(omega, dtype=float),
                           *self._args, float(tol), MAX_STEPS, bool(predict)))
 
     def residual_norms(self, X: np.ndarray, omega: np.ndarray) -> np.ndarray:
@@ -463,11 +469,13 @@ class SweepKernel:
                *self._args, out)
         return out
 
-    def solve(self, omega: float, x0: np.ndarray, tol: float) -> tuple[np.ndarray, int] | None:
-        """Newton from ``x0`` (n,) at ``omega``: ``(x, iterations)``, or None where the
-        kernel hands the point back (where :meth:`run` would stop)."""
+    def solve(self, omega: float, x0: np.ndarray, tol: float
+              ) -> tuple[np.ndarray, int, float] | None:
+        """Newton from ``x0`` (n,) at ``omega``: ``(x, iterations, max |R| / |A|)``, or None
+        where the kernel hands the point back (where :meth:`run` would stop)."""
         X = np.empty((2, x0.size))
         X[0] = x0
-        iters = np.zeros(2, dtype=np.int64)
-        taken = self.run(np.array([omega, omega], dtype=float), X, iters, 1, tol, predict=False)
-        return (X[1], int(iters[1])) if taken == 2 else None
+        iters, norms = np.zeros(2, dtype=np.int64), np.empty(2)
+        taken = self.run(np.array([omega, omega], dtype=float), X, iters, 1, tol, predict=False,
+                         norms=norms)
+        return (X[1], int(iters[1]), float(norms[1])) if taken == 2 else None
