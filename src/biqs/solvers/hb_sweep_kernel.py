@@ -42,19 +42,18 @@ the same (tests).
 from __future__ import annotations
 
 import weakref
-from functools import lru_cache
 
 import numpy as np
 
-from .hb_basis import HarmonicBasis
-from .hb_jacobian import product_tensor
+from .hb_kernel_data import force_polynomials, grid_arrays, product_entries, remembered_polynomials
 
 try:
     import numba
 except ImportError:              # the numpy path stays available without numba
     numba = None
 
-__all__ = ["SweepKernel", "grid_arrays", "MAX_STEPS", "PREDICTOR_TRUST", "PREDICTOR_STEPS", "force_polynomials", "product_entries"]
+__all__ = ["SweepKernel", "MAX_STEPS", "PREDICTOR_TRUST", "PREDICTOR_STEPS",
+           "force_polynomials", "product_entries"]
 
 #: Full Newton steps the kernel takes at one frequency before handing it back.
 MAX_STEPS = 8
@@ -311,86 +310,6 @@ if numba is not None:
 _KERNELS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
-@lru_cache(maxsize=16)
-def _remembered_polynomials(model, scale: float):
-    """:func:`force_polynomials` of the last few models (by identity)."""
-    return force_polynomials(model, scale)
-
-
-@lru_cache(maxsize=64)
-def grid_arrays(harmonics: int, samples: int) -> tuple[np.ndarray, ...]:
-    """The basis arrays the kernel reads, C-contiguous and read-only (once per grid).
-
-    ``(E^T, (E D1)^T, P, G^T, rows, values, diag D2)`` of
-    :class:`~biqs.solvers.harmonic_balance.HarmonicBasis` ``(N, M)`` and
-    :func:`product_entries`.
-    """
-    basis = HarmonicBasis(harmonics, samples)
-    arrays = tuple(np.ascontiguousarray(a) for a in (
-        basis.synthesis.T, basis.synthesis_derivative.T, basis.projection,
-        basis.product_analysis.T))
-    for a in arrays:
-        a.flags.writeable = False
-    d2 = basis.derivative2_diagonal.copy()
-    d2.flags.writeable = False
-    return (*arrays, *product_entries(harmonics), d2)
-
-
-@lru_cache(maxsize=64)
-def product_entries(harmonics: int) -> tuple[np.ndarray, np.ndarray]:
-    """The nonzero entries of :func:`~biqs.solvers.hb_jacobian.product_tensor` by column.
-
-    ``(rows, values)``, each of shape ``((2N+1)**2, 4)`` (at most four nonzero
-    entries, padded with zeros): entry ``e`` of the AFT Jacobian is
-    ``sum_t spec[rows[e, t]] * values[e, t]`` (built once per order, read-only).
-    """
-    s = 2 * harmonics + 1
-    T = product_tensor(harmonics)
-    if int(np.max(np.count_nonzero(T, axis=0))) > 4:     # product-to-sum: two terms each
-        raise AssertionError("an AFT Jacobian entry with more than four Fourier terms")
-    rows = np.zeros((s * s, 4), dtype=np.int64)
-    values = np.zeros((s * s, 4))
-    for e in range(s * s):
-        nz = np.flatnonzero(T[:, e])
-        rows[e, :nz.size], values[e, :nz.size] = nz, T[nz, e]
-    rows.flags.writeable = values.flags.writeable = False
-    return rows, values
-
-
-def force_polynomials(model, scale: float) -> tuple[np.ndarray, np.ndarray] | None:
-    """Coefficients of ``D(u)`` and ``G(u)`` (ascending powers) of a polynomial model, or None.
-
-    ``D`` has degree ``< d`` and ``G`` degree ``<= d`` for ``Q = D(u) u' + G(u)``
-    of total degree ``d = model.polynomial_degree``; both are interpolated at
-    ``d + 1`` Chebyshev points of ``[-scale, scale]`` and checked against
-    :meth:`~biqs.models.base.Isolator.force_derivatives` at other points (None
-    when they disagree by more than 1e-11 of the force's size, or the model is
-    not polynomial).
-    """
-    d = model.polynomial_degree
-    if d is None:
-        return None
-    k = np.arange(d + 1)
-    nodes = scale * np.cos(np.pi * (k + 0.5) / (d + 1))
-    with np.errstate(all="ignore"):
-        D = np.asarray(model.damping(nodes), dtype=float)
-        G = np.asarray(model.elastic_force(nodes), dtype=float)
-        dc = np.polynomial.polynomial.polyfit(nodes / scale, D, max(d - 1, 0)) \
-            / scale ** np.arange(max(d, 1))
-        gc = np.polynomial.polynomial.polyfit(nodes / scale, G, d) / scale ** np.arange(d + 1)
-        u = scale * np.linspace(-0.93, 0.97, 7)
-        v = scale * np.linspace(1.1, -0.9, 7)
-        q, qu, qv = (np.asarray(a, dtype=float) for a in model.force_derivatives(u, v))
-        P = np.polynomial.polynomial
-        mine = (P.polyval(u, dc) * v + P.polyval(u, gc),
-                P.polyval(u, P.polyder(dc)) * v + P.polyval(u, P.polyder(gc)), P.polyval(u, dc))
-    for theirs, ours in zip((q, qu, qv), mine):
-        size = max(float(np.max(np.abs(theirs))), 1e-300)
-        if not np.all(np.abs(ours - theirs) <= 1e-11 * size):
-            return None
-    return np.ascontiguousarray(dc), np.ascontiguousarray(gc)
-
-
 class SweepKernel:
     """The compiled sequential sweep of one
     :class:`~biqs.solvers.harmonic_balance.HarmonicBalance`.
@@ -436,7 +355,7 @@ class SweepKernel:
         lo, hi = float(hb.model.u_min), float(hb.model.u_max)
         span = min(abs(lo), abs(hi))
         scale = span if np.isfinite(span) and span > 0 else 1.0
-        polynomials = force_polynomials if hb.model.__hash__ is None else _remembered_polynomials
+        polynomials = force_polynomials if hb.model.__hash__ is None else remembered_polynomials
         coefficients = polynomials(hb.model, scale)
         return None if coefficients is None else cls(hb, coefficients)
 
