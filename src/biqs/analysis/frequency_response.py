@@ -198,8 +198,11 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
         mu = multipliers(hb, X, w, stability)
         mult = np.max(np.abs(mu), axis=1)
         stable = is_stable(mu)
-    folds, bifurcations = curve_bifurcations(hb, X, w, mu, folds, strategy == "continuation",
-                                             stability)
+    if folds or mu is not None:
+        folds, bifurcations = curve_bifurcations(hb, X, w, mu, folds, strategy == "continuation",
+                                                 stability)
+    else:                        # nothing to refine or locate: what curve_bifurcations returns
+        folds, bifurcations = (), ()
     q = response_quantities(hb, X)
     branches = () if not branch_switching else period_doubled_branches(
         hb, bifurcations, (float(w.min()), float(w.max())), stability=stability, tol=tol, ds=ds,
