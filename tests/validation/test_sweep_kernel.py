@@ -54,3 +54,58 @@ def test_grounded_platform_agrees_with_numpy():
     fast, ref = both(biqs.BIQS(SOFT.replace(kb=300.0), form="taylor"), 3, 0.5,
                      np.linspace(0.5, 12.0, 300))
     assert np.max(np.abs(fast - ref)) <= 1e-10 * np.max(np.abs(ref))
+
+
+@pytest.mark.parametrize("damping,force,N,direction", [
+    (0.02, 0.5, 1, -1),      # numpy's Newton leaves the branch 2 points before the fold
+    (0.02, 0.3, 3, 1), (0.02, 0.3, 5, -1), (0.05, 1.0, 1, -1), (0.05, 1.0, 1, 1)])
+def test_predicted_points_are_the_numpy_sweeps_near_folds(damping, force, N, direction):
+    """The quadratic predictor keeps only points on a smoothly continuing branch; near a
+    fold the kernel solves from the previous point like the numpy sweep, so both sweeps
+    visit the same solutions (not merely the same jumps)."""
+    omega = np.linspace(3.0, 12.0, 400)[::direction]
+    fast, ref = both(biqs.BIQS(biqs.Params(c=damping, Cd=0.0), form="taylor"), N, force, omega)
+    assert np.max(np.abs(fast - ref)) <= 1e-9 * np.max(np.abs(ref))
+
+
+def test_the_predictor_saves_newton_steps():
+    """Newton from the quadratic predictor against Newton from the previous point."""
+    hb = HarmonicBalance(biqs.BIQS(biqs.Params(), form="taylor"), 3, 2.0)
+    omega = np.linspace(0.3, 30.0, 1000)
+    ref, _ = sweep(hb, omega, "newton", 1e-10, compiled=False)
+    X, iters = np.empty_like(ref), np.zeros(omega.size, dtype=np.int64)
+    X[0] = ref[0]
+    assert SweepKernel.of(hb).run(omega, X, iters, 1, 1e-10, predict=False) == omega.size
+    assert np.max(np.abs(X - ref)) <= 1e-10 * np.max(np.abs(ref))
+    predicted = np.zeros(omega.size, dtype=np.int64)
+    assert SweepKernel.of(hb).run(omega, X.copy(), predicted, 1, 1e-10) == omega.size
+    assert predicted[3:].sum() < 0.7 * iters[3:].sum()           # fewer Newton steps
+
+
+def test_residual_norms_are_numpys():
+    hb = HarmonicBalance(biqs.BIQS(biqs.Params(), form="taylor"), 4, 2.0)
+    omega = np.linspace(0.3, 30.0, 200)
+    X, _ = sweep(hb, omega, "newton", 1e-10)
+    X = X + 1e-6 * np.random.default_rng(1).standard_normal(X.shape)
+    X[7, 3] = np.nan
+    ref = np.max(np.abs(hb.evaluate(X, omega, jacobian=False).residual), axis=1) / 2.0
+    got = SweepKernel.of(hb).residual_norms(X, omega)
+    assert SweepKernel.of(hb) is SweepKernel.of(hb)              # built once per hb
+    assert np.isnan(got[7]) and np.isnan(ref[7])
+    np.testing.assert_allclose(np.delete(got, 7), np.delete(ref, 7), rtol=1e-9)
+
+
+@pytest.mark.parametrize("force", [2.0, 0.5])
+def test_a_sweeps_residuals_are_those_of_its_solutions(force):
+    """The residual norms the compiled sweep keeps (its last residuals; numpy's points
+    computed after) are those of HarmonicBalance.evaluate at the solutions."""
+    from biqs.analysis.frequency_response import frequency_response
+    model = biqs.BIQS(SOFT if force == 0.5 else biqs.Params(), form="taylor")
+    omega = np.linspace(4.0, 9.0, 300) if force == 0.5 else np.linspace(0.3, 30.0, 500)
+    f = frequency_response(model, omega, force, harmonics=3, stability=None)
+    hb = HarmonicBalance(model, 3, force)
+    ref = np.max(np.abs(hb.evaluate(f.coefficients, f.omega, jacobian=False).residual),
+                 axis=1) / force
+    # at converged solutions the residual is partly rounding: equal to 1e-12 of the force
+    np.testing.assert_allclose(f.residual_norm, ref, rtol=0, atol=1e-12)
+    assert np.all(f.residual_norm <= 1e-10)

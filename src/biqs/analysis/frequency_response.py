@@ -47,7 +47,7 @@ from .harmonic_order import AUTO_TOLERANCE, select_order
 from .path_strategy import follow_path
 from .period_doubling import period_doubled_branches
 from .steady_state import SteadyState, SteadyStateComparison, steady_state_amplitudes
-from .sweep import sweep
+from .sweep import residual_norms, sweep
 
 __all__ = ["FrequencyResponse", "frequency_response", "transmissibility_db", "STRATEGIES", "Peak",
            "SteadyStateComparison",
@@ -173,9 +173,12 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
                    * (10 if auto else 1), desc="frequency response", unit="point")
     solved: Callable | None = (lambda n=1, *_: bar.advance(n)) if bar.enabled else None
 
+    residual = np.full(omega.size, np.nan)       # filled by a sweep at one order
+
     def solve(hb_: HarmonicBalance) -> tuple:
         if strategy == "sweep":
-            X_, iters_ = sweep(hb_, omega, solver, tol, on_points=solved)   # orbits checked
+            X_, iters_ = sweep(hb_, omega, solver, tol, on_points=solved,   # orbits checked
+                               residual_out=None if auto else residual)
             return X_, omega, iters_, (), "ok"
         return follow_path(hb_, omega, tol, ds, ds_max, max_points,
                              (lambda _w: bar.advance(1)) if bar.enabled else None)
@@ -187,16 +190,19 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
                 model, force, solve, strategy == "continuation", tol, harmonics_tolerance, samples)
         else:
             X, w, iters, folds, message = solve(hb)
-    R = hb.evaluate(X, w, jacobian=False).residual
-    residual = np.max(np.abs(R), axis=1) / abs(A)
+    if auto or strategy != "sweep":
+        residual = residual_norms(hb, X, w)
     a, b = hb.split(X)
     mu = stable = mult = None
     if stability is not None:
         mu = multipliers(hb, X, w, stability)
         mult = np.max(np.abs(mu), axis=1)
         stable = is_stable(mu)
-    folds, bifurcations = curve_bifurcations(hb, X, w, mu, folds, strategy == "continuation",
-                                             stability)
+    if folds or mu is not None:
+        folds, bifurcations = curve_bifurcations(hb, X, w, mu, folds, strategy == "continuation",
+                                                 stability)
+    else:                        # nothing to refine or locate: what curve_bifurcations returns
+        folds, bifurcations = (), ()
     q = response_quantities(hb, X)
     branches = () if not branch_switching else period_doubled_branches(
         hb, bifurcations, (float(w.min()), float(w.max())), stability=stability, tol=tol, ds=ds,

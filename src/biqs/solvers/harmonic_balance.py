@@ -10,7 +10,7 @@ harmonics.  The internal force ``Q(u, u')`` is evaluated by alternating
 frequency-time (AFT): synthesise ``u`` and ``u'`` on ``M`` samples of one
 period, evaluate ``Q`` and its derivatives there, project back.  For the
 polynomial forms (degree <= 4 in ``u``, ``u'``) the AFT is exact with
-``M >= 8N + 1``; for the exact form ``M`` is larger (default ``32 N + 1``) and
+``M >= 5N + 1`` (the default, :func:`default_samples`); for the exact form ``M`` is larger (default ``32 N + 1``) and
 its accuracy in ``M`` is tested.
 
 With ``kb = 0`` a common translation of both masses changes nothing and the
@@ -32,7 +32,8 @@ from ..errors import GeometryLimitError, ParameterError
 from ..models.base import Isolator
 from ..models.equations import dynamic_stiffness
 from ..models.multitone import MultiTone, balance_tones
-from .hb_basis import HarmonicBasis, _fine_basis, default_samples, half_peak_to_peak
+from .hb_basis import (HarmonicBasis, _fine_basis, default_samples, half_peak_to_peak,
+                       shared_basis)
 from .hb_jacobian import relative_newton_step
 
 __all__ = ["HarmonicBasis", "HarmonicBalance", "Evaluation", "default_samples", "half_peak_to_peak"]
@@ -96,8 +97,8 @@ class HarmonicBalance:
                                 else self.load.amplitudes[0])
         self._forcing = self.load.spectrum(N)
         self._forcing.setflags(write=False)
-        self.basis = HarmonicBasis(N, default_samples(model, N) if samples is None
-                                   else check_positive_integer("samples", samples))
+        self.basis = shared_basis(N, default_samples(model, N) if samples is None
+                                  else check_positive_integer("samples", samples))
         self.harmonics = N
         self.m1, self.m2, self.kb = (float(v) for v in (model.m1, model.m2, model.kb))
         self.free = self.kb == 0.0
@@ -265,13 +266,34 @@ class HarmonicBalance:
         fine = _fine_basis(N) if M <= 64 * N + 1 else HarmonicBasis(N, M)   # built once
         return (a - b) @ fine.synthesis.T
 
+    def _surely_inside(self, x: np.ndarray) -> np.ndarray:
+        """Per point: ``|u - c_0| <= sum_i |c_i|`` keeps every sample of ``u`` inside the range.
+
+        (with a margin of 1e-9 of that bound for rounding); the points where
+        it is False are checked sample by sample.
+        """
+        a, b = self.split(np.atleast_2d(x))
+        cu = a - b
+        reach = np.sum(np.hypot(cu[:, 1::2], cu[:, 2::2]), axis=1)
+        reach = reach + 1e-9 * (reach + np.abs(cu[:, 0]))
+        with np.errstate(invalid="ignore"):
+            return (cu[:, 0] - reach > self.model.u_min) & (cu[:, 0] + reach < self.model.u_max)
+
     def orbit_inside(self, x: np.ndarray) -> np.ndarray:
         """Per point: does the whole orbit stay inside the linkage's valid range?"""
-        with np.errstate(invalid="ignore"):
-            return np.all(self.model.inside(self._orbit_u(x)), axis=1)
+        x = np.atleast_2d(x)
+        ok = self._surely_inside(x)
+        rest = np.flatnonzero(~ok)
+        if rest.size:
+            with np.errstate(invalid="ignore"):
+                ok[rest] = np.all(self.model.inside(self._orbit_u(x[rest])), axis=1)
+        return ok
 
     def check_orbit(self, x: np.ndarray, omega: ArrayLike) -> None:
         """Raise :class:`GeometryLimitError` if an orbit leaves the linkage's valid range."""
+        x = np.atleast_2d(x)
+        if np.all(self._surely_inside(x)):
+            return
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
         u = self._orbit_u(x)
         ok = np.all(self.model.inside(u), axis=1)

@@ -22,32 +22,53 @@ compiled loop: per frequency, Newton from the previous solution with
   (the common motion eliminated, Gaussian elimination with partial pivoting
   on the ``2N + 1`` relative coefficients).
 
-It accepts a point only where Newton takes full steps (the sufficient
-decrease of :func:`~biqs.solvers.nonlinear.newton`'s line search holds at
-``lam = 1``) and converges within :data:`MAX_STEPS` steps: there
-``newton`` from the same start takes the same steps and lands on the same
-solution.  Anywhere else (a backtrack, a fold, a rigid-body resonance with
-``kb > 0``, a non-finite value) it stops and hands the point back to the
-numpy path, which decides it with the full sweep semantics.
+Newton starts from the parabola through the last three solutions (a
+quadratic predictor: about 1.1 steps per frequency instead of 2.1 from the
+previous solution); the solution is kept where it lies on the predicted
+branch (:data:`PREDICTOR_TRUST`), else the point is solved again from the
+previous solution.  That second solve is accepted only where Newton takes
+full steps (the sufficient decrease of
+:func:`~biqs.solvers.nonlinear.newton`'s line search holds at ``lam = 1``)
+and converges within :data:`MAX_STEPS` steps: there ``newton`` from the
+same start takes the same steps and lands on the same solution.  Anywhere
+else (a backtrack, a fold, a rigid-body resonance with ``kb > 0``, a
+non-finite value) it stops and hands the point back to the numpy path,
+which decides it with the full sweep semantics.  The solutions agree with
+the numpy sweep's to the solver's tolerance (both have residuals below
+``tol``; the predicted ones are not the same iterates), and the jumps are
+the same (tests).
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
+import weakref
 
 import numpy as np
 
-from .hb_jacobian import product_tensor
+from .hb_kernel_data import force_polynomials, grid_arrays, product_entries, remembered_polynomials
 
 try:
     import numba
 except ImportError:              # the numpy path stays available without numba
     numba = None
 
-__all__ = ["SweepKernel", "MAX_STEPS", "force_polynomials", "product_entries"]
+__all__ = ["SweepKernel", "MAX_STEPS", "PREDICTOR_TRUST", "PREDICTOR_STEPS",
+           "force_polynomials", "product_entries"]
 
 #: Full Newton steps the kernel takes at one frequency before handing it back.
 MAX_STEPS = 8
+#: A solution reached from the quadratic predictor is kept when it lies within this
+#: fraction of its distance from the previous solution of the prediction: the branch
+#: goes on smoothly there.  Otherwise (near a fold the prediction's error grows like
+#: ``h / (w_fold - w)``) the point is solved again from the previous solution, as
+#: the numpy sweep does.  On the reference curve 99 % of the points are within 0.03;
+#: the numpy Newton was seen to leave a branch 2 points before its fold, where the
+#: prediction was off by 0.047 (and took 3 steps: :data:`PREDICTOR_STEPS` guards too).
+PREDICTOR_TRUST = 0.01
+#: Newton steps from the predictor before the point is solved from the previous solution
+#: instead (a good prediction converges in one or two); after a prediction that is not
+#: kept, the next point starts from its previous solution directly.
+PREDICTOR_STEPS = 2
 
 
 def _residual(x, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q, us, vs
@@ -110,13 +131,11 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
         spec[p] = a
         spec[L + p] = b
     S = np.empty((s, s))
-    for i in range(s):
+    for i in range(s):                       # four entries each (zero-padded: straight code)
         for j in range(s):
             e = i * s + j
-            acc = 0.0
-            for t in range(Lidx.shape[1]):
-                acc += spec[Lidx[e, t]] * Lval[e, t]
-            S[i, j] = acc
+            S[i, j] = (spec[Lidx[e, 0]] * Lval[e, 0] + spec[Lidx[e, 1]] * Lval[e, 1]
+                       + spec[Lidx[e, 2]] * Lval[e, 2] + spec[Lidx[e, 3]] * Lval[e, 3])
     w2 = w * w
     for i in range(s):
         a1 = m1 * w2 * d2[i]
@@ -169,9 +188,16 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
     return True
 
 
-def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb,
-           free, gs, fs, tol, max_steps):                    # pragma: no cover - compiled
-    """Fill ``X[j]``, ``iters[j]`` for ``j = start, ...`` from ``X[j - 1]``; the first ``j`` not taken."""
+def _sweep(X, iters, norms, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2,
+           kb, free, gs, fs, tol, max_steps, predict):       # pragma: no cover - compiled
+    """Fill ``X[j]``, ``iters[j]``, ``norms[j]`` (``max |R| / fs`` there) for ``j = start,
+    ...``; the first ``j`` not taken.
+
+    Per point, Newton while it takes full steps: first (with ``predict``,
+    from the third point on) from the parabola through ``X[j - 3..j - 1]``,
+    kept where it lands within :data:`PREDICTOR_TRUST` of its distance from
+    ``X[j - 1]`` of the prediction; otherwise from ``X[j - 1]``.
+    """
     K, n = X.shape
     M = ET.shape[1]
     s = n // 2
@@ -179,109 +205,109 @@ def _sweep(X, iters, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1
     g, h, q, us, vs = np.empty(M), np.empty(M), np.empty(M), np.empty(M), np.empty(M)
     spec, S = np.empty(2 * GT.shape[0]), np.empty((s, s))
     A1, tot, rhs = np.empty(s), np.empty(s), np.empty(s)
+    trust2 = PREDICTOR_TRUST * PREDICTOR_TRUST
+    missed = False                               # the last point's prediction was not kept
     for k in range(start, K):
         w = omega[k]
-        for i in range(n):
-            x[i] = X[k - 1, i]
-        _residual(x, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q, us, vs)
-        merit = 0.0
-        big = 0.0
-        for i in range(n):
-            merit += (R[i] / fs) ** 2
-            big = max(big, abs(R[i] / fs))
-        it = 0
-        while not (big <= tol and np.isfinite(merit)):
-            if it >= max_steps or not np.isfinite(merit):
-                return k
-            if not _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S,
-                         A1, tot, rhs):
-                return k
-            for i in range(n):
-                xt[i] = x[i] - step[i]
-            _residual(xt, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, Rt, g, h, q, us, vs)
-            trial = 0.0
+        spent = 0
+        # from three points of this run on, and not right after a prediction that missed
+        first = 0 if predict and k - start >= 2 and not missed else 1
+        missed = False
+        if first == 0:                           # Lagrange weights of the last three points
+            w1, w2, w3 = omega[k - 1], omega[k - 2], omega[k - 3]
+            l1 = (w - w2) * (w - w3) / ((w1 - w2) * (w1 - w3))
+            l2 = (w - w1) * (w - w3) / ((w2 - w1) * (w2 - w3))
+            l3 = (w - w1) * (w - w2) / ((w3 - w1) * (w3 - w2))
+        for attempt in range(first, 2):
+            if attempt == 0:                     # the parabola through the last three solutions
+                for i in range(n):
+                    x[i] = l1 * X[k - 1, i] + l2 * X[k - 2, i] + l3 * X[k - 3, i]
+            else:
+                for i in range(n):
+                    x[i] = X[k - 1, i]
+            _residual(x, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q, us, vs)
+            merit = 0.0
             big = 0.0
             for i in range(n):
-                trial += (Rt[i] / fs) ** 2
-                big = max(big, abs(Rt[i] / fs))
-            if not (np.isfinite(trial) and trial <= (1.0 - 1e-4) * merit):
-                return k                         # newton would backtrack here
-            for i in range(n):
-                x[i] = xt[i]
-                R[i] = Rt[i]
-            merit = trial
-            it += 1
+                merit += (R[i] / fs) ** 2
+                big = max(big, abs(R[i] / fs))
+            it = 0
+            taken = True
+            while not (big <= tol and np.isfinite(merit)):
+                if it >= (PREDICTOR_STEPS if attempt == 0 else max_steps) or \
+                        not np.isfinite(merit):
+                    taken = False
+                    break
+                if not _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec,
+                             S, A1, tot, rhs):
+                    taken = False
+                    break
+                for i in range(n):
+                    xt[i] = x[i] - step[i]
+                _residual(xt, w, ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, Rt, g, h, q,
+                          us, vs)
+                trial = 0.0
+                big = 0.0
+                for i in range(n):
+                    trial += (Rt[i] / fs) ** 2
+                    big = max(big, abs(Rt[i] / fs))
+                if not (np.isfinite(trial) and trial <= (1.0 - 1e-4) * merit):
+                    taken = False                # newton would backtrack here
+                    break
+                for i in range(n):
+                    x[i] = xt[i]
+                    R[i] = Rt[i]
+                merit = trial
+                it += 1
+            spent += it
+            if taken and attempt == 0:           # on the branch the last two points predict?
+                off, away = 0.0, 0.0
+                for i in range(n):
+                    p = l1 * X[k - 1, i] + l2 * X[k - 2, i] + l3 * X[k - 3, i]
+                    off += (x[i] - p) ** 2
+                    away += (x[i] - X[k - 1, i]) ** 2
+                taken = off <= trust2 * away
+            if taken:
+                break
+            missed = attempt == 0
+        if not taken:
+            return k
         for i in range(n):
             X[k, i] = x[i]
-        iters[k] = it
+        iters[k] = spent
+        norms[k] = big
     return K
+
+
+def _norms(X, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb, free, gs, fs, out
+           ):                                                # pragma: no cover - compiled
+    """``out[j] = max |R(X[j], omega[j])| / fs`` for every point (the residual of Section 3.2)."""
+    K, n = X.shape
+    M = ET.shape[1]
+    R, x = np.empty(n), np.empty(n)
+    g, h, q, us, vs = np.empty(M), np.empty(M), np.empty(M), np.empty(M), np.empty(M)
+    for k in range(K):
+        for i in range(n):
+            x[i] = X[k, i]
+        _residual(x, omega[k], ET, EDT, P, d2, f, dc, gc, m1, m2, kb, free, gs, R, g, h, q, us, vs)
+        big = 0.0
+        for i in range(n):
+            if R[i] != R[i]:                 # NaN, as numpy's max gives it
+                big = np.nan
+                break
+            big = max(big, abs(R[i]) / fs)
+        out[k] = big
 
 
 if numba is not None:
     # reassociation lets the compiler vectorise the sums; NaN and inf keep their meaning
     _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
     _residual, _step = _jit(_residual), _jit(_step)
-    _sweep = _jit(_sweep)
+    _sweep, _norms = _jit(_sweep), _jit(_norms)
 
 
-@lru_cache(maxsize=16)
-def _remembered_polynomials(model, scale: float):
-    """:func:`force_polynomials` of the last few models (by identity)."""
-    return force_polynomials(model, scale)
-
-
-@lru_cache(maxsize=64)
-def product_entries(harmonics: int) -> tuple[np.ndarray, np.ndarray]:
-    """The nonzero entries of :func:`~biqs.solvers.hb_jacobian.product_tensor` by column.
-
-    ``(rows, values)``, each of shape ``((2N+1)**2, c)`` (``c <= 4``, padded
-    with zeros): entry ``e`` of the AFT Jacobian is
-    ``sum_t spec[rows[e, t]] * values[e, t]`` (built once per order, read-only).
-    """
-    s = 2 * harmonics + 1
-    T = product_tensor(harmonics)
-    count = int(np.max(np.count_nonzero(T, axis=0)))
-    rows = np.zeros((s * s, count), dtype=np.int64)
-    values = np.zeros((s * s, count))
-    for e in range(s * s):
-        nz = np.flatnonzero(T[:, e])
-        rows[e, :nz.size], values[e, :nz.size] = nz, T[nz, e]
-    rows.flags.writeable = values.flags.writeable = False
-    return rows, values
-
-
-def force_polynomials(model, scale: float) -> tuple[np.ndarray, np.ndarray] | None:
-    """Coefficients of ``D(u)`` and ``G(u)`` (ascending powers) of a polynomial model, or None.
-
-    ``D`` has degree ``< d`` and ``G`` degree ``<= d`` for ``Q = D(u) u' + G(u)``
-    of total degree ``d = model.polynomial_degree``; both are interpolated at
-    ``d + 1`` Chebyshev points of ``[-scale, scale]`` and checked against
-    :meth:`~biqs.models.base.Isolator.force_derivatives` at other points (None
-    when they disagree by more than 1e-11 of the force's size, or the model is
-    not polynomial).
-    """
-    d = model.polynomial_degree
-    if d is None:
-        return None
-    k = np.arange(d + 1)
-    nodes = scale * np.cos(np.pi * (k + 0.5) / (d + 1))
-    with np.errstate(all="ignore"):
-        D = np.asarray(model.damping(nodes), dtype=float)
-        G = np.asarray(model.elastic_force(nodes), dtype=float)
-        dc = np.polynomial.polynomial.polyfit(nodes / scale, D, max(d - 1, 0)) \
-            / scale ** np.arange(max(d, 1))
-        gc = np.polynomial.polynomial.polyfit(nodes / scale, G, d) / scale ** np.arange(d + 1)
-        u = scale * np.linspace(-0.93, 0.97, 7)
-        v = scale * np.linspace(1.1, -0.9, 7)
-        q, qu, qv = (np.asarray(a, dtype=float) for a in model.force_derivatives(u, v))
-        P = np.polynomial.polynomial
-        mine = (P.polyval(u, dc) * v + P.polyval(u, gc),
-                P.polyval(u, P.polyder(dc)) * v + P.polyval(u, P.polyder(gc)), P.polyval(u, dc))
-    for theirs, ours in zip((q, qu, qv), mine):
-        size = max(float(np.max(np.abs(theirs))), 1e-300)
-        if not np.all(np.abs(ours - theirs) <= 1e-11 * size):
-            return None
-    return np.ascontiguousarray(dc), np.ascontiguousarray(gc)
+#: The kernel of each HarmonicBalance alive (sweep and residual norms share it).
+_KERNELS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
 
 
 class SweepKernel:
@@ -301,34 +327,74 @@ class SweepKernel:
     """
 
     def __init__(self, hb, coefficients: tuple[np.ndarray, np.ndarray]) -> None:
-        basis = hb.basis
-        idx, val = product_entries(hb.harmonics)
         c = np.ascontiguousarray
         self.hb = hb
-        self._args = (c(basis.synthesis.T), c(basis.synthesis_derivative.T), c(basis.projection),
-                      c(basis.product_analysis.T), idx, val, c(basis.derivative2_diagonal),
+        self._args = (*grid_arrays(hb.harmonics, hb.basis.samples),
                       c(hb.forcing(), dtype=float), coefficients[0], coefficients[1],
                       hb.m1, hb.m2, hb.kb, bool(hb.free), float(hb.gauge_scale),
                       max(abs(float(hb.force_amplitude)), 1e-300))
 
     @classmethod
     def of(cls, hb) -> "SweepKernel | None":
-        """The kernel of ``hb``, or None where it does not apply."""
+        """The kernel of ``hb``, or None where it does not apply (built once per ``hb``)."""
         if numba is None:
             return None
+        try:
+            return _KERNELS[hb]
+        except (KeyError, TypeError):
+            pass
+        kernel = cls._build(hb)
+        try:
+            _KERNELS[hb] = kernel
+        except TypeError:                # not weakly referenceable: built each time
+            pass
+        return kernel
+
+    @classmethod
+    def _build(cls, hb) -> "SweepKernel | None":
         lo, hi = float(hb.model.u_min), float(hb.model.u_max)
         span = min(abs(lo), abs(hi))
         scale = span if np.isfinite(span) and span > 0 else 1.0
-        polynomials = force_polynomials if hb.model.__hash__ is None else _remembered_polynomials
+        polynomials = force_polynomials if hb.model.__hash__ is None else remembered_polynomials
         coefficients = polynomials(hb.model, scale)
         return None if coefficients is None else cls(hb, coefficients)
 
     def run(self, omega: np.ndarray, X: np.ndarray, iters: np.ndarray, start: int,
-            tol: float) -> int:
+            tol: float, predict: bool = True, norms: np.ndarray | None = None) -> int:
         """Sweep on from ``X[start - 1]``: fills ``X[j]``, ``iters[j]`` (in place) for
         ``j = start, ...`` and returns the first ``j`` it did not take (``K`` when all).
 
-        ``X`` (K, n) float64 C-contiguous, ``iters`` (K,) int64, ``omega`` (K,).
+        ``predict``: start Newton from the quadratic predictor where three
+        points of this run are known (module docstring); False: from
+        ``X[j - 1]`` only, the same steps as the numpy Newton.
+
+        ``X`` (K, n) float64 C-contiguous, ``iters`` (K,) int64, ``omega`` (K,);
+        ``norms`` (K,) float64, when given, gets ``max |R| / |A|`` at the points
+        taken (the residual of :meth:`residual_norms`, bit for bit).
         """
-        return int(_sweep(X, iters, int(start), np.ascontiguousarray(omega, dtype=float),
-                          *self._args, float(tol), MAX_STEPS))
+        if norms is None:
+            norms = np.empty(X.shape[0])
+        return int(_sweep(X, iters, norms, int(start), np.ascontiguousarray(omega, dtype=float),
+                          *self._args, float(tol), MAX_STEPS, bool(predict)))
+
+    def residual_norms(self, X: np.ndarray, omega: np.ndarray) -> np.ndarray:
+        """``max |R| / |A|`` (K,) of the HB equations at the points ``X`` (K, n), ``omega`` (K,).
+
+        The residual of :meth:`~biqs.solvers.harmonic_balance.HarmonicBalance.evaluate`
+        to rounding (NaN where it is NaN).
+        """
+        out = np.empty(X.shape[0])
+        _norms(np.ascontiguousarray(X, dtype=float), np.ascontiguousarray(omega, dtype=float),
+               *self._args, out)
+        return out
+
+    def solve(self, omega: float, x0: np.ndarray, tol: float
+              ) -> tuple[np.ndarray, int, float] | None:
+        """Newton from ``x0`` (n,) at ``omega``: ``(x, iterations, max |R| / |A|)``, or None
+        where the kernel hands the point back (where :meth:`run` would stop)."""
+        X = np.empty((2, x0.size))
+        X[0] = x0
+        iters, norms = np.zeros(2, dtype=np.int64), np.empty(2)
+        taken = self.run(np.array([omega, omega], dtype=float), X, iters, 1, tol, predict=False,
+                         norms=norms)
+        return (X[1], int(iters[1]), float(norms[1])) if taken == 2 else None
