@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 import biqs
 from biqs.analysis.frequency_response import frequency_response
-from biqs.solvers import hill_kernel, stability
+from biqs.solvers import hill_kernel, hill_members, stability
 from biqs.solvers.harmonic_balance import HarmonicBalance
 
 pytestmark = pytest.mark.skipif(not hill_kernel.available, reason="numba is not installed")
@@ -33,21 +33,21 @@ def test_shift_moves_the_harmonics_and_the_centroid(N, j, seed):
     q[1::2] = p[N + 1:] + p[N - 1::-1]
     q[2::2] = 1j * (p[N + 1:] - p[N - 1::-1])
     assert np.allclose(_exponential(q, N), p)
-    kappa = hill_kernel.centroid(q, N)
+    kappa = hill_members.centroid(q, N)
     assert kappa == pytest.approx(np.sum(k * np.abs(p) ** 2) / np.sum(np.abs(p) ** 2))
     moved = np.empty_like(q)
-    hill_kernel._shift(q, N, j, moved)
+    hill_members._shift(q, N, j, moved)
     expected = np.zeros_like(p)
     for i, kk in enumerate(k):
         if -N <= kk + j <= N:
             expected[i] = p[kk + j + N]
     assert np.allclose(_exponential(moved, N), expected)
-    assert hill_kernel.centroid(moved, N) == pytest.approx(kappa - j, abs=1e-12)
+    assert hill_members.centroid(moved, N) == pytest.approx(kappa - j, abs=1e-12)
 
 
 def test_a_real_eigenvector_is_centred():
     q = np.array([1.0, 0.3, -0.2, 0.05, 0.01], dtype=complex)
-    assert hill_kernel.centroid(q, 2) == 0.0
+    assert hill_members.centroid(q, 2) == 0.0
 
 
 def _reference_curve(N):

@@ -13,7 +13,7 @@ Section 3.2), one per :data:`STABILITY_METHODS` entry:
   family ``lambda + i k w`` (the truncated Hill matrix holds ``2N+1`` copies of
   each, the central ones accurate): the member whose eigenvector is centred
   on the harmonic 0 (the symmetric-eigenvector criterion of Guillot et al.
-  2020, :func:`~biqs.solvers.hill_kernel.centroid`), one member per family,
+  2020, :func:`~biqs.solvers.hill_members.centroid`), one member per family,
   reported as the member of the strip ``|Im| <= w/2``.  ``mu = exp(lambda T)``.
   The member of smallest ``|Im|`` (the imaginary-part criterion) is the same
   one except below ``w_n / N``, where the truncated harmonics make it an edge
@@ -44,8 +44,9 @@ from ..errors import ParameterError
 from ..models.equations import CentreOfMass, tangent_matrix
 from .blas import one_blas_thread
 from .harmonic_balance import HarmonicBalance, HarmonicBasis
-from .hill_kernel import SAME_FAMILY, SAME_FAMILY_TURNS, available, follow
-from . import hill_kernel
+from . import hill_kernel, hill_members
+from .hill_kernel import available, follow
+from .hill_members import SAME_FAMILY, SAME_FAMILY_TURNS
 from .rk import RK4
 
 __all__ = ["floquet_multipliers", "hill_exponents", "hill_multipliers", "multipliers",
@@ -113,7 +114,7 @@ def _select(lam: np.ndarray, kappa: np.ndarray, omega: np.ndarray, d: int
     columns (K, d).
 
     Candidates in order of ``|kappa|`` (the centroid of each eigenvector,
-    :func:`~biqs.solvers.hill_kernel.centroid`: the family member whose
+    :func:`~biqs.solvers.hill_members.centroid`: the family member whose
     eigenvector is centred on the harmonic 0); a candidate of a family
     already chosen (``lambda`` and ``lambda + i w`` when a real multiplier is
     negative: both have ``|kappa| = 1/2``) is passed over.
@@ -173,7 +174,7 @@ def _full(L0: np.ndarray, L1: np.ndarray, m: np.ndarray, omega: np.ndarray, d: i
 
 
 def _centroids(vec: np.ndarray, harmonics: int) -> np.ndarray:
-    """:func:`~biqs.solvers.hill_kernel.centroid` of every eigenvector ``vec`` (K, d', m)."""
+    """:func:`~biqs.solvers.hill_members.centroid` of every eigenvector ``vec`` (K, d', m)."""
     K, dq, m = vec.shape
     s = 2 * harmonics + 1
     q = vec.reshape(K, dq // s, s, m)
@@ -224,7 +225,7 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
 
     ``d = 2`` for ``kb = 0`` (relative motion), 4 otherwise.  Each is the
     eigenvalue of Hill's problem whose eigenvector is centred on the harmonic
-    0 (:func:`~biqs.solvers.hill_kernel.centroid`), reported as the member of
+    0 (:func:`~biqs.solvers.hill_members.centroid`), reported as the member of
     its family ``lambda + i k w`` in the strip ``|Im| <= w/2`` (the same
     multiplier); sorted by real part, largest first.  With ``tracked``
     (default, and numba) the exponents of a batch of neighbouring orbits (a
@@ -252,13 +253,13 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
     while k < K:                   # in full at the first orbit and where following stops
         L0, L1 = hill_kernel.matrices(spec[k], omega[k], N, masses, hb.kb)
         values, vectors = _eigenpairs(L0[None], L1[None], m)
-        lam[k], columns = hill_kernel.select(values[0], vectors[0], omega[k], d, N)
+        lam[k], columns = hill_members.select(values[0], vectors[0], omega[k], d, N)
         if k + 1 == K or not np.all(np.isfinite(lam[k])):
             k += 1
             continue
         k = follow(spec, omega, N, masses, hb.kb, lam, np.ascontiguousarray(vectors[0][:, columns].T),
                    _pairs(lam[k], omega[k]), k + 1)
-    return hill_kernel.canonical(lam, omega)
+    return hill_members.canonical(lam, omega)
 
 
 def hill_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray, *,

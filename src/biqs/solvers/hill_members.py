@@ -1,0 +1,193 @@
+"""Which Hill eigenvalue is the Floquet exponent: the member with a centred eigenvector.
+
+The truncated Hill problem of an HB orbit of order ``N`` holds ``2N + 1``
+copies ``lambda + i k w`` of each Floquet exponent; the accurate one is the
+member whose eigenvector is centred on the harmonic 0 (the symmetric-eigenvector
+criterion of Guillot, Lazarus, Thomas, Vergez & Cochelin 2020):
+:func:`centroid` measures it, :func:`select` picks the ``d`` exponents of one
+orbit, :func:`_centre` moves a followed exponent to its centred neighbour, and
+:func:`canonical` reports each as the member of the strip ``|Im| <= w/2`` (the
+same multiplier).  Compiled with numba where it is installed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .hill_linalg import _newton
+
+try:
+    import numba
+except ImportError:              # the full computation stays available without numba
+    numba = None
+
+__all__ = ["centroid", "select", "canonical", "SAME_FAMILY", "SAME_FAMILY_TURNS",
+           "CENTRE_SLACK", "EDGE_SLACK", "NOT_CENTRED"]
+
+#: Two Hill eigenvalues belong to one family ``lambda + i k w`` when their real parts agree
+#: to this (relative to ``max(|lambda|, w)``) ...
+SAME_FAMILY = 1e-7
+#: ... and ``Im / w`` modulo 1 to this: the truncated Hill matrix places a negative real
+#: multiplier's exponents at ``Im = +-w/2`` only to its truncation error (e.g. ``0.24999991``
+#: for ``w/2 = 0.25`` at HB9), while the real parts of such a conjugate pair agree to rounding.
+SAME_FAMILY_TURNS = 1e-4
+#: The followed member is moved to its neighbour when ``|kappa| > 1/2 + CENTRE_SLACK`` and the
+#: neighbour is more centred; it is kept when the neighbour is not (the two members
+#: ``a +- i w/2`` of a negative real multiplier, ``|kappa|`` near 1/2 for both) while
+#: ``|kappa| <= 1/2 + EDGE_SLACK``.
+CENTRE_SLACK, EDGE_SLACK = 1e-6, 0.05
+#: :func:`_centre`'s answer when no member is centred.
+NOT_CENTRED = 1 << 30
+
+
+def centroid(q: np.ndarray, harmonics: int) -> float:
+    """The mean harmonic ``kappa`` of a Hill eigenvector ``q`` (d',) in complex exponentials.
+
+    ``q`` holds, per coordinate, the coefficients ``[c_0, c_1 cos, c_1 sin, ...]``
+    of the periodic factor ``p(t)`` of a Floquet solution ``p(t) e^{lambda t}``;
+    ``p = sum_k p_k e^{i k w t}`` with ``p_{+-k} = (a_k -+ i b_k) / 2``, and
+    ``kappa = sum_k k |p_k|**2 / sum_k |p_k|**2``.  The member
+    ``lambda + i j w`` of the same family has ``kappa - j``: the physically
+    meaningful member (Guillot, Lazarus, Thomas, Vergez & Cochelin 2020: the
+    most symmetric eigenvector) has ``|kappa| <= 1/2``.
+    """
+    return float(_centroid(np.ascontiguousarray(q, dtype=complex), int(harmonics)))
+
+
+def _centroid(q, N):                                        # pragma: no cover - compiled
+    s = 2 * N + 1
+    num = 0.0
+    den = 0.0
+    for b in range(q.size // s):
+        o = b * s
+        den += q[o].real ** 2 + q[o].imag ** 2
+        for k in range(1, N + 1):
+            a, c = q[o + 2 * k - 1], q[o + 2 * k]
+            plus = ((a.real + c.imag) ** 2 + (a.imag - c.real) ** 2) * 0.25     # |a - i c|^2 / 4
+            minus = ((a.real - c.imag) ** 2 + (a.imag + c.real) ** 2) * 0.25    # |a + i c|^2 / 4
+            num += k * (plus - minus)
+            den += plus + minus
+    return num / den if den > 0 else 0.0
+
+
+def _shift(q, N, j, out):                                   # pragma: no cover - compiled
+    """``out`` = the eigenvector of the member ``lambda + i j w``: ``p'_k = p_{k+j}``."""
+    s = 2 * N + 1
+    p = np.empty(s, dtype=np.complex128)           # p_k at p[k + N]
+    for b in range(q.size // s):
+        o = b * s
+        p[N] = q[o]
+        for k in range(1, N + 1):
+            a, c = q[o + 2 * k - 1], q[o + 2 * k]
+            p[N + k] = (a - 1j * c) * 0.5
+            p[N - k] = (a + 1j * c) * 0.5
+        out[o] = p[N + j] if abs(j) <= N else 0.0
+        for k in range(1, N + 1):                  # a_k = p_k + p_-k, b_k = i (p_k - p_-k)
+            plus = p[N + k + j] if abs(k + j) <= N else 0.0
+            minus = p[N - k + j] if abs(-k + j) <= N else 0.0
+            out[o + 2 * k - 1] = plus + minus
+            out[o + 2 * k] = 1j * (plus - minus)
+
+
+def _centre(L0, L1, m, N, w, x, q, moved, J, piv, F, stats):  # pragma: no cover - compiled
+    """The centred member of ``x``'s family: ``(lambda, j)`` with ``lambda = x + i j w``
+    (``q`` its eigenvector, in place), ``j = 0`` when ``x`` is; ``j = NOT_CENTRED`` when
+    neither ``x`` nor its neighbour is."""
+    kappa = _centroid(q, N)
+    if abs(kappa) <= 0.5 + CENTRE_SLACK:
+        return x, 0
+    jj = int(np.floor(kappa + 0.5))
+    _shift(q, N, jj, moved)
+    y, ok = _newton(L0, L1, m, x + 1j * jj * w, moved, w, J, piv, F, stats)
+    if ok and abs(_centroid(moved, N)) < abs(kappa):
+        for j in range(q.size):
+            q[j] = moved[j]
+        return y, jj
+    if abs(kappa) <= 0.5 + EDGE_SLACK:
+        return x, 0
+    return x, NOT_CENTRED
+
+
+def _select_one(lam, vec, w, d, N, chosen, columns):         # pragma: no cover - compiled
+    """:func:`biqs.solvers.stability._select` for one orbit: the ``d`` exponents among the
+    eigenvalues ``lam`` (m,) with eigenvectors ``vec`` (d', m), into ``chosen`` (d,) and
+    ``columns`` (d,); how many were found."""
+    m = lam.size
+    kappa = np.empty(m)
+    for j in range(m):
+        kappa[j] = abs(_centroid(vec[:, j], N))
+    order = np.argsort(kappa, kind="mergesort")
+    count = 0
+    for t in range(m):
+        j = order[t]
+        c = lam[j]
+        scale = max(abs(c), w)
+        same = False
+        for i in range(count):
+            turns = (c.imag - chosen[i].imag) / w
+            whole = np.floor(turns + 0.5)
+            if (abs(c.real - chosen[i].real) <= SAME_FAMILY * scale
+                    and abs(turns - whole) <= SAME_FAMILY_TURNS and abs(whole) >= 1):
+                same = True
+        if not same:
+            chosen[count] = c
+            columns[count] = j
+            count += 1
+            if count == d:
+                break
+    return count
+
+
+def _canonical(lam, omega, out):                            # pragma: no cover - compiled
+    """:func:`biqs.solvers.stability._canonical` of ``lam`` (K, d) into ``out``."""
+    K, d = lam.shape
+    for k in range(K):
+        w = omega[k]
+        for i in range(d):
+            x = lam[k, i]
+            x = x - 1j * w * np.floor(x.imag / w + 0.5)
+            if abs(abs(x.imag) / w - 0.5) <= SAME_FAMILY_TURNS:
+                partner = False
+                for j in range(d):
+                    if j != i and abs(lam[k, j] - np.conj(lam[k, i])) <= \
+                            1e-12 * max(abs(lam[k, i]), w):
+                        partner = True
+                if not partner:
+                    x = x.real + 1j * abs(x.imag)
+            out[k, i] = x
+        for i in range(1, d):                      # by real part, then imaginary, descending
+            x = out[k, i]
+            j = i - 1
+            while j >= 0 and (out[k, j].real < x.real or
+                              (out[k, j].real == x.real and out[k, j].imag < x.imag)):
+                out[k, j + 1] = out[k, j]
+                j -= 1
+            out[k, j + 1] = x
+
+
+def select(lam: np.ndarray, vec: np.ndarray, omega: float, d: int, harmonics: int
+           ) -> tuple[np.ndarray, np.ndarray]:
+    """The ``d`` centred exponents among one orbit's Hill eigenvalues ``lam`` (m,) with
+    eigenvectors ``vec`` (d', m): ``(exponents (d,), columns (d,))`` (NaN where fewer)."""
+    chosen = np.full(d, np.nan, dtype=complex)
+    columns = np.zeros(d, dtype=np.int64)
+    _select_one(np.ascontiguousarray(lam, dtype=complex), np.ascontiguousarray(vec, dtype=complex),
+                float(omega), int(d), int(harmonics), chosen, columns)
+    return chosen, columns
+
+
+def canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """:func:`biqs.solvers.stability._canonical` (compiled): the strip members (K, d), sorted."""
+    out = np.empty_like(lam)
+    _canonical(np.ascontiguousarray(lam), np.ascontiguousarray(omega, dtype=float), out)
+    return out
+
+
+available = numba is not None
+if available:
+    _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+    _centroid = _jit(_centroid)
+    _shift = _jit(_shift)
+    _centre = _jit(_centre)
+    _select_one = _jit(_select_one)
+    _canonical = _jit(_canonical)

@@ -1,0 +1,183 @@
+"""Hill's exponents where two of them collide: roots of ``det T`` (numba).
+
+Following an exponent from orbit to orbit (:mod:`biqs.solvers.hill_kernel`)
+fails where two exponents meet (a complex pair splitting into two real ones
+near a resonance, or at ``Im = w/2`` around a period doubling): there the
+eigenvalue is nearly double and Newton on the eigenpair converges slowly.
+:func:`_recover` then finds both exponents of a ``d = 2`` problem as roots of
+``det T(lambda)`` by Muller's method (the second deflated by the first and its
+conjugate), their eigenvectors by inverse iteration, and their centred members.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .hill_linalg import TOL, _lu, _lu_solve, _newton
+from .hill_members import NOT_CENTRED, _centre
+
+try:
+    import numba
+except ImportError:              # the full computation stays available without numba
+    numba = None
+
+__all__ = ["MULLER_ITERATIONS"]
+
+#: Muller iterations per root (:func:`_muller`).
+MULLER_ITERATIONS = 60
+#: A root farther than this fraction of ``w`` from its guess is refused.
+GUESS_FRACTION = 0.25
+
+
+def _det(L0, L1, m, lam, scale, A, piv):                    # pragma: no cover - compiled
+    """``det(T(lam) / scale)`` (complex) by LU; 0 when singular."""
+    n = m.size
+    lam2 = lam * lam
+    for i in range(n):
+        for j in range(n):
+            A[i, j] = (L0[i, j] + lam * L1[i, j]) / scale
+        A[i, i] += lam2 * m[i] / scale
+    if not _lu(A, piv):
+        return 0.0 + 0.0j
+    inverse = 1.0 + 0.0j                           # the product of U's reciprocal diagonal
+    for i in range(n):
+        inverse *= A[i, i]
+        if piv[i] != i:
+            inverse = -inverse
+    return 1.0 / inverse
+
+
+def _muller(L0, L1, m, g, h, roots, count, w, scale, A, piv):  # pragma: no cover - compiled
+    """A root of ``det T(lambda)`` (deflated by ``roots[:count]``) near ``g`` by Muller's
+    method from ``g - h, g + h, g``: (root, converged)."""
+    xs = np.empty(3, dtype=np.complex128)
+    fs = np.empty(3, dtype=np.complex128)
+    xs[0], xs[1], xs[2] = g - h, g + h, g
+    for t in range(3):
+        f = _det(L0, L1, m, xs[t], scale, A, piv)
+        for j in range(count):
+            f /= xs[t] - roots[j]
+        fs[t] = f
+    for _ in range(MULLER_ITERATIONS):
+        x0, x1, x2 = xs[0], xs[1], xs[2]
+        f0, f1, f2 = fs[0], fs[1], fs[2]
+        if f2 == 0:
+            return x2, True
+        r = (x2 - x1) / (x1 - x0)
+        a = r * f2 - r * (1 + r) * f1 + r * r * f0
+        b = (2 * r + 1) * f2 - (1 + r) ** 2 * f1 + r * r * f0
+        c = (1 + r) * f2
+        root = np.sqrt(b * b - 4 * a * c)
+        den = b + root if abs(b + root) >= abs(b - root) else b - root
+        if den == 0:
+            return x2, False
+        x3 = x2 - (x2 - x1) * 2 * c / den
+        if not (np.isfinite(x3.real) and np.isfinite(x3.imag)):
+            return x2, False
+        f = _det(L0, L1, m, x3, scale, A, piv)
+        for j in range(count):
+            f /= x3 - roots[j]
+        xs[0], xs[1], xs[2] = x1, x2, x3
+        fs[0], fs[1], fs[2] = f1, f2, f
+        if abs(x3 - x2) <= TOL * max(abs(x3), w):
+            return x3, True
+    return xs[2], False
+
+
+def _self_conjugate(lam, w):                                # pragma: no cover - compiled
+    """Is ``conj(lam)`` of ``lam``'s own family (``lam`` real, or ``Im lam = w/2`` to
+    ``1e-4`` of a turn: a positive or negative real multiplier)?"""
+    turns = 2.0 * lam.imag / w
+    return abs(turns - np.floor(turns + 0.5)) <= 1e-4
+
+
+def _eigenvector(L0, L1, m, r, w, v, polished, J, piv, work, A, stats
+                 ):                                           # pragma: no cover - compiled
+    """The eigenvector ``v`` (in place, from the start in ``v``) of the root ``r`` of
+    ``det T`` by one inverse iteration, then ``(r, v)`` polished by :func:`_newton` where it
+    converges nearby: (lambda, ok)."""
+    n = m.size
+    x = r + 1e-9 * max(abs(r), w)
+    lam2 = x * x
+    for a in range(n):
+        for b in range(n):
+            A[a, b] = L0[a, b] + x * L1[a, b]
+        A[a, a] += lam2 * m[a]
+    if not _lu(A, piv):
+        return r, False
+    _lu_solve(A, piv, v)
+    norm = 0.0
+    for a in range(n):
+        norm += v[a].real ** 2 + v[a].imag ** 2
+    if not (norm > 0 and np.isfinite(norm)):
+        return r, False
+    for a in range(n):
+        v[a] /= np.sqrt(norm)
+        polished[a] = v[a]
+    y, ok = _newton(L0, L1, m, r, polished, w, J, piv, work, stats)
+    if ok and abs(y - r) <= 1e-6 * max(abs(y), w):
+        for a in range(n):
+            v[a] = polished[a]
+        return y, True
+    return r, True
+
+
+def _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A, stats
+             ):                                               # pragma: no cover - compiled
+    """Both exponents (``d = 2``) near their guesses where following failed (a collision):
+    roots of ``det T`` by :func:`_muller` (the second deflated by the first and its
+    conjugate), their eigenvectors (:func:`_eigenvector`), centred (:func:`_centre`);
+    ``pair`` rebuilt.  False where a root is missing, off centre or far from its guess."""
+    d, n = Q.shape
+    if d != 2:
+        return False
+    polished = np.empty(n, dtype=np.complex128)
+    work = np.empty(2 * n + 1, dtype=np.complex128)
+    scale = 0.0
+    for i in range(n):
+        for j in range(n):
+            scale = max(scale, abs(L0[i, j]))
+        scale = max(scale, abs(m[i]) * w * w)
+    for i in range(2):
+        if i == 0:
+            g = guess[0]
+            count = 0
+        else:                  # the member of the second guess nearest the first exponent
+            g = guess[1] + 1j * w * np.floor((new[0].imag - guess[1].imag) / w + 0.5)
+            new[1] = np.conj(new[0])
+            count = 2 if new[0].imag != 0 else 1
+        r, ok = _muller(L0, L1, m, g, 0.02 * w, new, count, w, scale, A, piv)
+        if not ok or abs(r - g) > GUESS_FRACTION * w:
+            return False
+        v = Qnew[i]
+        for a in range(n):
+            v[a] = Q[i, a]
+        r, ok = _eigenvector(L0, L1, m, r, w, v, polished, J, piv, work, A, stats)
+        if not ok:
+            return False
+        r, jj = _centre(L0, L1, m, N, w, r, v, polished, J, piv, work, stats)
+        if jj == NOT_CENTRED:
+            return False
+        if abs(r.imag) <= 1e-12 * max(abs(r), w):
+            r = r.real + 0.0j
+        new[i] = r
+        if i == 0 and not _self_conjugate(r, w):       # a complex pair
+            new[1] = np.conj(r)
+            for a in range(n):
+                Qnew[1, a] = np.conj(v[a])
+            pair[0], pair[1] = 1, 0
+            return True
+        if i == 1 and not _self_conjugate(r, w):
+            return False
+    pair[0], pair[1] = -1, -1
+    return True
+
+
+available = numba is not None
+if available:
+    _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+    _det = _jit(_det)
+    _muller = _jit(_muller)
+    _self_conjugate = _jit(_self_conjugate)
+    _eigenvector = _jit(_eigenvector)
+    _recover = _jit(_recover)
