@@ -14,8 +14,9 @@ linear response.  Both run on the reference curve (1,000 frequencies
 0.3-30, ``F = 2 cos wt``) in the same process; the amplitudes are compared.
 
 The benchmark also times ``harmonics="auto"`` (exact form, the default of the
-API) against one sweep at the order it picks, and the cost of Hill stability
-at HB1, HB5 and HB7.
+API) against one sweep at the order it picks, the cost of Hill stability at
+HB1, HB5 and HB7 (and on the exact form at HB5), and Hill's exponents followed
+along the curve against the full eigen-decomposition at every orbit.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ import numpy as np
 import biqs
 from biqs.analysis.frequency_response import frequency_response
 from biqs.solvers.harmonic_balance import HarmonicBalance, half_peak_to_peak
+from biqs.solvers.stability import hill_exponents
 
 from bench_frf import best_time   # the one timer of the HB benchmarks (benchmarks/ is on the path)
 
@@ -111,15 +113,31 @@ def orders(p: biqs.Params) -> dict:
 
 
 def stability(p: biqs.Params) -> dict:
-    """Hill stability in a sweep against the sweep alone, at HB1, HB5 and HB7."""
-    iso = biqs.BIQS(p, form="taylor")
+    """Hill stability in a sweep against the sweep alone (HB1, HB5, HB7; the Taylor form's
+    compiled sweep, and the exact form's numpy sweep at HB5), and the followed exponents
+    against the full eigen-decomposition of every orbit's Hill problem (the alternative)."""
     out = {}
-    for N in (1, 5, 7):
-        none = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N,
-                                                    stability=None), 7)
-        hill = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N,
-                                                    stability="hill"), 7)
-        out[f"hb{N}"] = {"sweep_s": none, "sweep_with_hill_s": hill, "hill_cost_ratio": hill / none}
+    for form, orders in (("taylor", (1, 5, 7)), ("exact", (5,))):
+        iso = biqs.BIQS(p, form=form)
+        for N in orders:
+            none = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N,
+                                                        stability=None), 7)
+            hill = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N,
+                                                        stability="hill"), 7)
+            key = f"hb{N}" if form == "taylor" else f"exact_hb{N}"
+            out[key] = {"sweep_s": none, "sweep_with_hill_s": hill,
+                        "hill_cost_ratio": hill / none}
+    iso = biqs.BIQS(p, form="taylor")
+    for N in (5, 7):
+        f = frequency_response(iso, OMEGA, FORCE, harmonics=N, stability=None)
+        hb = HarmonicBalance(iso, N, FORCE, f.samples)
+        followed = best_time(lambda: hill_exponents(hb, f.coefficients, f.omega), 5)
+        full = best_time(lambda: hill_exponents(hb, f.coefficients, f.omega, tracked=False), 3)
+        same = np.max(np.abs(hill_exponents(hb, f.coefficients, f.omega)
+                             - hill_exponents(hb, f.coefficients, f.omega, tracked=False)))
+        out[f"hb{N}"].update({"followed_s": followed, "full_decomposition_s": full,
+                              "followed_speed_ratio": full / followed,
+                              "followed_max_difference": float(same)})
     return out
 
 

@@ -132,10 +132,21 @@ def render(results: dict[str, dict]) -> str:
             f"{', '.join(_s(v['baseline_s']) for v in orders.values())} | {cells} | "
             f"amplitudes within {worst:.2g} |")
         st = r["stability"]
+        taylor = [st[k] for k in ("hb1", "hb5", "hb7")]
         rows.append(
-            "| cost of Hill stability in a sweep (HB1 / HB5 / HB7) | "
-            + " / ".join(f"{v['hill_cost_ratio']:.3g}×" for v in st.values())
-            + " the sweep alone (best of 7 each) | | | |")
+            "| cost of Hill stability in a sweep (Taylor form, compiled sweep: HB1 / HB5 / HB7; "
+            "exact form, HB5) | "
+            + " / ".join(f"{v['hill_cost_ratio']:.3g}×" for v in taylor)
+            + f"; exact: {st['exact_hb5']['hill_cost_ratio']:.3g}× the sweep alone (best of 7 "
+            f"each) | | | |")
+        rows.append(
+            "| Hill's exponents along the curve (HB5 / HB7): followed orbit to orbit | "
+            + " / ".join(_s(st[k]["followed_s"]) for k in ("hb5", "hb7"))
+            + " | every orbit's Hill problem decomposed in full: "
+            + " / ".join(_s(st[k]["full_decomposition_s"]) for k in ("hb5", "hb7"))
+            + " | " + " / ".join(f"{st[k]['followed_speed_ratio']:.3g}×" for k in ("hb5", "hb7"))
+            + " | exponents within "
+            + f"{max(st[k]['followed_max_difference'] for k in ('hb5', 'hb7')):.2g} |")
         a = r["auto"]
         rows.append(
             f"| `harmonics=\"auto\"` on the exact form's reference curve (1,000 frequencies) | "

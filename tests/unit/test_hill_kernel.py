@@ -91,3 +91,17 @@ def test_a_non_finite_orbit_is_computed_in_full_and_the_rest_followed():
     lam = stability.hill_exponents(hb, x, omega[::20])
     assert np.all(np.isnan(lam[10]))
     assert np.all(np.isfinite(np.delete(lam, 10, axis=0)))
+
+
+def test_the_compiled_sweep_keeps_the_linearisation_sums_of_its_solutions():
+    """The Fourier sums the sweep kernel keeps from its last residual equal those computed
+    afresh from the solutions, and Hill's exponents from either are the same."""
+    from biqs.analysis.sweep import sweep
+
+    hb, _, omega = _reference_curve(4)
+    sums = np.empty((omega.size, 2, 4 * 4 + 1))
+    X, _ = sweep(hb, omega, "newton", 1e-10, sums_out=sums)
+    fresh = stability.linearisation_sums(hb, X, omega)
+    assert np.max(np.abs(sums - fresh)) <= 1e-12 * np.max(np.abs(fresh))
+    kept = stability.hill_exponents(hb, X, omega, sums=sums)
+    assert np.max(np.abs(kept - stability.hill_exponents(hb, X, omega))) < 1e-12

@@ -174,11 +174,14 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
     solved: Callable | None = (lambda n=1, *_: bar.advance(n)) if bar.enabled else None
 
     residual = np.full(omega.size, np.nan)       # filled by a sweep at one order
+    # and, for Hill's stability, the Fourier sums of the linearisation at its points
+    sums = np.empty((omega.size, 2, 4 * hb.harmonics + 1)) \
+        if stability == "hill" and strategy == "sweep" and not auto else None
 
     def solve(hb_: HarmonicBalance) -> tuple:
         if strategy == "sweep":
             X_, iters_ = sweep(hb_, omega, solver, tol, on_points=solved,   # orbits checked
-                               residual_out=None if auto else residual)
+                               residual_out=None if auto else residual, sums_out=sums)
             return X_, omega, iters_, (), "ok"
         return follow_path(hb_, omega, tol, ds, ds_max, max_points,
                              (lambda _w: bar.advance(1)) if bar.enabled else None)
@@ -195,7 +198,7 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
     a, b = hb.split(X)
     mu = stable = mult = None
     if stability is not None:
-        mu = multipliers(hb, X, w, stability)
+        mu = multipliers(hb, X, w, stability, sums=sums)
         mult = np.max(np.abs(mu), axis=1)
         stable = is_stable(mu)
     if folds or mu is not None:

@@ -28,6 +28,7 @@ from ..solvers.blas import one_blas_thread
 from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.hb_sweep_kernel import SweepKernel
 from ..solvers.nonlinear import SOLVERS, SolveResult
+from ..solvers.stability import linearisation_sums
 
 __all__ = ["sweep", "compiled_sweep", "residual_norms", "batched_sweep", "solve_points", "solve_failure", "solve_by_force_homotopy",
            "reached_from_predecessors", "solve_from", "SAME_SOLUTION", "BASIN_CONTRACTION",
@@ -181,7 +182,8 @@ def same_solution(x: np.ndarray, y: np.ndarray, scale: np.ndarray) -> np.ndarray
 @one_blas_thread()
 def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
           on_points: Callable[[int], None] | None = None, compiled: bool = True,
-          residual_out: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+          residual_out: np.ndarray | None = None, sums_out: np.ndarray | None = None
+          ) -> tuple[np.ndarray, np.ndarray]:
     """Solutions of a warm-started sweep: the point ``j`` is the one reached from ``j - 1``.
 
     With Newton on a polynomial force (and numba), the compiled sequential
@@ -194,22 +196,27 @@ def sweep(hb: HarmonicBalance, omega: np.ndarray, solver: str, tol: float, *,
     Returns the solutions (K, n) and the iterations per point (K,);
     ``on_points(count)`` is told each time ``count`` more points are final;
     ``residual_out`` (K,), when given, gets :func:`residual_norms` of the
-    solutions (the compiled sweep has them from its last residuals).
+    solutions (the compiled sweep has them from its last residuals), and
+    ``sums_out`` (K, 2, 4N+1) their
+    :func:`~biqs.solvers.stability.linearisation_sums` (likewise).
     BLAS runs on one thread meanwhile (:func:`~biqs.solvers.blas.one_blas_thread`).
     """
     kernel = SweepKernel.of(hb) if compiled and solver == "newton" else None
     if kernel is not None:
         return compiled_sweep(hb, kernel, omega, tol, on_points=on_points,
-                              residual_out=residual_out)
+                              residual_out=residual_out, sums_out=sums_out)
     X, iters = batched_sweep(hb, omega, solver, tol, on_points=on_points)
     if residual_out is not None:
         residual_out[:] = residual_norms(hb, X, omega)
+    if sums_out is not None:
+        sums_out[:] = linearisation_sums(hb, X, omega)
     return X, iters
 
 
 def compiled_sweep(hb: HarmonicBalance, kernel: SweepKernel, omega: np.ndarray, tol: float, *,
                    on_points: Callable[[int], None] | None = None,
-                   residual_out: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                   residual_out: np.ndarray | None = None, sums_out: np.ndarray | None = None
+                   ) -> tuple[np.ndarray, np.ndarray]:
     """The sweep of :func:`sweep` by the compiled kernel, with numpy where it stops.
 
     The first point as :func:`batched_sweep` finds it (Newton from the
@@ -220,13 +227,21 @@ def compiled_sweep(hb: HarmonicBalance, kernel: SweepKernel, omega: np.ndarray, 
     that fails too (a fold), :func:`batched_sweep` takes the rest of the
     curve from the last solution, with its jump semantics.  Orbits are
     checked against the linkage's range in the order of the sweep.
-    ``residual_out`` (K,) as in :func:`sweep`.
+    ``residual_out`` (K,) and ``sums_out`` as in :func:`sweep`.
     """
     done = on_points if on_points is not None else (lambda count: None)
     K = omega.size
     X, iters = np.empty((K, hb.size)), np.zeros(K, dtype=np.int64)
     norms = np.full(K, np.nan)                   # NaN: a point numpy solved (computed below)
-    X, iters = _compiled_sweep(hb, kernel, omega, tol, done, X, iters, norms)
+    sums = None
+    if sums_out is not None:
+        sums = np.full((K, 2, 4 * hb.harmonics + 1), np.nan)
+    X, iters = _compiled_sweep(hb, kernel, omega, tol, done, X, iters, norms, sums)
+    if sums_out is not None:
+        numpy_points = np.flatnonzero(np.isnan(sums[:, 0, 0]))
+        if numpy_points.size:
+            sums[numpy_points] = linearisation_sums(hb, X[numpy_points], omega[numpy_points])
+        sums_out[:] = sums
     if residual_out is not None:
         numpy_points = np.flatnonzero(np.isnan(norms))
         if numpy_points.size:
@@ -235,8 +250,9 @@ def compiled_sweep(hb: HarmonicBalance, kernel: SweepKernel, omega: np.ndarray, 
     return X, iters
 
 
-def _compiled_sweep(hb, kernel, omega, tol, done, X, iters, norms):
-    """The loop of :func:`compiled_sweep` (fills ``X``, ``iters`` and the kernel's ``norms``)."""
+def _compiled_sweep(hb, kernel, omega, tol, done, X, iters, norms, sums=None):
+    """The loop of :func:`compiled_sweep` (fills ``X``, ``iters`` and the kernel's ``norms``
+    and ``sums``)."""
     K = omega.size
     guess = hb.linear_guess(omega[:1])
     taken = kernel.solve(float(omega[0]), guess[0], tol)     # Newton's full steps, compiled
@@ -253,7 +269,7 @@ def _compiled_sweep(hb, kernel, omega, tol, done, X, iters, norms):
     done(1)
     j = 1
     while j < K:
-        stop = kernel.run(omega, X, iters, j, tol, norms=norms)
+        stop = kernel.run(omega, X, iters, j, tol, norms=norms, sums=sums)
         hb.check_orbit(X[j:stop], omega[j:stop])
         done(stop - j)
         if stop == K:

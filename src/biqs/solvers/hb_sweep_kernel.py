@@ -188,10 +188,12 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
     return True
 
 
-def _sweep(X, iters, norms, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2,
-           kb, free, gs, fs, tol, max_steps, predict):       # pragma: no cover - compiled
-    """Fill ``X[j]``, ``iters[j]``, ``norms[j]`` (``max |R| / fs`` there) for ``j = start,
-    ...``; the first ``j`` not taken.
+def _sweep(X, iters, norms, sums, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1,
+           m2, kb, free, gs, fs, tol, max_steps, predict):   # pragma: no cover - compiled
+    """Fill ``X[j]``, ``iters[j]``, ``norms[j]`` (``max |R| / fs`` there) and, when ``sums``
+    has ``K`` rows, ``sums[j]`` (2, L): the Fourier sums of ``dQ/du``, ``dQ/du'`` at the
+    solution (Hill's stability reads them), for ``j = start, ...``; the first ``j`` not
+    taken.
 
     Per point, Newton while it takes full steps: first (with ``predict``,
     from the third point on) from the parabola through ``X[j - 3..j - 1]``,
@@ -276,6 +278,15 @@ def _sweep(X, iters, norms, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc,
             X[k, i] = x[i]
         iters[k] = spent
         norms[k] = big
+        if sums.shape[0] == K:                   # g, h are the last residual's: at x
+            for p in range(GT.shape[0]):
+                a = 0.0
+                b = 0.0
+                for m in range(M):
+                    a += GT[p, m] * g[m]
+                    b += GT[p, m] * h[m]
+                sums[k, 0, p] = a
+                sums[k, 1, p] = b / w
     return K
 
 
@@ -360,7 +371,8 @@ class SweepKernel:
         return None if coefficients is None else cls(hb, coefficients)
 
     def run(self, omega: np.ndarray, X: np.ndarray, iters: np.ndarray, start: int,
-            tol: float, predict: bool = True, norms: np.ndarray | None = None) -> int:
+            tol: float, predict: bool = True, norms: np.ndarray | None = None,
+            sums: np.ndarray | None = None) -> int:
         """Sweep on from ``X[start - 1]``: fills ``X[j]``, ``iters[j]`` (in place) for
         ``j = start, ...`` and returns the first ``j`` it did not take (``K`` when all).
 
@@ -370,11 +382,16 @@ class SweepKernel:
 
         ``X`` (K, n) float64 C-contiguous, ``iters`` (K,) int64, ``omega`` (K,);
         ``norms`` (K,) float64, when given, gets ``max |R| / |A|`` at the points
-        taken (the residual of :meth:`residual_norms`, bit for bit).
+        taken (the residual of :meth:`residual_norms`, bit for bit); ``sums``
+        (K, 2, 4N+1) float64, when given, the Fourier sums of ``dQ/du`` and
+        ``dQ/du'`` there (:func:`biqs.solvers.stability.linearisation_sums`).
         """
         if norms is None:
             norms = np.empty(X.shape[0])
-        return int(_sweep(X, iters, norms, int(start), np.ascontiguousarray(omega, dtype=float),
+        if sums is None:
+            sums = np.empty((0, 2, 1))
+        return int(_sweep(X, iters, norms, sums, int(start),
+                          np.ascontiguousarray(omega, dtype=float),
                           *self._args, float(tol), MAX_STEPS, bool(predict)))
 
     def residual_norms(self, X: np.ndarray, omega: np.ndarray) -> np.ndarray:

@@ -50,10 +50,18 @@ from .hill_members import SAME_FAMILY, SAME_FAMILY_TURNS
 from .rk import RK4
 
 __all__ = ["floquet_multipliers", "hill_exponents", "hill_multipliers", "multipliers",
+           "linearisation_sums",
            "is_stable", "STABILITY_METHODS"]
 
 #: The ways of computing the multipliers (None: not at all).
 STABILITY_METHODS = ("hill", "floquet")
+
+
+def linearisation_sums(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """The Fourier sums (K, 2, 4N+1) of ``dQ/du`` and ``dQ/du'`` along the orbits ``x`` (K, n)
+    at ``omega`` (K,): ``[q_u, q_v] @ HarmonicBasis.product_analysis``, from which Hill's
+    matrices are assembled (the ``sums`` of :func:`hill_exponents`)."""
+    return np.ascontiguousarray(_fourier_sums(hb, x, omega).transpose(1, 0, 2))
 
 
 def _fourier_sums(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray) -> np.ndarray:
@@ -234,7 +242,7 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
     following is not certain; ``tracked=False`` computes every orbit in full.
     The two agree to rounding (tested).  ``sums`` (K, 2, 4N+1), when the solver
     has them, are the Fourier sums of ``dQ/du`` and ``dQ/du'`` along the orbits
-    (:func:`_fourier_sums`, transposed; the compiled sweep keeps them).
+    (:func:`linearisation_sums`; the compiled sweep keeps them).
     """
     x = np.atleast_2d(np.asarray(x, dtype=float))
     omega = np.ascontiguousarray(np.broadcast_to(np.asarray(omega, dtype=float), x.shape[:1]))
@@ -244,8 +252,7 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
     if not (tracked and available and K > 1):
         L0, L1, m = _hill_matrices(hb, x, omega)
         return _canonical(_full(L0, L1, m, omega, d, N)[0], omega)
-    spec = np.ascontiguousarray(_fourier_sums(hb, x, omega).transpose(1, 0, 2)
-                                if sums is None else sums)
+    spec = linearisation_sums(hb, x, omega) if sums is None else np.ascontiguousarray(sums)
     masses = np.array([hb.m1 * hb.m2 / (hb.m1 + hb.m2)] if hb.free else [hb.m1, hb.m2])
     m = np.repeat(masses, hb.basis.size)
     lam = np.empty((K, d), dtype=complex)
