@@ -30,7 +30,8 @@ from ..solvers.hb_sweep_kernel import SweepKernel
 from ..solvers.nonlinear import SOLVERS, SolveResult
 from ..solvers.stability import linearisation_sums
 
-__all__ = ["sweep", "compiled_sweep", "residual_norms", "batched_sweep", "solve_points", "solve_failure", "solve_by_force_homotopy",
+__all__ = ["sweep", "compiled_sweep", "residual_norms", "batched_sweep", "solve_points",
+           "solve_failure", "solve_by_force_homotopy",
            "reached_from_predecessors", "solve_from", "SAME_SOLUTION", "BASIN_CONTRACTION",
            "HOMOTOPY_START", "HOMOTOPY_MAX_STEP", "HOMOTOPY_MIN_STEP", "ALREADY_THERE",
            "SUBSTEP_HALVINGS"]

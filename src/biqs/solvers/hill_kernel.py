@@ -40,14 +40,9 @@ from functools import lru_cache
 import numpy as np
 
 from .hb_jacobian import product_tensor
-from .hill_linalg import _modulus, _newton
+from .hill_linalg import _modulus, _newton, available, compiled
 from .hill_members import NOT_CENTRED, _centre
 from .hill_recovery import _recover
-
-try:
-    import numba
-except ImportError:              # the full computation stays available without numba
-    numba = None
 
 __all__ = ["follow", "matrices", "GAP_FRACTION", "available"]
 
@@ -195,12 +190,9 @@ def _follow(spec, omega, iu, vu, iv, vv, masses, kb, m, N, lam, Q, pair, start, 
     return K
 
 
-available = numba is not None
-if available:
-    _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
-    _matrices = _jit(_matrices)
-    _gap = _jit(_gap)
-    _follow = _jit(_follow)
+_matrices = compiled(_matrices)
+_gap = compiled(_gap)
+_follow = compiled(_follow)
 
 
 @lru_cache(maxsize=32)

@@ -19,7 +19,19 @@ try:
 except ImportError:              # the full computation stays available without numba
     numba = None
 
-__all__ = ["TOL", "CHORD_STEPS", "REFACTORISATIONS"]
+#: Whether the Hill kernels are compiled (numba installed); without, Hill's method computes
+#: every orbit in full with numpy.
+available = numba is not None
+
+
+def compiled(function):
+    """``function`` compiled as every Hill kernel is (numba, cached, numpy's error model,
+    reassociation for vector instructions), or ``function`` itself without numba."""
+    if not available:
+        return function
+    return numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})(function)
+
+__all__ = ["TOL", "CHORD_STEPS", "REFACTORISATIONS", "available", "compiled"]
 
 #: Newton's last correction of ``lambda`` relative to ``max(|lambda|, w)`` at convergence.
 TOL = 1e-12
@@ -145,11 +157,8 @@ def _newton(L0, L1, m, lam, q, w, J, piv, F, stats):         # pragma: no cover 
     return lam, False
 
 
-available = numba is not None
-if available:
-    _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
-    _modulus = _jit(_modulus)
-    _lu = _jit(_lu)
-    _lu_solve = _jit(_lu_solve)
-    _residual = _jit(_residual)
-    _newton = _jit(_newton)
+_modulus = compiled(_modulus)
+_lu = compiled(_lu)
+_lu_solve = compiled(_lu_solve)
+_residual = compiled(_residual)
+_newton = compiled(_newton)

@@ -14,12 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .hill_linalg import _newton
-
-try:
-    import numba
-except ImportError:              # the full computation stays available without numba
-    numba = None
+from .hill_linalg import _newton, compiled
 
 __all__ = ["centroid", "select", "canonical", "SAME_FAMILY", "SAME_FAMILY_TURNS",
            "CENTRE_SLACK", "EDGE_SLACK", "NOT_CENTRED"]
@@ -183,11 +178,8 @@ def canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
     return out
 
 
-available = numba is not None
-if available:
-    _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
-    _centroid = _jit(_centroid)
-    _shift = _jit(_shift)
-    _centre = _jit(_centre)
-    _select_one = _jit(_select_one)
-    _canonical = _jit(_canonical)
+_centroid = compiled(_centroid)
+_shift = compiled(_shift)
+_centre = compiled(_centre)
+_select_one = compiled(_select_one)
+_canonical = compiled(_canonical)

@@ -13,13 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .hill_linalg import TOL, _lu, _lu_solve, _newton
+from .hill_linalg import TOL, _lu, _lu_solve, _newton, compiled
 from .hill_members import NOT_CENTRED, _centre
-
-try:
-    import numba
-except ImportError:              # the full computation stays available without numba
-    numba = None
 
 __all__ = ["MULLER_ITERATIONS"]
 
@@ -173,11 +168,8 @@ def _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A, stats
     return True
 
 
-available = numba is not None
-if available:
-    _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
-    _det = _jit(_det)
-    _muller = _jit(_muller)
-    _self_conjugate = _jit(_self_conjugate)
-    _eigenvector = _jit(_eigenvector)
-    _recover = _jit(_recover)
+_det = compiled(_det)
+_muller = compiled(_muller)
+_self_conjugate = compiled(_self_conjugate)
+_eigenvector = compiled(_eigenvector)
+_recover = compiled(_recover)

@@ -264,7 +264,8 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
         if k + 1 == K or not np.all(np.isfinite(lam[k])):
             k += 1
             continue
-        k = follow(spec, omega, N, masses, hb.kb, lam, np.ascontiguousarray(vectors[0][:, columns].T),
+        Q = np.ascontiguousarray(vectors[0][:, columns].T)
+        k = follow(spec, omega, N, masses, hb.kb, lam, Q,
                    _pairs(lam[k], omega[k]), k + 1)
     return hill_members.canonical(lam, omega)
 
