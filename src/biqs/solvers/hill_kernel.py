@@ -3,9 +3,9 @@
 Hill's method (:mod:`biqs.solvers.stability`) reads the Floquet exponents of an
 HB orbit from the quadratic eigenproblem ``T(lambda) q = 0``,
 ``T(lambda) = L0 + lambda L1 + lambda**2 diag(m)``, of size ``d' = d (2N+1)``.
-Its full solution (the ``2 d'`` eigenvalues of the companion matrix) costs
-``O(d'**3)`` with a large constant: at HB7 some twenty times one Newton step
-of the HB itself.  Along a curve the ``d`` exponents move little from one orbit
+Its full solution (the ``2 d'`` eigenvalues and eigenvectors of the companion
+matrix) costs ``O(d'**3)`` with a large constant: about 0.2 ms per orbit at HB7
+against 7 us followed (``benchmarks/bench_hb_orders.py``).  Along a curve the ``d`` exponents move little from one orbit
 to the next, so :func:`follow` computes each of them from the previous one:
 
 * the guess is the previous exponent, extrapolated quadratically in the orbit
