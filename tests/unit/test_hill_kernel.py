@@ -7,42 +7,72 @@ from hypothesis import strategies as st
 
 import biqs
 from biqs.analysis.frequency_response import frequency_response
-from biqs.solvers import hill_kernel, hill_members, stability
+from biqs.solvers import hill_kernel, hill_members, hill_operator, stability
 from biqs.solvers.harmonic_balance import HarmonicBalance
 
 pytestmark = pytest.mark.skipif(not hill_kernel.available, reason="numba is not installed")
-
-
-def _exponential(q: np.ndarray, N: int) -> np.ndarray:
-    """``p_k`` for ``k = -N..N`` of the real-basis coefficients ``q`` (2N+1,)."""
-    a, b = q[1::2], q[2::2]
-    return np.concatenate([((a + 1j * b) / 2)[::-1], q[:1], (a - 1j * b) / 2])
 
 
 @settings(max_examples=40, deadline=None)
 @given(N=st.integers(2, 9), j=st.integers(-2, 2), seed=st.integers(0, 2**32 - 1))
 def test_shift_moves_the_harmonics_and_the_centroid(N, j, seed):
     """The member ``lambda + i j w`` has ``p'_k = p_{k+j}`` and centroid ``kappa - j`` (exact
-    when the vector's harmonics stay inside the window)."""
+    when the vector's harmonics stay inside the window); the real-basis centroid is the
+    same number."""
     rng = np.random.default_rng(seed)
     k = np.arange(-N, N + 1)
     p = np.where(np.abs(k) <= N - 2, rng.standard_normal(k.size) + 1j * rng.standard_normal(k.size),
                  0.0)
-    q = np.empty(2 * N + 1, dtype=complex)            # back to [c0, a1, b1, ...]
-    q[0] = p[N]
-    q[1::2] = p[N + 1:] + p[N - 1::-1]
-    q[2::2] = 1j * (p[N + 1:] - p[N - 1::-1])
-    assert np.allclose(_exponential(q, N), p)
+    q = hill_operator.to_real(p, N)                     # [c0, a1, b1, ...]
+    assert np.allclose(hill_operator.to_exponentials(q, N), p)
     kappa = hill_members.centroid(q, N)
     assert kappa == pytest.approx(np.sum(k * np.abs(p) ** 2) / np.sum(np.abs(p) ** 2))
-    moved = np.empty_like(q)
-    hill_members._shift(q, N, j, moved)
+    assert hill_operator._mean_harmonic(p, N) == pytest.approx(kappa)
+    moved = np.empty_like(p)
+    hill_operator._shift(p, N, j, moved)
     expected = np.zeros_like(p)
     for i, kk in enumerate(k):
         if -N <= kk + j <= N:
             expected[i] = p[kk + j + N]
-    assert np.allclose(_exponential(moved, N), expected)
-    assert hill_members.centroid(moved, N) == pytest.approx(kappa - j, abs=1e-12)
+    assert np.allclose(moved, expected)
+    assert hill_operator._mean_harmonic(moved, N) == pytest.approx(kappa - j, abs=1e-12)
+
+
+@pytest.mark.parametrize("kb", [0.0, 35.0])
+def test_the_exponential_operator_is_the_real_hill_problem(kb):
+    """``T(lambda)`` assembled on complex exponentials equals the real-basis
+    ``L0 + lambda L1 + lambda**2 diag(m)`` under the change of basis, applies as it
+    assembles (and its derivative), and the conjugate's eigenvector is ``conj(p_{-k})``."""
+    N, w, lam = 3, 1.7, -0.3 + 2.2j
+    rng = np.random.default_rng(4)
+    spec = rng.standard_normal((2, 4 * N + 1))
+    masses = np.array([1.3]) if kb == 0 else np.array([1.3, 0.7])
+    L0, L1 = hill_operator.matrices(spec, w, N, masses, kb)
+    m = np.repeat(masses, 2 * N + 1)
+    T_real = L0 + lam * L1 + lam**2 * np.diag(m)
+    op = hill_operator.operator(spec, masses, kb)
+    n = m.size
+    T = np.zeros((n, n), dtype=complex)
+    hill_operator._fill(op, w, lam, T)
+    S = np.stack([hill_operator.to_real(e, N) for e in np.eye(n)], axis=1)  # exp -> real
+    assert np.allclose(T_real @ S, S @ T, atol=1e-12)
+    p = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+    out, work = np.empty(n, dtype=complex), np.empty((2, 2 * N + 1), dtype=complex)
+    hill_operator._apply(op, w, lam, p, out, False, work)
+    assert np.allclose(out, T @ p, atol=1e-12)
+    h = 1e-6
+    Tp, Tm = np.zeros_like(T), np.zeros_like(T)
+    hill_operator._fill(op, w, lam + h, Tp)
+    hill_operator._fill(op, w, lam - h, Tm)
+    hill_operator._apply(op, w, lam, p, out, True, work)
+    assert np.allclose(out, (Tp - Tm) @ p / (2 * h), atol=1e-7)
+    conj = np.empty_like(p)
+    hill_operator._conjugate(p, N, conj)
+    Tc = np.zeros_like(T)
+    hill_operator._fill(op, w, np.conj(lam), Tc)
+    image = np.empty_like(p)
+    hill_operator._conjugate(T @ p, N, image)         # T(conj lam) R conj(p) = R conj(T p)
+    assert np.allclose(Tc @ conj, image, atol=1e-12)
 
 
 def test_a_real_eigenvector_is_centred():
@@ -62,7 +92,7 @@ def test_collisions_are_recovered_without_a_full_decomposition(monkeypatch):
     at Im = w/2 near 13.7 rad/s; Muller's method on det T takes those orbits, so the whole
     curve is followed from one full decomposition, and equals the full computation."""
     hb, x, omega = _reference_curve(5)
-    calls, why = [], np.zeros(4, dtype=np.int64)
+    calls, why = [], np.zeros(5, dtype=np.int64)
     follow = hill_kernel.follow
 
     def counted(*args, **kwargs):
@@ -105,3 +135,19 @@ def test_the_compiled_sweep_keeps_the_linearisation_sums_of_its_solutions():
     assert np.max(np.abs(sums - fresh)) <= 1e-12 * np.max(np.abs(fresh))
     kept = stability.hill_exponents(hb, X, omega, sums=sums)
     assert np.max(np.abs(kept - stability.hill_exponents(hb, X, omega))) < 1e-12
+
+
+def test_the_hill_problem_is_truncated_where_the_eigenvectors_have_decayed(monkeypatch):
+    """At HB7 on the reference curve the followed problems are truncated well below the
+    order 7 (the eigenvectors' harmonics 3-4 are below TAIL above about 9 rad/s), and the
+    exponents equal those of the full order-7 computation at every orbit."""
+    hb, x, omega = _reference_curve(7)
+    why = np.zeros(5, dtype=np.int64)
+    follow = hill_kernel.follow
+    monkeypatch.setattr(stability, "follow", lambda *args, **kwargs: follow(*args, why=why))
+    followed = stability.hill_exponents(hb, x, omega)
+    full = stability.hill_exponents(hb, x, omega, tracked=False)
+    assert np.max(np.abs(followed - full) / np.maximum(np.abs(full), 1.0)) < 1e-11
+    solved = omega.size - 1                    # orbits followed (the first is computed in full)
+    assert why[4] < 0.8 * solved * (2 * 7 + 1)
+    assert why[4] >= solved * 3                # never below HB1's size

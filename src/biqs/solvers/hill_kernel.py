@@ -1,100 +1,67 @@
 """Hill's Floquet exponents followed along a curve, orbit by orbit (numba; Section 3.2).
 
 Hill's method (:mod:`biqs.solvers.stability`) reads the Floquet exponents of an
-HB orbit from the quadratic eigenproblem ``T(lambda) q = 0``,
-``T(lambda) = L0 + lambda L1 + lambda**2 diag(m)``, of size ``d' = d (2N+1)``.
-Its full solution (the ``2 d'`` eigenvalues and eigenvectors of the companion
-matrix) costs ``O(d'**3)`` with a large constant: about 0.2 ms per orbit at HB7
-against 7 us followed (``benchmarks/bench_hb_orders.py``).  Along a curve the ``d`` exponents move little from one orbit
-to the next, so :func:`follow` computes each of them from the previous one:
+HB orbit from the quadratic eigenproblem ``T(lambda) p = 0`` of size
+``d' = d (2N+1)``.  Its full solution (the ``2 d'`` eigenvalues and eigenvectors
+of the companion matrix) costs ``O(d'**3)`` with a large constant: about 0.2 ms
+per orbit at HB7, against a few microseconds followed
+(``benchmarks/bench_hb_orders.py``).  Along a curve the ``d`` exponents move little
+from one orbit to the next, so :func:`follow` computes each of them from the
+previous one, on complex exponentials (:mod:`biqs.solvers.hill_operator`):
 
-* the guess is the previous exponent, extrapolated quadratically in the orbit
-  index from the three before (the previous eigenvector starts ``q``);
-* Newton on the bordered system ``[T(lambda) q; c . q - 1] = 0``
-  (``c = conj(q_prev) / |q_prev|**2``), factorised once and then iterated with
-  that factorisation (chord steps, linear convergence at the rate of the
-  guess's error over the spectral gap) until the correction of ``lambda``
-  falls below :data:`~biqs.solvers.hill_linalg.TOL` of ``max(|lambda|, w)``,
-  refactorised where the chord stalls (:mod:`biqs.solvers.hill_linalg`);
+* the guess is the previous exponent and eigenvector, extrapolated
+  quadratically in the orbit index from the three before (the eigenvector is
+  normalised by its largest entry, kept while it stays at least half the
+  largest, so that successive eigenvectors are comparable);
+* Newton on the bordered system ``[T(lambda) p; p[pin] - 1] = 0``, factorised
+  once and then iterated with that factorisation (chord steps) until the
+  correction of ``lambda`` falls below :data:`~biqs.solvers.hill_linalg.TOL` of
+  ``max(|lambda|, w)``, refactorised where the chord stalls
+  (:mod:`biqs.solvers.hill_linalg`);
+* the problem is truncated at the lowest order ``H <= N`` at which the
+  eigenvectors' harmonics ``+-H`` are below :data:`TAIL` of their largest (the
+  exponents' truncation error is about the square of that: rounding; on the
+  reference curve at HB7, ``H`` is 3 to 4 above about 9 rad/s): ``H`` is raised
+  and the orbit solved again where the tail is longer, and lowered by one for
+  the next orbit where the harmonics ``+-(H-1)`` are below :data:`SHORTER` of it;
 * the member of the family ``lambda + i k w`` kept is the one whose
   eigenvector is centred on the harmonic ``0`` (``|kappa| <= 1/2``, see
-  :func:`~biqs.solvers.hill_members.centroid`); when the followed member drifts off centre the
-  neighbour is computed and kept if it is more centred;
+  :func:`~biqs.solvers.hill_members.centroid`); when the followed member drifts
+  off centre the neighbour is computed and kept if it is more centred;
 * a complex-conjugate pair is followed by one member (Hill's matrices are
-  real: the other is its conjugate).
+  those of a real equation: the other is its conjugate).
 
 An orbit is taken only when every exponent converged and lies closer to its
 guess than :data:`GAP_FRACTION` of its distance to the other exponents'
 families (``lambda_j + i k w`` and their conjugates, or ``w`` for its own);
 at the first orbit that fails (a collision of two exponents, a jump of the
 curve, a non-finite matrix) both exponents are sought again as roots of
-``det T`` (:mod:`biqs.solvers.hill_recovery`), and where that fails too
-:func:`follow` returns, and the caller computes that orbit in full and calls it
-again from there.
+``det T`` at order ``N`` (:mod:`biqs.solvers.hill_recovery`), and where that fails
+too :func:`follow` returns, and the caller computes that orbit in full and calls
+it again from there.
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import numpy as np
 
-from .hb_jacobian import product_tensor
-from .hill_linalg import _modulus, _newton, available, compiled
+from .hill_linalg import _modulus, _newton, _pinned, available, compiled, work_size
 from .hill_members import NOT_CENTRED, _centre
+from .hill_operator import (_conjugate, _spectra, _tail, _unwindow, _window, to_exponentials,
+                            to_real)
 from .hill_recovery import _recover
 
-__all__ = ["follow", "matrices", "GAP_FRACTION", "available"]
+__all__ = ["follow", "GAP_FRACTION", "TAIL", "SHORTER", "available"]
 
 #: A followed exponent must lie closer to its guess than this fraction of its gap.
 GAP_FRACTION = 0.25
-
-
-def _matrices(spec, w, iu, vu, iv, vv, masses, kb, L0, L1):  # pragma: no cover - compiled
-    """Hill's ``L0``, ``L1`` (d', d') of one orbit from the Fourier sums ``spec`` (2, L) of
-    ``dQ/du`` and ``dQ/du'`` (``HarmonicBasis.product_analysis``), as
-    :func:`biqs.solvers.stability._hill_matrices` builds them.
-
-    ``(iu, vu)`` and ``(iv, vv)`` (s*s, c) are the nonzero entries of the two halves of
-    :func:`~biqs.solvers.hb_jacobian.product_tensor` (:func:`_split_entries`);
-    ``masses`` (1,) holds ``m_eq`` (relative motion) or (2,) ``m1, m2``.
-    """
-    s = int(np.sqrt(iu.shape[0]) + 0.5)
-    blocks = masses.size
-    for i in range(s):
-        for j in range(s):
-            e = i * s + j
-            stiff = 0.0
-            damp = 0.0
-            for t in range(iu.shape[1]):
-                r = iu[e, t]
-                stiff += spec[0, r] * vu[e, t]
-                damp += spec[1, r] * vu[e, t]
-            turn = 0.0
-            for t in range(iv.shape[1]):
-                turn += spec[1, iv[e, t]] * vv[e, t]
-            stiff += w * turn
-            if blocks == 1:
-                L0[i, j] = stiff
-                L1[i, j] = damp
-            else:
-                for bi in range(2):
-                    for bj in range(2):
-                        sign = 1.0 if bi == bj else -1.0
-                        L0[bi * s + i, bj * s + j] = sign * stiff
-                        L1[bi * s + i, bj * s + j] = sign * damp
-    for bi in range(blocks):
-        mi = masses[bi]
-        o = bi * s
-        for k in range(1, (s - 1) // 2 + 1):
-            c, sn = o + 2 * k - 1, o + 2 * k
-            L0[c, c] -= mi * w * w * k * k
-            L0[sn, sn] -= mi * w * w * k * k
-            L1[c, sn] += 2.0 * mi * w * k      # 2 m w D1
-            L1[sn, c] -= 2.0 * mi * w * k
-    if blocks == 2:
-        for i in range(s):
-            L0[s + i, s + i] += kb
+#: Hill's problem is truncated at the lowest order ``H <= N`` at which the followed
+#: eigenvectors' harmonics ``+-H`` are below this fraction of their largest one (the
+#: exponents' truncation error is about its square: rounding; on the reference curve at
+#: HB7, exponents of eigenvectors whose tail is below 1e-6 agree with order 7 to 2e-14).
+TAIL = 1e-7
+#: ... and lowered by one when the harmonics ``+-(H-1)`` are below this fraction of it.
+SHORTER = 0.01
 
 
 def _gap(lam, pair, i, d, w):                               # pragma: no cover - compiled
@@ -113,105 +80,186 @@ def _gap(lam, pair, i, d, w):                               # pragma: no cover -
     return gap
 
 
-def _follow(spec, omega, iu, vu, iv, vv, masses, kb, m, N, lam, Q, pair, start, why
+def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
             ):                                                # pragma: no cover - compiled
     """Fill ``lam[k]`` (K, d) for ``k = start, ...`` from ``lam[start - 1]`` and its
-    eigenvectors ``Q`` (d, d'); the first orbit not taken (``why``: see :func:`follow`)."""
+    eigenvectors ``Q`` (d, d') in complex exponentials; the first orbit not taken (``why``:
+    see :func:`follow`)."""
     K, d = lam.shape
-    n = m.size
-    L0 = np.empty((n, n))
-    L1 = np.empty((n, n))
-    J = np.empty((n + 1, n + 1), dtype=np.complex128)
+    s = 2 * N + 1
+    blocks = masses.size
+    n = blocks * s
+    kappa = np.empty(spec.shape[2], dtype=np.complex128)
+    gamma = np.empty(spec.shape[2], dtype=np.complex128)
+    J_space = np.empty((n + 1) ** 2, dtype=np.complex128)       # work space, of the
+    A_space = np.empty(n * n, dtype=np.complex128)               # largest order
     piv = np.empty(n + 1, dtype=np.int64)
-    F = np.empty(2 * n + 1, dtype=np.complex128)
-    q = np.empty(n, dtype=np.complex128)
-    moved = np.empty(n, dtype=np.complex128)
+    F_space = np.empty(work_size(n, s), dtype=np.complex128)
+    past = np.empty((3, d, n), dtype=np.complex128)              # its last eigenvectors,
+    known = np.zeros(d, dtype=np.int64)                          # pinned at pin[i]
+    pin = np.full(d, -1, dtype=np.int64)
+    for i in range(d):
+        past[0, i] = Q[i]
+    full = np.empty(n, dtype=np.complex128)
+    q_space = np.empty(n, dtype=np.complex128)
+    moved_space = np.empty(n, dtype=np.complex128)
     new = np.empty(d, dtype=np.complex128)
     guess = np.empty(d, dtype=np.complex128)
+    extrapolated = np.empty(d, dtype=np.complex128)
+    first = np.empty(d, dtype=np.complex128)
+    order = np.zeros(d, dtype=np.int64)
     Qnew = np.empty_like(Q)
-    A = np.empty((n, n), dtype=np.complex128)
+    H = N                                          # the order of the truncated Hill problem
+    built = N
+    t = s
+    m = n
+    op = (kappa, gamma, masses, kb)
+    J = J_space.reshape((n + 1, n + 1))
+    F = F_space
+    q = q_space
+    moved = moved_space
     recovered = 0
     why[0] = 0
     stats = why[2:4]
     for k in range(start, K):
         w = omega[k]
-        _matrices(spec[k], w, iu, vu, iv, vv, masses, kb, L0, L1)
+        _spectra(spec[k], kappa, gamma)
         for i in range(d):                         # extrapolated in the orbit index
             g = lam[k - 1, i]
+            order[i] = 0
             if k - 2 >= start - 1:
                 step = lam[k - 1, i] - lam[k - 2, i]
                 if _modulus(step) < GAP_FRACTION * w:
                     g = g + step
+                    order[i] = 1
                     if k - 3 >= start - 1:
                         before = lam[k - 2, i] - lam[k - 3, i]
                         if _modulus(before) < GAP_FRACTION * w:
                             g = g + (step - before)
-            guess[i] = g
-        for i in range(d):
-            if pair[i] >= 0 and pair[i] < i:
-                continue                           # the conjugate of a followed exponent
-            for j in range(n):
-                q[j] = Q[i, j]
-            x, ok = _newton(L0, L1, m, guess[i], q, w, J, piv, F, stats)
-            if not ok:
-                why[0] = 1
-                break
-            y, jj = _centre(L0, L1, m, N, w, x, q, moved, J, piv, F, stats)
-            if jj == NOT_CENTRED:
-                why[0] = 2
-                break
-            guess[i] = guess[i] + 1j * jj * w
-            x = y
-            new[i] = x
-            for j in range(n):
-                Qnew[i, j] = q[j]
-            if pair[i] >= 0:
-                new[pair[i]] = np.conj(x)
-                guess[pair[i]] = np.conj(guess[i])
+                            order[i] = 2
+            extrapolated[i] = g
+            first[i] = g
+        while True:                                # at order H, raised while a tail is long
+            if H != built:                         # the work space of order H
+                t = 2 * H + 1
+                m = blocks * t
+                op = (kappa[2 * (N - H):2 * (N + H) + 1], gamma[2 * (N - H):2 * (N + H) + 1],
+                      masses, kb)
+                J = J_space[:(m + 1) ** 2].reshape((m + 1, m + 1))
+                F = F_space[:work_size(m, t)]
+                q = q_space[:m]
+                moved = moved_space[:m]
+                built = H
+            longer = False
+            for i in range(d):
+                guess[i] = extrapolated[i]
+            for i in range(d):
+                if pair[i] >= 0 and pair[i] < i:
+                    continue                       # the conjugate of a followed exponent
+                if known[i] == 0 or abs(pin[i] % s - N) > H:   # a new start: pinned afresh
+                    for j in range(n):
+                        full[j] = past[0, i, j]
+                    pin[i] = _pinned(full)
+                    if pin[i] < 0:
+                        why[0] = 1
+                        break
+                    for j in range(n):
+                        past[0, i, j] = full[j]
+                    known[i] = 1
+                _extrapolate(past, i, min(order[i], known[i] - 1), full)
+                _window(full, N, H, q)
+                x, ok = _newton(op, w, first[i], q, (pin[i] // s) * t + pin[i] % s - N + H,
+                                J, piv, F, stats)
+                if not ok:
+                    why[0] = 1
+                    break
+                y, jj = _centre(op, H, w, x, q, moved, J, piv, F, stats)
+                if jj == NOT_CENTRED:
+                    why[0] = 2
+                    break
+                _unwindow(q, N, H, full)
+                if jj != 0 or full[pin[i]].real ** 2 + full[pin[i]].imag ** 2 \
+                        < 0.25 * _largest(full):
+                    known[i] = 0                   # another member, or the pinned entry
+                                                   # grew small: pinned afresh
+                if H < N and _tail(q, H, 0) > TAIL * TAIL:
+                    longer = True                  # truncated too early: once more at H + 1
+                    first[i] = y
+                guess[i] = guess[i] + 1j * jj * w
+                new[i] = y
                 for j in range(n):
-                    Qnew[pair[i], j] = np.conj(q[j])
+                    Qnew[i, j] = full[j]
+                if pair[i] >= 0:
+                    new[pair[i]] = np.conj(y)
+                    guess[pair[i]] = np.conj(guess[i])
+                    _conjugate(full, N, Qnew[pair[i]])
+            if why[0] != 0 or not longer:
+                break
+            H += 1
         if why[0] == 0:
             for i in range(d):
                 if not _modulus(new[i] - guess[i]) < GAP_FRACTION * _gap(new, pair, i, d, w):
                     why[0] = 3
-        if why[0] != 0:
+        if why[0] != 0:                            # both again, from det T, at order N
+            H = N
             for i in range(d):
                 if pair[i] >= 0 and pair[i] < i:
                     guess[i] = np.conj(guess[pair[i]])
-            if not _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A, stats):
+                    _conjugate(past[0, pair[i]], N, past[0, i])
+                Q[i] = past[0, i]
+            if not _recover((kappa, gamma, masses, kb), N, w, guess, Q, pair, new, Qnew,
+                            J_space.reshape((n + 1, n + 1)), piv, F_space,
+                            A_space.reshape((n, n)), stats):
                 return k
             recovered += 1
             why[0] = 0
+            known[:] = 0
+        elif H > 1:                                # the next orbit one order lower, when
+            shorter = True                         # the eigenvectors allow it
+            for i in range(d):
+                _window(Qnew[i], N, H, q_space[:blocks * (2 * H + 1)])
+                if _tail(q_space[:blocks * (2 * H + 1)], H, 1) > SHORTER * TAIL * TAIL:
+                    shorter = False
+            if shorter:
+                H -= 1
         for i in range(d):
             lam[k, i] = new[i]
-            for j in range(n):
-                Q[i, j] = Qnew[i, j]
+            past[2, i] = past[1, i]
+            past[1, i] = past[0, i]
+            past[0, i] = Qnew[i]
+            if known[i] > 0:
+                known[i] = min(known[i] + 1, 3)
         why[1] = recovered
+        why[4] += blocks * (2 * H + 1)
+    for i in range(d):
+        Q[i] = past[0, i]
     return K
 
 
-_matrices = compiled(_matrices)
+def _extrapolate(past, i, order, out):                     # pragma: no cover - compiled
+    """``out`` = the next eigenvector of exponent ``i`` from its last ones ``past`` (3, d, n):
+    constant (``order`` 0), linear (1) or quadratic (2) in the orbit index."""
+    for j in range(out.size):
+        if order == 2:
+            out[j] = 3.0 * (past[0, i, j] - past[1, i, j]) + past[2, i, j]
+        elif order == 1:
+            out[j] = 2.0 * past[0, i, j] - past[1, i, j]
+        else:
+            out[j] = past[0, i, j]
+
+
+def _largest(p):                                            # pragma: no cover - compiled
+    """``max |p_j|**2``."""
+    big = 0.0
+    for j in range(p.size):
+        big = max(big, p[j].real ** 2 + p[j].imag ** 2)
+    return big
+
+
 _gap = compiled(_gap)
+_extrapolate = compiled(_extrapolate, inline=True)
+_largest = compiled(_largest, inline=True)
 _follow = compiled(_follow)
-
-
-@lru_cache(maxsize=32)
-def _split_entries(harmonics: int) -> tuple[np.ndarray, ...]:
-    """The nonzero entries of the ``dQ/du`` and ``dQ/du'`` halves of
-    :func:`~biqs.solvers.hb_jacobian.product_tensor` by column: ``(iu, vu, iv, vv)``, each
-    ``((2N+1)**2, c)`` (zero-padded; rows of ``iv`` counted within its half)."""
-    T = product_tensor(harmonics)
-    L = T.shape[0] // 2
-    out = []
-    for half in (T[:L], T[L:]):
-        count = max(int(np.max(np.count_nonzero(half, axis=0))), 1)
-        rows = np.zeros((half.shape[1], count), dtype=np.int64)
-        values = np.zeros((half.shape[1], count))
-        for e in range(half.shape[1]):
-            nz = np.flatnonzero(half[:, e])
-            rows[e, :nz.size], values[e, :nz.size] = nz, half[nz, e]
-        out += [rows, values]
-    return tuple(out)
 
 
 def follow(spec: np.ndarray, omega: np.ndarray, harmonics: int, masses: np.ndarray, kb: float,
@@ -239,28 +287,21 @@ def follow(spec: np.ndarray, omega: np.ndarray, harmonics: int, masses: np.ndarr
         ``pair[i] = j`` when ``lam[:, j]`` is the conjugate of ``lam[:, i]``, else ``-1``.
     start : int
         ``1 <= start < K``.
-    why : ndarray (4,), int, optional
+    why : ndarray (5,), int, optional
         Diagnostics: ``why[0]``, where the following stopped, why (1 Newton did not
         converge, 2 no centred member, 3 an exponent too far from its guess for its gap,
         and :func:`_recover` failed too); ``why[1]`` orbits recovered by Muller;
-        ``why[2]``, ``why[3]`` factorisations and chord steps (added to).
+        ``why[2]``, ``why[3]``, ``why[4]`` factorisations, chord steps, and the sizes
+        ``d (2H+1)`` of the truncated Hill problems solved, summed over the orbits
+        (added to).
     """
     c = np.ascontiguousarray
-    masses = c(masses, dtype=float)
-    m = np.repeat(masses, 2 * int(harmonics) + 1)
-    return int(_follow(c(spec, dtype=float), c(omega, dtype=float), *_split_entries(int(harmonics)),
-                       masses, float(kb),
-                       m, int(harmonics), lam, Q, c(pair, dtype=np.int64), int(start),
-                       np.zeros(4, dtype=np.int64) if why is None else why))
-
-
-def matrices(spec: np.ndarray, omega: float, harmonics: int, masses: np.ndarray, kb: float
-             ) -> tuple[np.ndarray, np.ndarray]:
-    """Hill's ``L0``, ``L1`` (d', d') of one orbit from its Fourier sums ``spec`` (2, 4N+1)
-    (as :func:`follow` builds them; ``masses`` as there)."""
-    masses = np.ascontiguousarray(masses, dtype=float)
-    n = masses.size * (2 * int(harmonics) + 1)
-    L0, L1 = np.empty((n, n)), np.empty((n, n))
-    _matrices(np.ascontiguousarray(spec, dtype=float), float(omega),
-              *_split_entries(int(harmonics)), masses, float(kb), L0, L1)
-    return L0, L1
+    N = int(harmonics)
+    if why is not None and why.shape != (5,):
+        raise ValueError(f"why must have shape (5,), got {why.shape}")
+    P = to_exponentials(Q, N)
+    stop = int(_follow(c(spec, dtype=float), c(omega, dtype=float), c(masses, dtype=float),
+                       float(kb), N, lam, P, c(pair, dtype=np.int64), int(start),
+                       np.zeros(5, dtype=np.int64) if why is None else why))
+    Q[:] = to_real(P, N)
+    return stop

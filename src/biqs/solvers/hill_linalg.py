@@ -1,12 +1,13 @@
 """Newton on Hill's bordered eigenproblem, and the complex LU it factorises (numba).
 
-For one orbit, :func:`_newton` finds the eigenpair of
-``T(lambda) = L0 + lambda L1 + lambda**2 diag(m)`` (Hill's problem of
-:mod:`biqs.solvers.stability`, size ``d'``) nearest a guess: Newton on
-``[T(lambda) q; c . q - 1] = 0``, factorised by :func:`_lu` (partial pivoting,
-complex) and iterated by chord steps until the correction of ``lambda`` falls
-below :data:`TOL` of ``max(|lambda|, w)`` (or the steps' contraction says the
-rest is below it), refactorised where the chord stalls.  The followers of
+For one orbit, :func:`_newton` finds the eigenpair of Hill's problem
+``T(lambda) p = 0`` (:mod:`biqs.solvers.hill_operator`, size ``d'``, in complex
+exponentials) nearest a guess: Newton on ``[T(lambda) p; p[pin] - 1] = 0`` (one entry
+of the eigenvector pinned, so that followed eigenvectors vary smoothly),
+factorised by :func:`_lu` (partial pivoting, complex) and iterated by chord
+steps until the correction of ``lambda`` falls below :data:`TOL` of
+``max(|lambda|, w)`` (or the steps' contraction says the rest is below it),
+refactorised where the chord stalls.  The followers of
 :mod:`biqs.solvers.hill_kernel` call it orbit after orbit.
 """
 
@@ -14,24 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-try:
-    import numba
-except ImportError:              # the full computation stays available without numba
-    numba = None
+from .hill_operator import _apply, _fill, available, compiled
 
-#: Whether the Hill kernels are compiled (numba installed); without, Hill's method computes
-#: every orbit in full with numpy.
-available = numba is not None
-
-
-def compiled(function):
-    """``function`` compiled as every Hill kernel is (numba, cached, numpy's error model,
-    reassociation for vector instructions), or ``function`` itself without numba."""
-    if not available:
-        return function
-    return numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})(function)
-
-__all__ = ["TOL", "CHORD_STEPS", "REFACTORISATIONS", "available", "compiled"]
+__all__ = ["TOL", "CHORD_STEPS", "REFACTORISATIONS", "available", "compiled", "work_size"]
 
 #: Newton's last correction of ``lambda`` relative to ``max(|lambda|, w)`` at convergence.
 TOL = 1e-12
@@ -93,57 +79,65 @@ def _lu_solve(A, piv, b):                                   # pragma: no cover -
         b[i] = acc * A[i, i]
 
 
-def _residual(L0, L1, m, lam, q, c, F):                     # pragma: no cover - compiled
-    """``F = [T(lambda) q; c . q - 1]`` (d' + 1,)."""
-    n = q.size
-    lam2 = lam * lam
-    acc = 0.0 + 0.0j
-    for i in range(n):
-        r0 = 0.0 + 0.0j
-        r1 = 0.0 + 0.0j
-        for j in range(n):
-            r0 += L0[i, j] * q[j]
-            r1 += L1[i, j] * q[j]
-        F[i] = r0 + lam * r1 + lam2 * m[i] * q[i]
-        acc += c[i] * q[i]
-    F[n] = acc - 1.0
+def _residual(op, w, lam, p, pin, F, work):                # pragma: no cover - compiled
+    """``F = [T(lambda) p; p[pin] - 1]`` (d' + 1,)."""
+    n = p.size
+    _apply(op, w, lam, p, F, False, work)
+    F[n] = p[pin] - 1.0
 
 
-def _newton(L0, L1, m, lam, q, w, J, piv, F, stats):         # pragma: no cover - compiled
-    """The eigenpair of ``T`` near ``(lam, q)``: (lambda, converged); ``q`` updated in place
-    (``F`` (2 d' + 1,) is work space).
+def _pinned(p):                                              # pragma: no cover - compiled
+    """``p`` scaled in place so that its largest entry is 1: that entry's index (-1 when
+    ``p`` is zero or not finite)."""
+    pin = -1
+    big = 0.0
+    for i in range(p.size):
+        size = p[i].real ** 2 + p[i].imag ** 2
+        if size > big:
+            big, pin = size, i
+    if pin < 0 or not np.isfinite(big):
+        return -1
+    inverse = 1.0 / p[pin]
+    for i in range(p.size):
+        p[i] *= inverse
+    return pin
 
-    ``stats[0]``, ``stats[1]`` count the factorisations and the chord steps."""
-    n = q.size
-    norm = 0.0
-    for i in range(n):
-        norm += q[i].real ** 2 + q[i].imag ** 2
-    if not norm > 0.0:
-        return lam, False
-    c = F[n + 1:2 * n + 1]                         # the normalisation, in F's work space
-    for i in range(n):
-        c[i] = np.conj(q[i]) / norm
-    for _ in range(REFACTORISATIONS + 1):
-        lam2 = lam * lam
+
+def _newton(op, w, lam, p, pin, J, piv, F, stats):          # pragma: no cover - compiled
+    """The eigenpair of ``T`` near ``(lam, p)``, ``p`` normalised by ``p[pin] = 1``:
+    (lambda, converged); ``p`` updated in place.
+
+    ``F`` (:func:`work_size`,) complex is work space; ``stats[0]``, ``stats[1]`` count
+    the factorisations and the chord steps.  (Keeping a neighbouring orbit's
+    factorisation instead was measured slower: its chord steps contract by about 0.01
+    per step, and the two or three extra steps cost more than a factorisation.)"""
+    n = p.size
+    s = n // op[2].size
+    work = F[n + 1:n + 1 + 2 * s].reshape((2, s))
+    border = F[n + 1 + 2 * s:2 * n + 1 + 2 * s]
+    if not (p[pin].real == 1.0 and p[pin].imag == 0.0):
+        inverse = 1.0 / p[pin]
         for i in range(n):
-            d = 0.0 + 0.0j
-            for j in range(n):
-                J[i, j] = L0[i, j] + lam * L1[i, j]
-                d += L1[i, j] * q[j]
-            J[i, i] += lam2 * m[i]
-            J[i, n] = d + 2.0 * lam * m[i] * q[i]
-            J[n, i] = c[i]
+            p[i] *= inverse
+        p[pin] = 1.0
+    for _ in range(REFACTORISATIONS + 1):
+        _fill(op, w, lam, J)
+        _apply(op, w, lam, p, border, True, work)
+        for i in range(n):
+            J[i, n] = border[i]
+            J[n, i] = 0.0
+        J[n, pin] = 1.0
         J[n, n] = 0.0
         stats[0] += 1
         if not _lu(J, piv):
             return lam, False
-        previous = np.inf
+        previous = np.inf                          # the last correction of lambda
         for _ in range(CHORD_STEPS):
             stats[1] += 1
-            _residual(L0, L1, m, lam, q, c, F)
+            _residual(op, w, lam, p, pin, F, work)
             _lu_solve(J, piv, F)
             for i in range(n):
-                q[i] -= F[i]
+                p[i] -= F[i]
             lam -= F[n]
             size = _modulus(F[n])
             if not np.isfinite(size):
@@ -157,8 +151,15 @@ def _newton(L0, L1, m, lam, q, w, J, piv, F, stats):         # pragma: no cover 
     return lam, False
 
 
-_modulus = compiled(_modulus)
+def work_size(n: int, s: int) -> int:
+    """The size of :func:`_newton`'s work space ``F`` for ``d' = n`` and ``2N+1 = s``."""
+    return 2 * n + 1 + 2 * s
+
+
+_modulus = compiled(_modulus, inline=True)
 _lu = compiled(_lu)
-_lu_solve = compiled(_lu_solve)
-_residual = compiled(_residual)
+_lu_solve = compiled(_lu_solve, inline=True)
+_residual = compiled(_residual, inline=True)
+_pinned = compiled(_pinned, inline=True)
 _newton = compiled(_newton)
+work_size = compiled(work_size)

@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .hill_linalg import _newton, compiled
+from .hill_linalg import _newton, _pinned, compiled
+from .hill_operator import _mean_harmonic, _shift
 
 __all__ = ["centroid", "select", "canonical", "SAME_FAMILY", "SAME_FAMILY_TURNS",
            "CENTRE_SLACK", "EDGE_SLACK", "NOT_CENTRED"]
@@ -65,38 +66,22 @@ def _centroid(q, N):                                        # pragma: no cover -
     return num / den if den > 0 else 0.0
 
 
-def _shift(q, N, j, out):                                   # pragma: no cover - compiled
-    """``out`` = the eigenvector of the member ``lambda + i j w``: ``p'_k = p_{k+j}``."""
-    s = 2 * N + 1
-    p = np.empty(s, dtype=np.complex128)           # p_k at p[k + N]
-    for b in range(q.size // s):
-        o = b * s
-        p[N] = q[o]
-        for k in range(1, N + 1):
-            a, c = q[o + 2 * k - 1], q[o + 2 * k]
-            p[N + k] = (a - 1j * c) * 0.5
-            p[N - k] = (a + 1j * c) * 0.5
-        out[o] = p[N + j] if abs(j) <= N else 0.0
-        for k in range(1, N + 1):                  # a_k = p_k + p_-k, b_k = i (p_k - p_-k)
-            plus = p[N + k + j] if abs(k + j) <= N else 0.0
-            minus = p[N - k + j] if abs(-k + j) <= N else 0.0
-            out[o + 2 * k - 1] = plus + minus
-            out[o + 2 * k] = 1j * (plus - minus)
-
-
-def _centre(L0, L1, m, N, w, x, q, moved, J, piv, F, stats):  # pragma: no cover - compiled
+def _centre(op, N, w, x, p, moved, J, piv, F, stats):       # pragma: no cover - compiled
     """The centred member of ``x``'s family: ``(lambda, j)`` with ``lambda = x + i j w``
-    (``q`` its eigenvector, in place), ``j = 0`` when ``x`` is; ``j = NOT_CENTRED`` when
-    neither ``x`` nor its neighbour is."""
-    kappa = _centroid(q, N)
+    (``p`` its eigenvector in complex exponentials, in place), ``j = 0`` when ``x`` is;
+    ``j = NOT_CENTRED`` when neither ``x`` nor its neighbour is."""
+    kappa = _mean_harmonic(p, N)
     if abs(kappa) <= 0.5 + CENTRE_SLACK:
         return x, 0
     jj = int(np.floor(kappa + 0.5))
-    _shift(q, N, jj, moved)
-    y, ok = _newton(L0, L1, m, x + 1j * jj * w, moved, w, J, piv, F, stats)
-    if ok and abs(_centroid(moved, N)) < abs(kappa):
-        for j in range(q.size):
-            q[j] = moved[j]
+    _shift(p, N, jj, moved)
+    pin = _pinned(moved)
+    if pin < 0:
+        return x, NOT_CENTRED
+    y, ok = _newton(op, w, x + 1j * jj * w, moved, pin, J, piv, F, stats)
+    if ok and abs(_mean_harmonic(moved, N)) < abs(kappa):
+        for j in range(p.size):
+            p[j] = moved[j]
         return y, jj
     if abs(kappa) <= 0.5 + EDGE_SLACK:
         return x, 0
@@ -179,7 +164,6 @@ def canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
 
 
 _centroid = compiled(_centroid)
-_shift = compiled(_shift)
 _centre = compiled(_centre)
 _select_one = compiled(_select_one)
 _canonical = compiled(_canonical)

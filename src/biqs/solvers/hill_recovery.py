@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .hill_linalg import TOL, _lu, _lu_solve, _newton, compiled
+from .hill_linalg import TOL, _lu, _lu_solve, _newton, _pinned, compiled
 from .hill_members import NOT_CENTRED, _centre
+from .hill_operator import _conjugate, _fill
 
 __all__ = ["MULLER_ITERATIONS"]
 
@@ -24,14 +25,13 @@ MULLER_ITERATIONS = 60
 GUESS_FRACTION = 0.25
 
 
-def _det(L0, L1, m, lam, scale, A, piv):                    # pragma: no cover - compiled
+def _det(op, w, lam, scale, A, piv):                        # pragma: no cover - compiled
     """``det(T(lam) / scale)`` (complex) by LU; 0 when singular."""
-    n = m.size
-    lam2 = lam * lam
+    n = A.shape[0]
+    _fill(op, w, lam, A)
     for i in range(n):
         for j in range(n):
-            A[i, j] = (L0[i, j] + lam * L1[i, j]) / scale
-        A[i, i] += lam2 * m[i] / scale
+            A[i, j] /= scale
     if not _lu(A, piv):
         return 0.0 + 0.0j
     inverse = 1.0 + 0.0j                           # the product of U's reciprocal diagonal
@@ -42,14 +42,14 @@ def _det(L0, L1, m, lam, scale, A, piv):                    # pragma: no cover -
     return 1.0 / inverse
 
 
-def _muller(L0, L1, m, g, h, roots, count, w, scale, A, piv):  # pragma: no cover - compiled
+def _muller(op, g, h, roots, count, w, scale, A, piv):      # pragma: no cover - compiled
     """A root of ``det T(lambda)`` (deflated by ``roots[:count]``) near ``g`` by Muller's
     method from ``g - h, g + h, g``: (root, converged)."""
     xs = np.empty(3, dtype=np.complex128)
     fs = np.empty(3, dtype=np.complex128)
     xs[0], xs[1], xs[2] = g - h, g + h, g
     for t in range(3):
-        f = _det(L0, L1, m, xs[t], scale, A, piv)
+        f = _det(op, w, xs[t], scale, A, piv)
         for j in range(count):
             f /= xs[t] - roots[j]
         fs[t] = f
@@ -69,7 +69,7 @@ def _muller(L0, L1, m, g, h, roots, count, w, scale, A, piv):  # pragma: no cove
         x3 = x2 - (x2 - x1) * 2 * c / den
         if not (np.isfinite(x3.real) and np.isfinite(x3.imag)):
             return x2, False
-        f = _det(L0, L1, m, x3, scale, A, piv)
+        f = _det(op, w, x3, scale, A, piv)
         for j in range(count):
             f /= x3 - roots[j]
         xs[0], xs[1], xs[2] = x1, x2, x3
@@ -86,18 +86,13 @@ def _self_conjugate(lam, w):                                # pragma: no cover -
     return abs(turns - np.floor(turns + 0.5)) <= 1e-4
 
 
-def _eigenvector(L0, L1, m, r, w, v, polished, J, piv, work, A, stats
+def _eigenvector(op, r, w, v, polished, J, piv, work, A, stats
                  ):                                           # pragma: no cover - compiled
     """The eigenvector ``v`` (in place, from the start in ``v``) of the root ``r`` of
     ``det T`` by one inverse iteration, then ``(r, v)`` polished by :func:`_newton` where it
     converges nearby: (lambda, ok)."""
-    n = m.size
-    x = r + 1e-9 * max(abs(r), w)
-    lam2 = x * x
-    for a in range(n):
-        for b in range(n):
-            A[a, b] = L0[a, b] + x * L1[a, b]
-        A[a, a] += lam2 * m[a]
+    n = v.size
+    _fill(op, w, r + 1e-9 * max(abs(r), w), A)
     if not _lu(A, piv):
         return r, False
     _lu_solve(A, piv, v)
@@ -109,7 +104,10 @@ def _eigenvector(L0, L1, m, r, w, v, polished, J, piv, work, A, stats
     for a in range(n):
         v[a] /= np.sqrt(norm)
         polished[a] = v[a]
-    y, ok = _newton(L0, L1, m, r, polished, w, J, piv, work, stats)
+    pin = _pinned(polished)
+    if pin < 0:
+        return r, False
+    y, ok = _newton(op, w, r, polished, pin, J, piv, work, stats)
     if ok and abs(y - r) <= 1e-6 * max(abs(y), w):
         for a in range(n):
             v[a] = polished[a]
@@ -117,7 +115,7 @@ def _eigenvector(L0, L1, m, r, w, v, polished, J, piv, work, A, stats
     return r, True
 
 
-def _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A, stats
+def _recover(op, N, w, guess, Q, pair, new, Qnew, J, piv, F, A, stats
              ):                                               # pragma: no cover - compiled
     """Both exponents (``d = 2``) near their guesses where following failed (a collision):
     roots of ``det T`` by :func:`_muller` (the second deflated by the first and its
@@ -127,12 +125,12 @@ def _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A, stats
     if d != 2:
         return False
     polished = np.empty(n, dtype=np.complex128)
-    work = np.empty(2 * n + 1, dtype=np.complex128)
-    scale = 0.0
-    for i in range(n):
-        for j in range(n):
-            scale = max(scale, abs(L0[i, j]))
-        scale = max(scale, abs(m[i]) * w * w)
+    kappa, gamma, masses, _ = op
+    scale = 0.0                # about the largest entry of T(0)
+    for i in range(kappa.size):
+        scale = max(scale, abs(kappa[i]) + abs(gamma[i]) * N * w)
+    for i in range(masses.size):
+        scale = max(scale, masses[i] * (N * w) ** 2)
     for i in range(2):
         if i == 0:
             g = guess[0]
@@ -141,16 +139,16 @@ def _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A, stats
             g = guess[1] + 1j * w * np.floor((new[0].imag - guess[1].imag) / w + 0.5)
             new[1] = np.conj(new[0])
             count = 2 if new[0].imag != 0 else 1
-        r, ok = _muller(L0, L1, m, g, 0.02 * w, new, count, w, scale, A, piv)
+        r, ok = _muller(op, g, 0.02 * w, new, count, w, scale, A, piv)
         if not ok or abs(r - g) > GUESS_FRACTION * w:
             return False
         v = Qnew[i]
         for a in range(n):
             v[a] = Q[i, a]
-        r, ok = _eigenvector(L0, L1, m, r, w, v, polished, J, piv, work, A, stats)
+        r, ok = _eigenvector(op, r, w, v, polished, J, piv, F, A, stats)
         if not ok:
             return False
-        r, jj = _centre(L0, L1, m, N, w, r, v, polished, J, piv, work, stats)
+        r, jj = _centre(op, N, w, r, v, polished, J, piv, F, stats)
         if jj == NOT_CENTRED:
             return False
         if abs(r.imag) <= 1e-12 * max(abs(r), w):
@@ -158,8 +156,7 @@ def _recover(L0, L1, m, N, w, guess, Q, pair, new, Qnew, J, piv, A, stats
         new[i] = r
         if i == 0 and not _self_conjugate(r, w):       # a complex pair
             new[1] = np.conj(r)
-            for a in range(n):
-                Qnew[1, a] = np.conj(v[a])
+            _conjugate(v, N, Qnew[1])
             pair[0], pair[1] = 1, 0
             return True
         if i == 1 and not _self_conjugate(r, w):

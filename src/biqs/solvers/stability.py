@@ -44,7 +44,7 @@ from ..errors import ParameterError
 from ..models.equations import CentreOfMass, tangent_matrix
 from .blas import one_blas_thread
 from .harmonic_balance import HarmonicBalance, HarmonicBasis
-from . import hill_kernel, hill_members
+from . import hill_members, hill_operator
 from .hill_kernel import available, follow
 from .hill_members import SAME_FAMILY, SAME_FAMILY_TURNS
 from .rk import RK4
@@ -258,7 +258,7 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
     lam = np.empty((K, d), dtype=complex)
     k = 0
     while k < K:                   # in full at the first orbit and where following stops
-        L0, L1 = hill_kernel.matrices(spec[k], omega[k], N, masses, hb.kb)
+        L0, L1 = hill_operator.matrices(spec[k], omega[k], N, masses, hb.kb)
         values, vectors = _eigenpairs(L0[None], L1[None], m)
         lam[k], columns = hill_members.select(values[0], vectors[0], omega[k], d, N)
         if k + 1 == K or not np.all(np.isfinite(lam[k])):
