@@ -15,7 +15,8 @@ linear response.  Both run on the reference curve (1,000 frequencies
 
 The benchmark also times ``harmonics="auto"`` (exact form, the default of the
 API) against one sweep at the order it picks, the cost of Hill stability at
-HB1, HB5 and HB7 (and on the exact form at HB5), and Hill's exponents followed
+HB1, HB3, HB5 and HB7 (and on the exact form at HB5 and with ``harmonics="auto"``, the
+API's default), and Hill's exponents followed
 along the curve against the full eigen-decomposition at every orbit.
 """
 
@@ -113,11 +114,12 @@ def orders(p: biqs.Params) -> dict:
 
 
 def stability(p: biqs.Params) -> dict:
-    """Hill stability in a sweep against the sweep alone (HB1, HB5, HB7; the Taylor form's
-    compiled sweep, and the exact form's numpy sweep at HB5), and the followed exponents
-    against the full eigen-decomposition of every orbit's Hill problem (the alternative)."""
+    """Hill stability in a sweep against the sweep alone (HB1, HB3, HB5, HB7: the Taylor
+    form's compiled sweep; the exact form's numpy sweep at HB5 and with the API's default
+    ``harmonics="auto"``, key ``exact_hbauto``), and the followed exponents against the full
+    eigen-decomposition of every orbit's Hill problem (the alternative)."""
     out = {}
-    for form, orders in (("taylor", (1, 5, 7)), ("exact", (5,))):
+    for form, orders in (("taylor", (1, 3, 5, 7)), ("exact", (5, "auto"))):
         iso = biqs.BIQS(p, form=form)
         for N in orders:
             none = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N,

@@ -132,13 +132,17 @@ def render(results: dict[str, dict]) -> str:
             f"{', '.join(_s(v['baseline_s']) for v in orders.values())} | {cells} | "
             f"amplitudes within {worst:.2g} |")
         st = r["stability"]
-        taylor = [st[k] for k in ("hb1", "hb5", "hb7")]
+        taylor = [k for k in ("hb1", "hb3", "hb5", "hb7") if k in st]
         rows.append(
-            "| cost of Hill stability in a sweep (Taylor form, compiled sweep: HB1 / HB5 / HB7; "
-            "exact form, HB5) | "
-            + " / ".join(f"{v['hill_cost_ratio']:.3g}×" for v in taylor)
-            + f"; exact: {st['exact_hb5']['hill_cost_ratio']:.3g}× the sweep alone (best of 7 "
-            f"each) | | | |")
+            "| cost of Hill stability in a sweep (Taylor form, compiled sweep: "
+            + " / ".join(k.upper() for k in taylor) + "; exact form: HB5"
+            + (", and the API's default `harmonics=\"auto\"`" if "exact_hbauto" in st else "")
+            + ") | "
+            + " / ".join(f"{st[k]['hill_cost_ratio']:.3g}×" for k in taylor)
+            + f"; exact: {st['exact_hb5']['hill_cost_ratio']:.3g}×"
+            + (f" / {st['exact_hbauto']['hill_cost_ratio']:.3g}×" if "exact_hbauto" in st
+               else "")
+            + " the sweep alone (best of 7 each) | | | |")
         rows.append(
             "| Hill's exponents along the curve (HB5 / HB7): followed orbit to orbit | "
             + " / ".join(_s(st[k]["followed_s"]) for k in ("hb5", "hb7"))

@@ -46,7 +46,9 @@ RESULTS = {
                                 "hb7": {"hill_cost_ratio": 1.8, "followed_s": 0.007,
                                         "full_decomposition_s": 0.2, "followed_speed_ratio": 28.6,
                                         "followed_max_difference": 1.2e-12},
-                                "exact_hb5": {"hill_cost_ratio": 1.2}},
+                                "hb3": {"hill_cost_ratio": 1.7},
+                                "exact_hb5": {"hill_cost_ratio": 1.2},
+                                "exact_hbauto": {"hill_cost_ratio": 1.1}},
                   "auto": {"harmonics": 7, "samples": 225, "auto_s": 0.3, "single_sweep_s": 0.15,
                            "auto_cost_ratio": 2.0}},
     "explorer": {"compute": [{"harmonics": 5, "order": 5, "median_s": 0.33, "max_s": 0.4},
@@ -64,8 +66,8 @@ def test_the_table_shows_the_numbers_of_the_run(tmp_path):
     assert "| 15× (one thread), 20× (all) |" in table and "1,000,000 random designs" in table
     assert "260 MB per worker" in table and "2,000 designs: 225 ms" in table and "| 8.5× |" in table and "statuses equal" in table
     assert "9,966 evaluations (3,986 per second" in table and "| 29.6× |" in table
-    assert "N = 1: 41×" in table and "N = 7: 47×" in table and "1.5× / 1.9× / 1.8×" in table
-    assert "exact: 1.2× the sweep alone" in table
+    assert "N = 1: 41×" in table and "N = 7: 47×" in table and "1.5× / 1.7× / 1.9× / 1.8×" in table
+    assert "exact: 1.2× / 1.1× the sweep alone" in table and "HB1 / HB3 / HB5 / HB7" in table
     assert "| 4 ms / 7 ms |" in table and "| 25× / 28.6× | exponents within 1.5e-12 |" in table
     assert "N = 7, M = 225" in table and "auto costs 2× the sweep" in table
     assert "HB5: 0.33 s, browser round trip 0.42 s; auto (chose N = 6): 0.45 s |" in table
