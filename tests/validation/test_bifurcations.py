@@ -9,6 +9,8 @@ period doubling and on a period-1 orbit before it.
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.optimize import fsolve
 
 import biqs
@@ -16,11 +18,11 @@ from biqs.analysis.frequency_response import frequency_response
 from biqs.models.forcing import Harmonic
 from biqs.models.polynomial import PolynomialIsolator
 from biqs.solvers.bifurcations import (Bifurcation, crossing_functions, crossing_multiplier,
-                                       refine_fold)
+                                       may_cross, refine_fold)
 from biqs.solvers.continuation import ScaledCurve
 from biqs.solvers.harmonic_balance import HarmonicBalance
 from biqs.solvers.integrate import integrate
-from biqs.solvers.stability import floquet_multipliers
+from biqs.solvers.stability import floquet_multipliers, is_stable, multipliers
 from biqs.analysis.curves import CurveRefiner, curve_scaling
 
 SOFT = biqs.Params(c=0.02, Cd=0.0)      # folds at F = 0.5
@@ -221,3 +223,50 @@ def test_a_sweep_locates_the_period_doubling_of_the_path(helmholtz_path):
     assert pd.kind == "period-doubling" and pd.refined
     assert pd.omega == pytest.approx(helmholtz_path.bifurcations[0].omega, rel=1e-10)
     assert f.omega[pd.index] > pd.omega > f.omega[pd.index + 1]
+
+
+# multipliers of a d = 2 or 4 orbit near where the test functions vanish: real ones at
+# -1 (and a rounding off it), pairs on the unit circle, and ordinary ones inside it
+_NEAR_CRITICAL = st.sampled_from([-1.0, -1.0 + 1e-16, -1.0 - 2e-16, 1.0, 0.3, -0.7, 1e-300,
+                                  complex(np.cos(1.0), np.sin(1.0)),
+                                  complex(0.6, 0.8), complex(0.6, 0.8) * (1 + 1e-16)])
+_MULTIPLIER = st.one_of(_NEAR_CRITICAL, st.complex_numbers(max_magnitude=3.0))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.integers(2, 6), st.sampled_from([2, 4]), st.data())
+def test_may_cross_wherever_a_crossing_function_changes_sign(P, d, data):
+    mu = np.array(data.draw(st.lists(st.lists(_MULTIPLIER, min_size=d, max_size=d),
+                                     min_size=P, max_size=P)), dtype=complex)
+    with np.errstate(all="ignore"):
+        for layout in (mu, np.asfortranarray(mu)):    # numpy rounds the two differently
+            psi = crossing_functions(layout)
+            if np.any(psi[:-1] * psi[1:] < 0):
+                assert may_cross(mu)
+
+
+def test_may_cross_is_false_along_curves_that_cannot_cross():
+    rng = np.random.default_rng(0)
+    theta = rng.uniform(0, np.pi, 200)
+    radius = rng.uniform(0.05, 0.95, 200)
+    pair = radius * np.exp(1j * theta)
+    assert not may_cross(np.stack([pair, pair.conjugate()], axis=1))
+    reals = rng.uniform(-0.9, 0.9, (200, 4))
+    assert not may_cross(reals.astype(complex))
+    assert not may_cross(reals[:1].astype(complex))          # a single point
+    crossing = reals.astype(complex)
+    crossing[100:, 2] = -1.1                                  # one real multiplier past -1
+    assert may_cross(crossing)
+    # psi_PD within rounding of zero at a point (1 + mu = 2**-52): its sign is not trusted
+    assert may_cross(np.array([[0.3, -1.0 + 2.0**-52], [0.3, 0.3]], dtype=complex))
+    outward = np.stack([pair, pair.conjugate()], axis=1) / np.where(theta > 1.5, 0.5, 1.0)[:, None]
+    assert may_cross(outward) == bool(np.any(np.abs(outward) > 1))
+
+
+def test_stability_summaries_are_the_multipliers_moduli(two_modes_path):
+    f = two_modes_path
+    hb = HarmonicBalance(TWO_MODES, 9, 0.05)
+    mu = multipliers(hb, f.coefficients, f.omega, "hill")
+    assert mu.shape[1] == 4
+    assert np.array_equal(f.max_multiplier, np.max(np.abs(mu), axis=1))
+    assert np.array_equal(f.stable, is_stable(mu)) and not f.stable.all() and f.stable.any()

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..solvers.bifurcations import Bifurcation, find_bifurcations
+from ..solvers.bifurcations import Bifurcation, find_bifurcations, may_cross
 from ..solvers.continuation import Fold, ScaledCurve
 from ..solvers.harmonic_balance import HarmonicBalance
 from ..solvers.stability import multipliers
@@ -47,7 +47,12 @@ def curve_bifurcations(hb: HarmonicBalance, X: np.ndarray, omega: np.ndarray,
     (folds, bifurcations)
         The folds refined (a fold whose extended system fails is refined as the
         extremum of ``w`` along the path instead), and the bifurcations in path order.
+        The scaled curve (and its scaling's linear solve) is built only when there
+        is a fold to refine or a test function that may change sign
+        (:func:`~biqs.solvers.bifurcations.may_cross`).
     """
+    if not folds and (mu is None or stability is None or not may_cross(mu)):
+        return (), ()          # nothing to refine or locate: what find_bifurcations returns
     curve = ScaledCurve(hb.curve_equations, *curve_scaling(hb, float(omega[0]),
                                                            float(omega[-1])))
     Z = np.concatenate([X / curve.x_scale, omega[:, None] / curve.w_scale], axis=1)

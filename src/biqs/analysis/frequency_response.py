@@ -199,8 +199,11 @@ def frequency_response(model: Isolator, omega: ArrayLike, force_amplitude: float
     mu = stable = mult = None
     if stability is not None:
         mu = multipliers(hb, X, w, stability, sums=sums)
-        mult = np.max(np.abs(mu), axis=1)
-        stable = is_stable(mu)
+        moduli = np.abs(mu)
+        mult = moduli[:, 0].copy()                # max over the short axis, column by column
+        for k in range(1, moduli.shape[1]):
+            np.maximum(mult, moduli[:, k], out=mult)
+        stable = is_stable(mult[:, None])         # is_stable(mu), |mu| taken once
     if folds or mu is not None:
         folds, bifurcations = curve_bifurcations(hb, X, w, mu, folds, strategy == "continuation",
                                                  stability)

@@ -22,7 +22,8 @@ where a Floquet multiplier (:mod:`.stability`) leaves the unit circle:
   not a bifurcation).
 
 Period doubling and Neimark-Sacker are located between two curve points where
-their test function changes sign, by Brent's method on the curve's parameter
+their test function changes sign (a curve where neither can change sign is told
+apart cheaply first, :func:`may_cross`), by Brent's method on the curve's parameter
 (:func:`locate_root`): each probe is the curve point on the hyperplane through the
 chord (or at fixed ``w`` for a sweep), corrected by :func:`~.continuation.correct`.
 """
@@ -39,7 +40,8 @@ from .continuation import ScaledCurve, correct
 from .harmonic_balance import HarmonicBalance, half_peak_to_peak
 
 __all__ = ["Bifurcation", "BIFURCATION_KINDS", "FOLD_TOLERANCE", "refine_fold",
-           "crossing_functions", "locate_root", "find_bifurcations", "crossing_multiplier"]
+           "crossing_functions", "may_cross", "locate_root", "find_bifurcations",
+           "crossing_multiplier"]
 
 #: The kinds of bifurcation that are located.
 BIFURCATION_KINDS = ("fold", "period-doubling", "neimark-sacker")
@@ -124,6 +126,57 @@ def crossing_functions(mu: np.ndarray) -> np.ndarray:
     i, j = np.triu_indices(d, 1)
     ns = np.prod(mu[:, i] * mu[:, j] - 1.0, axis=1).real
     return np.stack([pd, ns], axis=1)
+
+
+def _real_part_of_product(factors: list[np.ndarray], points: int) -> np.ndarray:
+    """``Re prod_k f_k`` (points,) of complex factors ``f_k`` (points,), in real arithmetic."""
+    if not factors:
+        return np.ones(points)
+    re, im = factors[0].real, factors[0].imag
+    for f in factors[1:-1]:
+        re, im = re * f.real - im * f.imag, re * f.imag + im * f.real
+    return re if len(factors) == 1 else re * factors[-1].real - im * factors[-1].imag
+
+
+def may_cross(mu: np.ndarray) -> bool:
+    """Whether ``psi_PD`` or ``psi_NS`` of ``mu`` may change sign between two points.
+
+    A cheap test before :func:`find_bifurcations` builds the scaled curve: the
+    test functions of :func:`crossing_functions` evaluated column by column (a few
+    vectorised products instead of reductions over the short axis ``d``), each
+    required to keep one sign with a margin over the rounding of a product of
+    ``k`` factors, ``32 k eps S``.  ``S`` bounds the product of the factors' moduli:
+    ``(1 + max |mu|)^d`` for the ``k = d`` factors ``1 + mu_i`` of ``psi_PD``, its
+    power ``d - 1`` for the ``k = d (d - 1) / 2`` factors ``mu_i mu_j - 1`` of
+    ``psi_NS``.  However the two evaluations round, their signs then agree.
+
+    Parameters
+    ----------
+    mu : ndarray (P, d)
+        Floquet multipliers at the P points of a curve.
+
+    Returns
+    -------
+    bool
+        False only when neither test function changes sign between any two
+        consecutive points; True when one does or may (a value within the margin,
+        or not finite).
+    """
+    mu = np.atleast_2d(mu)
+    P, d = mu.shape
+    if P < 2 or d == 0:                    # no segment, or constant test functions
+        return False
+    shifted = 1.0 + mu
+    pd = _real_part_of_product([shifted[:, k] for k in range(d)], P)
+    ns = _real_part_of_product([mu[:, i] * mu[:, j] - 1.0
+                                for i in range(d) for j in range(i + 1, d)], P)
+    size = (1.0 + float(np.max(np.abs(mu)))) ** d
+    eps = np.finfo(float).eps
+    for psi, bound in ((pd, 32 * d * eps * size),
+                       (ns, 16 * d * (d - 1) * eps * size ** (d - 1))):
+        if not (psi.min() > bound or psi.max() < -bound):     # NaN compares False
+            return True
+    return False
 
 
 def _fold_function(curve: ScaledCurve, z: np.ndarray, b: np.ndarray, c: np.ndarray):
