@@ -55,6 +55,7 @@ ON_CIRCLE = 1e-5
 _DIFFERENCE_STEP = 1e-5
 #: Brent's tolerance on the curve parameter (a fraction of one segment).
 _S_TOLERANCE = 1e-12
+_EPS = float(np.finfo(float).eps)
 
 
 @dataclass(frozen=True)
@@ -170,10 +171,9 @@ def may_cross(mu: np.ndarray) -> bool:
     pd = _real_part_of_product([shifted[:, k] for k in range(d)], P)
     ns = _real_part_of_product([mu[:, i] * mu[:, j] - 1.0
                                 for i in range(d) for j in range(i + 1, d)], P)
-    size = (1.0 + float(np.max(np.abs(mu)))) ** d
-    eps = np.finfo(float).eps
-    for psi, bound in ((pd, 32 * d * eps * size),
-                       (ns, 16 * d * (d - 1) * eps * size ** (d - 1))):
+    size = (1.0 + float(np.abs(mu).max())) ** d
+    for psi, bound in ((pd, 32 * d * _EPS * size),
+                       (ns, 16 * d * (d - 1) * _EPS * size ** (d - 1))):
         if not (psi.min() > bound or psi.max() < -bound):     # NaN compares False
             return True
     return False
