@@ -13,66 +13,61 @@ from biqs.solvers.harmonic_balance import HarmonicBalance
 pytestmark = pytest.mark.skipif(not hill_kernel.available, reason="numba is not installed")
 
 
+def _exponential(q: np.ndarray, N: int) -> np.ndarray:
+    """``p_k`` for ``k = -N..N`` of the real-basis coefficients ``q`` (2N+1,)."""
+    a, b = q[1::2], q[2::2]
+    return np.concatenate([((a + 1j * b) / 2)[::-1], q[:1], (a - 1j * b) / 2])
+
+
 @settings(max_examples=40, deadline=None)
 @given(N=st.integers(2, 9), j=st.integers(-2, 2), seed=st.integers(0, 2**32 - 1))
 def test_shift_moves_the_harmonics_and_the_centroid(N, j, seed):
     """The member ``lambda + i j w`` has ``p'_k = p_{k+j}`` and centroid ``kappa - j`` (exact
-    when the vector's harmonics stay inside the window); the real-basis centroid is the
-    same number."""
+    when the vector's harmonics stay inside the window)."""
     rng = np.random.default_rng(seed)
     k = np.arange(-N, N + 1)
     p = np.where(np.abs(k) <= N - 2, rng.standard_normal(k.size) + 1j * rng.standard_normal(k.size),
                  0.0)
-    q = hill_operator.to_real(p, N)                     # [c0, a1, b1, ...]
-    assert np.allclose(hill_operator.to_exponentials(q, N), p)
+    q = np.empty(2 * N + 1, dtype=complex)            # back to [c0, a1, b1, ...]
+    q[0] = p[N]
+    q[1::2] = p[N + 1:] + p[N - 1::-1]
+    q[2::2] = 1j * (p[N + 1:] - p[N - 1::-1])
+    assert np.allclose(_exponential(q, N), p)
     kappa = hill_members.centroid(q, N)
     assert kappa == pytest.approx(np.sum(k * np.abs(p) ** 2) / np.sum(np.abs(p) ** 2))
-    assert hill_operator._mean_harmonic(p, N) == pytest.approx(kappa)
-    moved = np.empty_like(p)
-    hill_operator._shift(p, N, j, moved)
+    moved = np.empty_like(q)
+    hill_operator._shift(q, N, j, moved)
     expected = np.zeros_like(p)
     for i, kk in enumerate(k):
         if -N <= kk + j <= N:
             expected[i] = p[kk + j + N]
-    assert np.allclose(moved, expected)
-    assert hill_operator._mean_harmonic(moved, N) == pytest.approx(kappa - j, abs=1e-12)
+    assert np.allclose(_exponential(moved, N), expected)
+    assert hill_members.centroid(moved, N) == pytest.approx(kappa - j, abs=1e-12)
 
 
-@pytest.mark.parametrize("kb", [0.0, 35.0])
-def test_the_exponential_operator_is_the_real_hill_problem(kb):
-    """``T(lambda)`` assembled on complex exponentials equals the real-basis
-    ``L0 + lambda L1 + lambda**2 diag(m)`` under the change of basis, applies as it
-    assembles (and its derivative), and the conjugate's eigenvector is ``conj(p_{-k})``."""
-    N, w, lam = 3, 1.7, -0.3 + 2.2j
-    rng = np.random.default_rng(4)
-    spec = rng.standard_normal((2, 4 * N + 1))
-    masses = np.array([1.3]) if kb == 0 else np.array([1.3, 0.7])
-    L0, L1 = hill_operator.matrices(spec, w, N, masses, kb)
-    m = np.repeat(masses, 2 * N + 1)
-    T_real = L0 + lam * L1 + lam**2 * np.diag(m)
-    op = hill_operator.operator(spec, masses, kb)
-    n = m.size
-    T = np.zeros((n, n), dtype=complex)
-    hill_operator._fill(op, w, lam, T)
-    S = np.stack([hill_operator.to_real(e, N) for e in np.eye(n)], axis=1)  # exp -> real
-    assert np.allclose(T_real @ S, S @ T, atol=1e-12)
-    p = rng.standard_normal(n) + 1j * rng.standard_normal(n)
-    out, work = np.empty(n, dtype=complex), np.empty((2, 2 * N + 1), dtype=complex)
-    hill_operator._apply(op, w, lam, p, out, False, work)
-    assert np.allclose(out, T @ p, atol=1e-12)
-    h = 1e-6
-    Tp, Tm = np.zeros_like(T), np.zeros_like(T)
-    hill_operator._fill(op, w, lam + h, Tp)
-    hill_operator._fill(op, w, lam - h, Tm)
-    hill_operator._apply(op, w, lam, p, out, True, work)
-    assert np.allclose(out, (Tp - Tm) @ p / (2 * h), atol=1e-7)
-    conj = np.empty_like(p)
-    hill_operator._conjugate(p, N, conj)
-    Tc = np.zeros_like(T)
-    hill_operator._fill(op, w, np.conj(lam), Tc)
-    image = np.empty_like(p)
-    hill_operator._conjugate(T @ p, N, image)         # T(conj lam) R conj(p) = R conj(T p)
-    assert np.allclose(Tc @ conj, image, atol=1e-12)
+@settings(max_examples=30, deadline=None)
+@given(N=st.integers(1, 8), H=st.integers(1, 8), two=st.booleans(),
+       seed=st.integers(0, 2**32 - 1))
+def test_the_product_rules_build_the_tabulated_hill_matrices(N, H, two, seed):
+    """The follower's ``L0``, ``L1`` (product rules, any truncation ``H <= N``) are the
+    leading blocks of those :func:`stability._hill_matrices` builds from the AFT tables."""
+    H = min(H, N)
+    rng = np.random.default_rng(seed)
+    iso = biqs.BIQS(biqs.Params().replace(kb=40.0 if two else 0.0), form="taylor")
+    hb = HarmonicBalance(iso, N, 2.0)
+    x = 0.01 * rng.standard_normal((1, hb.size))
+    w = np.array([rng.uniform(0.3, 30.0)])
+    L0, L1, m = stability._hill_matrices(hb, x, w)
+    spec = stability.linearisation_sums(hb, x, w)[0]
+    masses = np.array([hb.m1, hb.m2]) if two else np.array([hb.m1 * hb.m2 / (hb.m1 + hb.m2)])
+    s, t = 2 * N + 1, 2 * H + 1
+    keep = np.concatenate([b * s + np.arange(t) for b in range(masses.size)])
+    n = keep.size
+    A0, A1, mass = np.empty((n, n)), np.empty((n, n)), np.empty(n)
+    hill_operator._block(spec, float(w[0]), masses, hb.kb, t, A0, A1, mass)
+    assert np.max(np.abs(A0 - L0[0][np.ix_(keep, keep)])) <= 1e-12 * np.max(np.abs(L0[0]))
+    assert np.max(np.abs(A1 - L1[0][np.ix_(keep, keep)])) <= 1e-12 * np.max(np.abs(L1[0]))
+    assert np.array_equal(mass, m[keep])
 
 
 def test_a_real_eigenvector_is_centred():

@@ -7,7 +7,7 @@ of the companion matrix) costs ``O(d'**3)`` with a large constant: about 0.2 ms
 per orbit at HB7, against a few microseconds followed
 (``benchmarks/bench_hb_orders.py``).  Along a curve the ``d`` exponents move little
 from one orbit to the next, so :func:`follow` computes each of them from the
-previous one, on complex exponentials (:mod:`biqs.solvers.hill_operator`):
+previous one (Hill's matrices: :mod:`biqs.solvers.hill_operator`):
 
 * the guess is the previous exponent and eigenvector, extrapolated
   quadratically in the orbit index from the three before (the eigenvector is
@@ -47,8 +47,7 @@ import numpy as np
 
 from .hill_linalg import _modulus, _newton, _pinned, available, compiled, work_size
 from .hill_members import NOT_CENTRED, _centre
-from .hill_operator import (_conjugate, _spectra, _tail, _unwindow, _window, to_exponentials,
-                            to_real)
+from .hill_operator import _block, _conjugate, _tail, _unwindow, _window
 from .hill_recovery import _recover
 
 __all__ = ["follow", "GAP_FRACTION", "TAIL", "SHORTER", "available"]
@@ -83,18 +82,18 @@ def _gap(lam, pair, i, d, w):                               # pragma: no cover -
 def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
             ):                                                # pragma: no cover - compiled
     """Fill ``lam[k]`` (K, d) for ``k = start, ...`` from ``lam[start - 1]`` and its
-    eigenvectors ``Q`` (d, d') in complex exponentials; the first orbit not taken (``why``:
-    see :func:`follow`)."""
+    eigenvectors ``Q`` (d, d'); the first orbit not taken (``why``: see :func:`follow`)."""
     K, d = lam.shape
     s = 2 * N + 1
     blocks = masses.size
     n = blocks * s
-    kappa = np.empty(spec.shape[2], dtype=np.complex128)
-    gamma = np.empty(spec.shape[2], dtype=np.complex128)
+    L0_space = np.empty(n * n)                                   # Hill's matrices, of the
+    L1_space = np.empty(n * n)                                   # order H solved
+    m_space = np.empty(n)
     J_space = np.empty((n + 1) ** 2, dtype=np.complex128)       # work space, of the
     A_space = np.empty(n * n, dtype=np.complex128)               # largest order
     piv = np.empty(n + 1, dtype=np.int64)
-    F_space = np.empty(work_size(n, s), dtype=np.complex128)
+    F_space = np.empty(work_size(n), dtype=np.complex128)
     past = np.empty((3, d, n), dtype=np.complex128)              # its last eigenvectors,
     known = np.zeros(d, dtype=np.int64)                          # pinned at pin[i]
     pin = np.full(d, -1, dtype=np.int64)
@@ -110,20 +109,11 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
     order = np.zeros(d, dtype=np.int64)
     Qnew = np.empty_like(Q)
     H = N                                          # the order of the truncated Hill problem
-    built = N
-    t = s
-    m = n
-    op = (kappa, gamma, masses, kb)
-    J = J_space.reshape((n + 1, n + 1))
-    F = F_space
-    q = q_space
-    moved = moved_space
     recovered = 0
     why[0] = 0
     stats = why[2:4]
     for k in range(start, K):
         w = omega[k]
-        _spectra(spec[k], kappa, gamma)
         for i in range(d):                         # extrapolated in the orbit index
             g = lam[k - 1, i]
             order[i] = 0
@@ -140,23 +130,22 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
             extrapolated[i] = g
             first[i] = g
         while True:                                # at order H, raised while a tail is long
-            if H != built:                         # the work space of order H
-                t = 2 * H + 1
-                m = blocks * t
-                op = (kappa[2 * (N - H):2 * (N + H) + 1], gamma[2 * (N - H):2 * (N + H) + 1],
-                      masses, kb)
-                J = J_space[:(m + 1) ** 2].reshape((m + 1, m + 1))
-                F = F_space[:work_size(m, t)]
-                q = q_space[:m]
-                moved = moved_space[:m]
-                built = H
+            t = 2 * H + 1                          # Hill's problem at order H
+            m = blocks * t
+            op = (L0_space[:m * m].reshape((m, m)), L1_space[:m * m].reshape((m, m)),
+                  m_space[:m])
+            _block(spec[k], w, masses, kb, t, op[0], op[1], op[2])
+            J = J_space[:(m + 1) ** 2].reshape((m + 1, m + 1))
+            F = F_space[:work_size(m)]
+            q = q_space[:m]
+            moved = moved_space[:m]
             longer = False
             for i in range(d):
                 guess[i] = extrapolated[i]
             for i in range(d):
                 if pair[i] >= 0 and pair[i] < i:
                     continue                       # the conjugate of a followed exponent
-                if known[i] == 0 or abs(pin[i] % s - N) > H:   # a new start: pinned afresh
+                if known[i] == 0 or pin[i] % s >= t:     # a new start: pinned afresh
                     for j in range(n):
                         full[j] = past[0, i, j]
                     pin[i] = _pinned(full)
@@ -168,7 +157,7 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
                     known[i] = 1
                 _extrapolate(past, i, min(order[i], known[i] - 1), full)
                 _window(full, N, H, q)
-                x, ok = _newton(op, w, first[i], q, (pin[i] // s) * t + pin[i] % s - N + H,
+                x, ok = _newton(op, w, first[i], q, (pin[i] // s) * t + pin[i] % s,
                                 J, piv, F, stats)
                 if not ok:
                     why[0] = 1
@@ -207,7 +196,9 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
                     guess[i] = np.conj(guess[pair[i]])
                     _conjugate(past[0, pair[i]], N, past[0, i])
                 Q[i] = past[0, i]
-            if not _recover((kappa, gamma, masses, kb), N, w, guess, Q, pair, new, Qnew,
+            op = (L0_space.reshape((n, n)), L1_space.reshape((n, n)), m_space)
+            _block(spec[k], w, masses, kb, s, op[0], op[1], op[2])
+            if not _recover(op, N, w, guess, Q, pair, new, Qnew,
                             J_space.reshape((n + 1, n + 1)), piv, F_space,
                             A_space.reshape((n, n)), stats):
                 return k
@@ -299,9 +290,6 @@ def follow(spec: np.ndarray, omega: np.ndarray, harmonics: int, masses: np.ndarr
     N = int(harmonics)
     if why is not None and why.shape != (5,):
         raise ValueError(f"why must have shape (5,), got {why.shape}")
-    P = to_exponentials(Q, N)
-    stop = int(_follow(c(spec, dtype=float), c(omega, dtype=float), c(masses, dtype=float),
-                       float(kb), N, lam, P, c(pair, dtype=np.int64), int(start),
-                       np.zeros(5, dtype=np.int64) if why is None else why))
-    Q[:] = to_real(P, N)
-    return stop
+    return int(_follow(c(spec, dtype=float), c(omega, dtype=float),
+                       c(masses, dtype=float), float(kb), N, lam, Q, c(pair, dtype=np.int64),
+                       int(start), np.zeros(5, dtype=np.int64) if why is None else why))

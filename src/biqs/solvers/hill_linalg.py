@@ -1,8 +1,7 @@
 """Newton on Hill's bordered eigenproblem, and the complex LU it factorises (numba).
 
 For one orbit, :func:`_newton` finds the eigenpair of Hill's problem
-``T(lambda) p = 0`` (:mod:`biqs.solvers.hill_operator`, size ``d'``, in complex
-exponentials) nearest a guess: Newton on ``[T(lambda) p; p[pin] - 1] = 0`` (one entry
+``T(lambda) p = 0`` (:mod:`biqs.solvers.hill_operator`, size ``d'``) nearest a guess: Newton on ``[T(lambda) p; p[pin] - 1] = 0`` (one entry
 of the eigenvector pinned, so that followed eigenvectors vary smoothly),
 factorised by :func:`_lu` (partial pivoting, complex) and iterated by chord
 steps until the correction of ``lambda`` falls below :data:`TOL` of
@@ -79,10 +78,10 @@ def _lu_solve(A, piv, b):                                   # pragma: no cover -
         b[i] = acc * A[i, i]
 
 
-def _residual(op, w, lam, p, pin, F, work):                # pragma: no cover - compiled
+def _residual(op, w, lam, p, pin, F):                      # pragma: no cover - compiled
     """``F = [T(lambda) p; p[pin] - 1]`` (d' + 1,)."""
     n = p.size
-    _apply(op, w, lam, p, F, False, work)
+    _apply(op, w, lam, p, F, False)
     F[n] = p[pin] - 1.0
 
 
@@ -112,9 +111,7 @@ def _newton(op, w, lam, p, pin, J, piv, F, stats):          # pragma: no cover -
     factorisation instead was measured slower: its chord steps contract by about 0.01
     per step, and the two or three extra steps cost more than a factorisation.)"""
     n = p.size
-    s = n // op[2].size
-    work = F[n + 1:n + 1 + 2 * s].reshape((2, s))
-    border = F[n + 1 + 2 * s:2 * n + 1 + 2 * s]
+    border = F[n + 1:2 * n + 1]
     if not (p[pin].real == 1.0 and p[pin].imag == 0.0):
         inverse = 1.0 / p[pin]
         for i in range(n):
@@ -122,7 +119,7 @@ def _newton(op, w, lam, p, pin, J, piv, F, stats):          # pragma: no cover -
         p[pin] = 1.0
     for _ in range(REFACTORISATIONS + 1):
         _fill(op, w, lam, J)
-        _apply(op, w, lam, p, border, True, work)
+        _apply(op, w, lam, p, border, True)
         for i in range(n):
             J[i, n] = border[i]
             J[n, i] = 0.0
@@ -134,7 +131,7 @@ def _newton(op, w, lam, p, pin, J, piv, F, stats):          # pragma: no cover -
         previous = np.inf                          # the last correction of lambda
         for _ in range(CHORD_STEPS):
             stats[1] += 1
-            _residual(op, w, lam, p, pin, F, work)
+            _residual(op, w, lam, p, pin, F)
             _lu_solve(J, piv, F)
             for i in range(n):
                 p[i] -= F[i]
@@ -151,9 +148,9 @@ def _newton(op, w, lam, p, pin, J, piv, F, stats):          # pragma: no cover -
     return lam, False
 
 
-def work_size(n: int, s: int) -> int:
-    """The size of :func:`_newton`'s work space ``F`` for ``d' = n`` and ``2N+1 = s``."""
-    return 2 * n + 1 + 2 * s
+def work_size(n: int) -> int:
+    """The size of :func:`_newton`'s work space ``F`` for ``d' = n``."""
+    return 2 * n + 1
 
 
 _modulus = compiled(_modulus, inline=True)

@@ -16,6 +16,7 @@ import numpy as np
 
 from .hill_linalg import _newton, _pinned, compiled
 from .hill_operator import _mean_harmonic, _shift
+from .hill_operator import _mean_harmonic as _centroid
 
 __all__ = ["centroid", "select", "canonical", "SAME_FAMILY", "SAME_FAMILY_TURNS",
            "CENTRE_SLACK", "EDGE_SLACK", "NOT_CENTRED"]
@@ -50,25 +51,9 @@ def centroid(q: np.ndarray, harmonics: int) -> float:
     return float(_centroid(np.ascontiguousarray(q, dtype=complex), int(harmonics)))
 
 
-def _centroid(q, N):                                        # pragma: no cover - compiled
-    s = 2 * N + 1
-    num = 0.0
-    den = 0.0
-    for b in range(q.size // s):
-        o = b * s
-        den += q[o].real ** 2 + q[o].imag ** 2
-        for k in range(1, N + 1):
-            a, c = q[o + 2 * k - 1], q[o + 2 * k]
-            plus = ((a.real + c.imag) ** 2 + (a.imag - c.real) ** 2) * 0.25     # |a - i c|^2 / 4
-            minus = ((a.real - c.imag) ** 2 + (a.imag + c.real) ** 2) * 0.25    # |a + i c|^2 / 4
-            num += k * (plus - minus)
-            den += plus + minus
-    return num / den if den > 0 else 0.0
-
-
 def _centre(op, N, w, x, p, moved, J, piv, F, stats):       # pragma: no cover - compiled
     """The centred member of ``x``'s family: ``(lambda, j)`` with ``lambda = x + i j w``
-    (``p`` its eigenvector in complex exponentials, in place), ``j = 0`` when ``x`` is;
+    (``p`` its eigenvector, in place), ``j = 0`` when ``x`` is;
     ``j = NOT_CENTRED`` when neither ``x`` nor its neighbour is."""
     kappa = _mean_harmonic(p, N)
     if abs(kappa) <= 0.5 + CENTRE_SLACK:
@@ -163,7 +148,6 @@ def canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
     return out
 
 
-_centroid = compiled(_centroid)
 _centre = compiled(_centre)
 _select_one = compiled(_select_one)
 _canonical = compiled(_canonical)

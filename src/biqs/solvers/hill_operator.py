@@ -1,47 +1,32 @@
-"""Hill's problem of one orbit: its real-basis matrices, and its form in complex
-exponentials, assembled and applied (numba).
+"""Hill's problem of one orbit: its matrices, assembled and applied (numba).
 
-:func:`matrices` builds ``L0``, ``L1`` on the HB's real harmonics (the full
-eigen-decomposition of :mod:`biqs.solvers.stability` starts from them).
+The Hill problem ``T(lambda) q = 0`` of :mod:`biqs.solvers.stability` is
+``T(lambda) = L0 + lambda L1 + lambda**2 diag(m)`` on the HB's real harmonics
+``[q_0, a_1, b_1, ..., a_N, b_N]`` of each coordinate, with ``L0``, ``L1`` (real)
+from the Fourier sums of ``dQ/du`` and ``dQ/du'`` along the orbit
+(:func:`matrices`, :func:`_block`).  Its truncation at an order ``H <= N`` is
+the leading block of the harmonics ``0..H`` of each coordinate (the Galerkin
+projection on fewer harmonics): :func:`_block` builds only that block, and
+:func:`_window` takes those harmonics of an eigenvector.  An orbit's operator for
+the compiled kernels is the tuple ``op = (L0, L1, m)``.
 
-The Hill problem ``T(lambda) q = 0`` of :mod:`biqs.solvers.stability`
-(``T = L0 + lambda L1 + lambda**2 diag(m)`` on the HB's real harmonics) takes
-a simpler form on the complex exponentials ``p_k e^{i k w t}``,
-``k = -N..N`` (the similarity ``p_0 = q_0``, ``p_{+-k} = (a_k -+ i b_k) / 2``
-of the real coefficients ``[q_0, a_1, b_1, ...]``, which keeps every
-eigenvalue and the determinant).  With ``Lambda = diag(lambda + i k w)`` and
-the Toeplitz matrices ``K_{jk} = kappa_{j-k}``, ``C_{jk} = gamma_{j-k}`` of the
-Fourier coefficients of ``dQ/du`` and ``dQ/du'`` along the orbit
-(``kappa_l = mean(dQ/du e^{-i l theta})``, ``|l| <= 2N``):
-
-* relative motion (``d = 2``): ``T(lambda) = K + C Lambda + m_eq Lambda**2``;
-* two masses (``d = 4``, base stiffness ``kb``): with the link ``S = K + C Lambda``
-  acting on ``p_1 - p_2``,
-  ``T = [[S + m1 Lambda**2, -S], [-S, S + m2 Lambda**2 + kb]]``.
-
-An orbit's operator is the tuple ``op = (kappa, gamma, masses, kb)``:
-``kappa``, ``gamma`` (4N+1,) complex at index ``l + 2N``, ``masses`` (1,) or (2,).
-Each entry of ``T`` costs one complex multiply-add (no matrices ``L0``,
-``L1`` to build per orbit), and ``T(lambda) p`` two Toeplitz products.  The
-follower (:mod:`biqs.solvers.hill_kernel`) truncates it at an order ``H <= N``
-by passing the central ``4H+1`` coefficients, and the harmonics ``|k| <= H`` of
-the eigenvectors (:func:`_window`).
+The eigenvector ``q`` of an exponent ``lambda`` describes the periodic factor
+``p(t) = sum_k p_k e^{i k w t}`` of a Floquet solution ``p(t) e^{lambda t}``,
+``p_{+-k} = (a_k -+ i b_k) / 2``: :func:`_mean_harmonic` is its centroid
+``sum_k k |p_k|**2 / sum_k |p_k|**2`` and :func:`_shift` the eigenvector of the
+member ``lambda + i j w`` of its family (``p'_k = p_{k+j}``).
 """
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import numpy as np
-
-from .hb_jacobian import product_tensor
 
 try:
     import numba
 except ImportError:              # the full computation stays available without numba
     numba = None
 
-__all__ = ["operator", "matrices", "to_exponentials", "to_real", "available", "compiled"]
+__all__ = ["matrices", "available", "compiled"]
 
 #: Whether the Hill kernels are compiled (numba installed); without, Hill's method computes
 #: every orbit in full with numpy.
@@ -61,156 +46,49 @@ def compiled(function, inline: bool = False):
                       inline="always" if inline else "never")(function)
 
 
-def _spectra(spec, kappa, gamma):                           # pragma: no cover - compiled
-    """``kappa``, ``gamma`` (4N+1,) from the Fourier sums ``spec`` (2, 4N+1)
-    (``[mean(w), mean(w cos l theta), mean(w sin l theta), ...]``, l = 1..2N)."""
-    H = (spec.shape[1] - 1) // 2
-    kappa[H] = spec[0, 0]
-    gamma[H] = spec[1, 0]
-    for l in range(1, H + 1):
-        kappa[H + l] = complex(spec[0, 2 * l - 1], -spec[0, 2 * l])
-        kappa[H - l] = complex(spec[0, 2 * l - 1], spec[0, 2 * l])
-        gamma[H + l] = complex(spec[1, 2 * l - 1], -spec[1, 2 * l])
-        gamma[H - l] = complex(spec[1, 2 * l - 1], spec[1, 2 * l])
+def _product(x, i, j):                                      # pragma: no cover - compiled
+    """The entry ``(i, j)`` of ``P diag(v) E`` on the real harmonics from the Fourier sums
+    ``x`` (4N+1,) of ``v`` (``[mean v, mean v cos l, mean v sin l, ...]``): the
+    product rules of ``cos j cos k``, ``cos j sin k``, ... (as
+    :func:`~biqs.solvers.hb_jacobian.product_tensor` tabulates them)."""
+    a, b = (i + 1) // 2, (j + 1) // 2              # the harmonics of row and column
+    if i == 0:
+        return x[0] if j == 0 else x[j]            # mean(v), mean(v cos k), mean(v sin k)
+    if j == 0:
+        return 2.0 * x[i]
+    d, e = abs(a - b), a + b
+    cd = x[2 * d - 1] if d > 0 else x[0]           # mean(v cos (a-b)), mean(v cos (a+b))
+    ce = x[2 * e - 1]
+    if i % 2 == 1 and j % 2 == 1:                  # cos a cos b
+        return cd + ce
+    if i % 2 == 0 and j % 2 == 0:                  # sin a sin b
+        return cd - ce
+    sd = 0.0 if d == 0 else (x[2 * d] if b > a else -x[2 * d])   # mean(v sin (b-a))
+    if i % 2 == 1:                                 # cos a sin b: sin(a+b) + sin(b-a)
+        return x[2 * e] + sd
+    return x[2 * e] - sd                           # sin a cos b: sin(a+b) + sin(a-b)
 
 
-def _fill(op, w, lam, A):                                   # pragma: no cover - compiled
-    """``A[:n, :n] = T(lam)`` (n = d' = blocks (2N+1))."""
-    kappa, gamma, masses, kb = op
-    H = (kappa.size - 1) // 2
-    N = H // 2
-    s = 2 * N + 1
-    two = masses.size == 2
-    for j in range(s):
-        for k in range(s):
-            e = kappa[j - k + H] + gamma[j - k + H] * complex(lam.real, lam.imag + (k - N) * w)
-            A[j, k] = e
-            if two:
-                A[j, s + k] = -e
-                A[s + j, k] = -e
-                A[s + j, s + k] = e
-    for b in range(masses.size):
-        for j in range(s):
-            x = complex(lam.real, lam.imag + (j - N) * w)
-            A[b * s + j, b * s + j] += masses[b] * x * x
-    if two:
-        for j in range(s):
-            A[s + j, s + j] += kb
-
-
-def _apply(op, w, lam, q, out, derivative, work):           # pragma: no cover - compiled
-    """``out = T(lam) q`` (n,), and with ``derivative`` ``out = T'(lam) q`` instead;
-    ``work`` (2, s) complex."""
-    kappa, gamma, masses, kb = op
-    H = (kappa.size - 1) // 2
-    N = H // 2
-    s = 2 * N + 1
-    two = masses.size == 2
-    for k in range(s):                             # z = p_1 - p_2 (or p), y = Lambda z
-        z = q[k] - q[s + k] if two else q[k]
-        work[0, k] = 0.0 if derivative else z
-        work[1, k] = z if derivative else complex(lam.real, lam.imag + (k - N) * w) * z
-    for j in range(s):
-        link = 0.0 + 0.0j                          # the link: K z + C y (Toeplitz)
-        for k in range(s):
-            link += kappa[j - k + H] * work[0, k] + gamma[j - k + H] * work[1, k]
-        x = complex(lam.real, lam.imag + (j - N) * w)
-        scale = 2.0 * x if derivative else x * x
-        out[j] = link + masses[0] * scale * q[j]
-        if two:
-            out[s + j] = masses[1] * scale * q[s + j] - link
-            if not derivative:
-                out[s + j] += kb * q[s + j]
-
-
-def _mean_harmonic(p, N):                                   # pragma: no cover - compiled
-    """``kappa = sum_k k |p_k|**2 / sum_k |p_k|**2`` of an eigenvector ``p`` (d',) in
-    complex exponentials (:func:`~biqs.solvers.hill_members.centroid` on the real basis)."""
-    s = 2 * N + 1
-    num = 0.0
-    den = 0.0
-    for a in range(p.size):
-        size = p[a].real ** 2 + p[a].imag ** 2
-        num += (a % s - N) * size
-        den += size
-    return num / den if den > 0 else 0.0
-
-
-def _shift(p, N, j, out):                                   # pragma: no cover - compiled
-    """``out`` = the eigenvector of the member ``lambda + i j w``: ``p'_k = p_{k+j}``."""
-    s = 2 * N + 1
-    for a in range(p.size):
-        o = a - a % s
-        k = a % s + j
-        out[a] = p[o + k] if 0 <= k < s else 0.0
-
-
-def _conjugate(p, N, out):                                  # pragma: no cover - compiled
-    """``out`` = the eigenvector of ``conj(lambda)`` from ``p`` of ``lambda``:
-    ``conj(p_{-k})`` (Hill's matrices are those of a real equation)."""
-    s = 2 * N + 1
-    for a in range(p.size):
-        o = a - a % s
-        out[a] = np.conj(p[o + s - 1 - a % s])
-
-
-def _window(full, N, H, out):                               # pragma: no cover - compiled
-    """``out`` (blocks (2H+1),) = the harmonics ``|k| <= H`` of ``full`` (blocks (2N+1),)."""
-    s, t = 2 * N + 1, 2 * H + 1
-    for b in range(full.size // s):
-        for k in range(t):
-            out[b * t + k] = full[b * s + k + N - H]
-
-
-def _unwindow(window, N, H, out):                           # pragma: no cover - compiled
-    """``out`` (blocks (2N+1),) = ``window`` (blocks (2H+1),), zero beyond ``|k| = H``."""
-    s, t = 2 * N + 1, 2 * H + 1
-    for a in range(out.size):
-        out[a] = 0.0
-    for b in range(out.size // s):
-        for k in range(t):
-            out[b * s + k + N - H] = window[b * t + k]
-
-
-def _tail(p, H, depth):                                     # pragma: no cover - compiled
-    """``max |p_k|**2 / max |p|**2`` over the harmonics ``|k| = H - depth`` of ``p``
-    (blocks (2H+1),): the size of the truncated eigenvector at its edge (``depth = 0``)."""
-    t = 2 * H + 1
-    big = 0.0
-    edge = 0.0
-    for a in range(p.size):
-        size = p[a].real ** 2 + p[a].imag ** 2
-        big = max(big, size)
-        k = a % t
-        if k == depth or k == t - 1 - depth:
-            edge = max(edge, size)
-    return edge / big if big > 0 else 0.0
-
-
-def _matrices(spec, w, iu, vu, iv, vv, masses, kb, L0, L1):  # pragma: no cover - compiled
-    """Hill's ``L0``, ``L1`` (d', d') of one orbit from the Fourier sums ``spec`` (2, L) of
-    ``dQ/du`` and ``dQ/du'`` (``HarmonicBasis.product_analysis``), as
-    :func:`biqs.solvers.stability._hill_matrices` builds them.
-
-    ``(iu, vu)`` and ``(iv, vv)`` (s*s, c) are the nonzero entries of the two halves of
-    :func:`~biqs.solvers.hb_jacobian.product_tensor` (:func:`_split_entries`);
-    ``masses`` (1,) holds ``m_eq`` (relative motion) or (2,) ``m1, m2``.
-    """
-    s = int(np.sqrt(iu.shape[0]) + 0.5)
+def _block(spec, w, masses, kb, t, L0, L1, m):               # pragma: no cover - compiled
+    """Hill's ``L0``, ``L1`` (d_H, d_H) and ``m`` (d_H,) of one orbit truncated at the order
+    ``H = (t - 1) / 2`` (``d_H = blocks t``; ``t = 2N+1`` untruncated), from the Fourier
+    sums ``spec`` (2, 4N+1) of ``dQ/du`` and ``dQ/du'`` (``HarmonicBasis.product_analysis``)
+    by the product rules of :func:`_product`: ``L0 = Ku + w Cu D1 + m w**2 D2``,
+    ``L1 = Cu + 2 m w D1`` per coordinate (and the coupling ``-Ku``, ``-Cu``, ``kb`` of two
+    masses), as :func:`biqs.solvers.stability._hill_matrices` builds them from the tables of
+    :func:`~biqs.solvers.hb_jacobian.product_tensor` (tested equal).  ``masses`` (1,)
+    holds ``m_eq`` (relative motion) or (2,) ``m1, m2``."""
     blocks = masses.size
-    for i in range(s):
-        for j in range(s):
-            e = i * s + j
-            stiff = 0.0
-            damp = 0.0
-            for t in range(iu.shape[1]):
-                r = iu[e, t]
-                stiff += spec[0, r] * vu[e, t]
-                damp += spec[1, r] * vu[e, t]
-            turn = 0.0
-            for t in range(iv.shape[1]):
-                turn += spec[1, iv[e, t]] * vv[e, t]
-            stiff += w * turn
+    for i in range(t):
+        for j in range(t):
+            stiff = _product(spec[0], i, j)
+            damp = _product(spec[1], i, j)
+            if j > 0:                              # + w (C D1): D1 maps cos b -> -b sin b
+                b = (j + 1) // 2
+                if j % 2 == 1:
+                    stiff -= w * b * _product(spec[1], i, j + 1)
+                else:
+                    stiff += w * b * _product(spec[1], i, j - 1)
             if blocks == 1:
                 L0[i, j] = stiff
                 L1[i, j] = damp
@@ -218,96 +96,162 @@ def _matrices(spec, w, iu, vu, iv, vv, masses, kb, L0, L1):  # pragma: no cover 
                 for bi in range(2):
                     for bj in range(2):
                         sign = 1.0 if bi == bj else -1.0
-                        L0[bi * s + i, bj * s + j] = sign * stiff
-                        L1[bi * s + i, bj * s + j] = sign * damp
+                        L0[bi * t + i, bj * t + j] = sign * stiff
+                        L1[bi * t + i, bj * t + j] = sign * damp
+    _inertia(w, masses, kb, t, L0, L1, m)
+
+
+def _inertia(w, masses, kb, t, L0, L1, m):                  # pragma: no cover - compiled
+    """Add the masses' ``m w**2 D2`` to ``L0`` and ``2 m w D1`` to ``L1`` (and ``kb``), and
+    fill ``m``."""
+    blocks = masses.size
     for bi in range(blocks):
         mi = masses[bi]
-        o = bi * s
-        for k in range(1, (s - 1) // 2 + 1):
+        o = bi * t
+        for i in range(t):
+            m[o + i] = mi
+        for k in range(1, (t - 1) // 2 + 1):
             c, sn = o + 2 * k - 1, o + 2 * k
             L0[c, c] -= mi * w * w * k * k
             L0[sn, sn] -= mi * w * w * k * k
             L1[c, sn] += 2.0 * mi * w * k      # 2 m w D1
             L1[sn, c] -= 2.0 * mi * w * k
     if blocks == 2:
-        for i in range(s):
-            L0[s + i, s + i] += kb
+        for i in range(t):
+            L0[t + i, t + i] += kb
 
 
-_spectra = compiled(_spectra, inline=True)
-_window = compiled(_window, inline=True)
-_unwindow = compiled(_unwindow, inline=True)
-_tail = compiled(_tail, inline=True)
-_matrices = compiled(_matrices)
-_conjugate = compiled(_conjugate, inline=True)
+def _fill(op, w, lam, A):                                   # pragma: no cover - compiled
+    """``A[:n, :n] = T(lam)``."""
+    L0, L1, m = op
+    n = m.size
+    lam2 = lam * lam
+    for i in range(n):
+        for j in range(n):
+            A[i, j] = L0[i, j] + lam * L1[i, j]
+        A[i, i] += lam2 * m[i]
+
+
+def _apply(op, w, lam, q, out, derivative):                 # pragma: no cover - compiled
+    """``out = T(lam) q`` (n,), and with ``derivative`` ``out = T'(lam) q`` instead."""
+    L0, L1, m = op
+    n = m.size
+    if derivative:
+        for i in range(n):
+            r1 = 0.0 + 0.0j
+            for j in range(n):
+                r1 += L1[i, j] * q[j]
+            out[i] = r1 + 2.0 * lam * m[i] * q[i]
+        return
+    lam2 = lam * lam
+    for i in range(n):
+        r0 = 0.0 + 0.0j
+        r1 = 0.0 + 0.0j
+        for j in range(n):
+            r0 += L0[i, j] * q[j]
+            r1 += L1[i, j] * q[j]
+        out[i] = r0 + lam * r1 + lam2 * m[i] * q[i]
+
+
+def _mean_harmonic(q, N):                                   # pragma: no cover - compiled
+    """The centroid ``kappa`` of an eigenvector ``q`` (blocks (2N+1),) (module docstring)."""
+    s = 2 * N + 1
+    num = 0.0
+    den = 0.0
+    for b in range(q.size // s):
+        o = b * s
+        den += q[o].real ** 2 + q[o].imag ** 2
+        for k in range(1, N + 1):
+            a, c = q[o + 2 * k - 1], q[o + 2 * k]
+            plus = ((a.real + c.imag) ** 2 + (a.imag - c.real) ** 2) * 0.25     # |a - i c|^2 / 4
+            minus = ((a.real - c.imag) ** 2 + (a.imag + c.real) ** 2) * 0.25    # |a + i c|^2 / 4
+            num += k * (plus - minus)
+            den += plus + minus
+    return num / den if den > 0 else 0.0
+
+
+def _shift(q, N, j, out):                                   # pragma: no cover - compiled
+    """``out`` = the eigenvector of the member ``lambda + i j w``: ``p'_k = p_{k+j}``."""
+    s = 2 * N + 1
+    p = np.empty(s, dtype=np.complex128)           # p_k at p[k + N]
+    for b in range(q.size // s):
+        o = b * s
+        p[N] = q[o]
+        for k in range(1, N + 1):
+            a, c = q[o + 2 * k - 1], q[o + 2 * k]
+            p[N + k] = (a - 1j * c) * 0.5
+            p[N - k] = (a + 1j * c) * 0.5
+        out[o] = p[N + j] if abs(j) <= N else 0.0
+        for k in range(1, N + 1):                  # a_k = p_k + p_-k, b_k = i (p_k - p_-k)
+            plus = p[N + k + j] if abs(k + j) <= N else 0.0
+            minus = p[N - k + j] if abs(-k + j) <= N else 0.0
+            out[o + 2 * k - 1] = plus + minus
+            out[o + 2 * k] = 1j * (plus - minus)
+
+
+def _conjugate(q, N, out):                                  # pragma: no cover - compiled
+    """``out`` = the eigenvector of ``conj(lambda)`` from ``q`` of ``lambda``: ``conj(q)``
+    (Hill's matrices are real)."""
+    for a in range(q.size):
+        out[a] = np.conj(q[a])
+
+
+def _window(full, N, H, out):                               # pragma: no cover - compiled
+    """``out`` (blocks (2H+1),) = the harmonics ``0..H`` of ``full`` (blocks (2N+1),)."""
+    s, t = 2 * N + 1, 2 * H + 1
+    for b in range(full.size // s):
+        for k in range(t):
+            out[b * t + k] = full[b * s + k]
+
+
+def _unwindow(window, N, H, out):                           # pragma: no cover - compiled
+    """``out`` (blocks (2N+1),) = ``window`` (blocks (2H+1),), zero beyond the harmonic ``H``."""
+    s, t = 2 * N + 1, 2 * H + 1
+    for a in range(out.size):
+        out[a] = 0.0
+    for b in range(out.size // s):
+        for k in range(t):
+            out[b * s + k] = window[b * t + k]
+
+
+def _tail(q, H, depth):                                     # pragma: no cover - compiled
+    """``max |q_a|**2 / max |q|**2`` over the entries of the harmonic ``H - depth`` of ``q``
+    (blocks (2H+1),): the size of the truncated eigenvector at its edge (``depth = 0``)."""
+    t = 2 * H + 1
+    k = H - depth
+    big = 0.0
+    edge = 0.0
+    for a in range(q.size):
+        size = q[a].real ** 2 + q[a].imag ** 2
+        big = max(big, size)
+        i = a % t
+        if (k == 0 and i == 0) or (k > 0 and (i == 2 * k - 1 or i == 2 * k)):
+            edge = max(edge, size)
+    return edge / big if big > 0 else 0.0
+
+
+_product = compiled(_product, inline=True)
+_inertia = compiled(_inertia)
+_block = compiled(_block)
 _fill = compiled(_fill, inline=True)
 _apply = compiled(_apply, inline=True)
 _mean_harmonic = compiled(_mean_harmonic, inline=True)
-_shift = compiled(_shift, inline=True)
-
-
-def operator(spec: np.ndarray, masses: np.ndarray, kb: float) -> tuple:
-    """The operator ``(kappa, gamma, masses, kb)`` of one orbit from its Fourier sums
-    ``spec`` (2, 4N+1) (module docstring)."""
-    L = spec.shape[1]
-    kappa, gamma = np.empty(L, dtype=complex), np.empty(L, dtype=complex)
-    _spectra(np.ascontiguousarray(spec, dtype=float), kappa, gamma)
-    return kappa, gamma, np.ascontiguousarray(masses, dtype=float), float(kb)
-
-
-def to_exponentials(q: np.ndarray, harmonics: int) -> np.ndarray:
-    """Real-basis coefficients ``q`` (..., d') per block ``[q_0, a_1, b_1, ...]`` as
-    ``p_k``, ``k = -N..N`` (..., d')."""
-    N = int(harmonics)
-    s = 2 * N + 1
-    q = np.asarray(q)
-    blocks = q.reshape(*q.shape[:-1], -1, s)
-    a, b = blocks[..., 1::2], blocks[..., 2::2]
-    p = np.concatenate([((a + 1j * b) / 2)[..., ::-1], blocks[..., :1], (a - 1j * b) / 2],
-                       axis=-1)
-    return np.ascontiguousarray(p.reshape(q.shape))
-
-
-def to_real(p: np.ndarray, harmonics: int) -> np.ndarray:
-    """The inverse of :func:`to_exponentials`."""
-    N = int(harmonics)
-    s = 2 * N + 1
-    p = np.asarray(p)
-    blocks = p.reshape(*p.shape[:-1], -1, s)
-    plus, minus = blocks[..., N + 1:], blocks[..., N - 1::-1]
-    q = np.empty(blocks.shape, dtype=complex)
-    q[..., 0] = blocks[..., N]
-    q[..., 1::2] = plus + minus
-    q[..., 2::2] = 1j * (plus - minus)
-    return q.reshape(p.shape)
-
-
-@lru_cache(maxsize=32)
-def _split_entries(harmonics: int) -> tuple[np.ndarray, ...]:
-    """The nonzero entries of the ``dQ/du`` and ``dQ/du'`` halves of
-    :func:`~biqs.solvers.hb_jacobian.product_tensor` by column: ``(iu, vu, iv, vv)``, each
-    ``((2N+1)**2, c)`` (zero-padded; rows of ``iv`` counted within its half)."""
-    T = product_tensor(harmonics)
-    L = T.shape[0] // 2
-    out = []
-    for half in (T[:L], T[L:]):
-        count = max(int(np.max(np.count_nonzero(half, axis=0))), 1)
-        rows = np.zeros((half.shape[1], count), dtype=np.int64)
-        values = np.zeros((half.shape[1], count))
-        for e in range(half.shape[1]):
-            nz = np.flatnonzero(half[:, e])
-            rows[e, :nz.size], values[e, :nz.size] = nz, half[nz, e]
-        out += [rows, values]
-    return tuple(out)
+_shift = compiled(_shift)
+_conjugate = compiled(_conjugate, inline=True)
+_window = compiled(_window, inline=True)
+_unwindow = compiled(_unwindow, inline=True)
+_tail = compiled(_tail, inline=True)
 
 
 def matrices(spec: np.ndarray, omega: float, harmonics: int, masses: np.ndarray, kb: float
              ) -> tuple[np.ndarray, np.ndarray]:
     """Hill's ``L0``, ``L1`` (d', d') of one orbit from its Fourier sums ``spec`` (2, 4N+1)
-    (as :func:`follow` builds them; ``masses`` as there)."""
+    (as :func:`~biqs.solvers.hill_kernel.follow` builds them; ``masses`` (1,) ``m_eq`` or
+    (2,) ``m1, m2``)."""
     masses = np.ascontiguousarray(masses, dtype=float)
-    n = masses.size * (2 * int(harmonics) + 1)
-    L0, L1 = np.empty((n, n)), np.empty((n, n))
-    _matrices(np.ascontiguousarray(spec, dtype=float), float(omega),
-              *_split_entries(int(harmonics)), masses, float(kb), L0, L1)
+    s = 2 * int(harmonics) + 1
+    n = masses.size * s
+    L0, L1, m = np.empty((n, n)), np.empty((n, n)), np.empty(n)
+    _block(np.ascontiguousarray(spec, dtype=float), float(omega), masses, float(kb), s,
+           L0, L1, m)
     return L0, L1

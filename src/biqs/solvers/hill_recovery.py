@@ -125,12 +125,12 @@ def _recover(op, N, w, guess, Q, pair, new, Qnew, J, piv, F, A, stats
     if d != 2:
         return False
     polished = np.empty(n, dtype=np.complex128)
-    kappa, gamma, masses, _ = op
+    L0, _, m = op
     scale = 0.0                # about the largest entry of T(0)
-    for i in range(kappa.size):
-        scale = max(scale, abs(kappa[i]) + abs(gamma[i]) * N * w)
-    for i in range(masses.size):
-        scale = max(scale, masses[i] * (N * w) ** 2)
+    for i in range(n):
+        for j in range(n):
+            scale = max(scale, abs(L0[i, j]))
+        scale = max(scale, abs(m[i]) * w * w)
     for i in range(2):
         if i == 0:
             g = guess[0]

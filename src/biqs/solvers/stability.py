@@ -20,8 +20,8 @@ Section 3.2), one per :data:`STABILITY_METHODS` entry:
   copy (reference curve at HB5, ``w = 1.5``: multipliers of size ``1.8e-3`` off by
   ``6e-4`` against RK4; the centred ones by ``8e-12``).
   Along a curve the exponents are followed from orbit to orbit
-  (:func:`~biqs.solvers.hill_kernel.follow`: Newton on Hill's problem in
-  complex exponentials, truncated at the order where the eigenvectors have
+  (:func:`~biqs.solvers.hill_kernel.follow`: Newton on Hill's problem,
+  truncated at the order where the eigenvectors have
   decayed to :data:`~biqs.solvers.hill_kernel.TAIL`, Muller on its determinant
   where two exponents collide) and computed in full only at the first orbit
   and where following is not certain: the same exponents (to about ``1e-12``)
