@@ -1,9 +1,9 @@
 """Newton on Hill's bordered eigenproblem, and the complex LU it factorises (numba).
 
 For one orbit, :func:`_newton` finds the eigenpair of Hill's problem
-``T(lambda) p = 0`` (:mod:`biqs.solvers.hill_operator`, size ``d'``) nearest a guess: Newton on ``[T(lambda) p; p[pin] - 1] = 0`` (one entry
-of the eigenvector pinned, so that followed eigenvectors vary smoothly),
-factorised by :func:`_lu` (partial pivoting, complex) and iterated by chord
+``T(lambda) p = 0`` (:mod:`biqs.solvers.hill_operator`, size ``d'``) nearest a
+guess: Newton on ``[T(lambda) p; p[pin] - 1] = 0`` (one entry of the
+eigenvector pinned, so that followed eigenvectors vary smoothly), factorised by :func:`_lu` (partial pivoting, complex) and iterated by chord
 steps until the correction of ``lambda`` falls below :data:`TOL` of
 ``max(|lambda|, w)`` (or the steps' contraction says the rest is below it),
 refactorised where the chord stalls.  The followers of
