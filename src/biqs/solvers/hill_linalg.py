@@ -21,7 +21,7 @@ __all__ = ["TOL", "CHORD_STEPS", "REFACTORISATIONS", "available", "compiled", "w
 #: Newton's last correction of ``lambda`` relative to ``max(|lambda|, w)`` at convergence.
 TOL = 1e-12
 #: Chord steps per factorisation, and refactorisations per exponent.
-CHORD_STEPS, REFACTORISATIONS = 6, 6
+CHORD_STEPS, REFACTORISATIONS = 6, 2
 
 
 def _modulus(z):                                            # pragma: no cover - compiled
