@@ -146,3 +146,7 @@ def test_the_hill_problem_is_truncated_where_the_eigenvectors_have_decayed(monke
     solved = omega.size - 1                    # orbits followed (the first is computed in full)
     assert why[4] < 0.8 * solved * (2 * 7 + 1)
     assert why[4] >= solved * 3                # never below HB1's size
+    above = omega > 9.0                        # above the resonance: order 4 or less (README)
+    why[:] = 0
+    stability.hill_exponents(hb, x[above], omega[above])
+    assert why[4] <= (2 * 4 + 1) * (np.count_nonzero(above) - 1)

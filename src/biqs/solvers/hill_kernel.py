@@ -21,7 +21,7 @@ previous one (Hill's matrices: :mod:`biqs.solvers.hill_operator`):
 * the problem is truncated at the lowest order ``H <= N`` at which the
   eigenvectors' harmonics ``+-H`` are below :data:`TAIL` of their largest (the
   exponents' truncation error is about the square of that: rounding; on the
-  reference curve at HB7, ``H`` is 3 to 4 above about 9 rad/s): ``H`` is raised
+  reference curve at HB7, ``H`` is 4 or less on average above 9 rad/s): ``H`` is raised
   and the orbit solved again where the tail is longer, and lowered by one for
   the next orbit where the harmonics ``+-(H-1)`` are below :data:`SHORTER` of it;
 * the member of the family ``lambda + i k w`` kept is the one whose
@@ -57,7 +57,7 @@ GAP_FRACTION = 0.25
 #: Hill's problem is truncated at the lowest order ``H <= N`` at which the followed
 #: eigenvectors' harmonics ``+-H`` are below this fraction of their largest one (the
 #: exponents' truncation error is about its square: rounding; on the reference curve at
-#: HB7, exponents of eigenvectors whose tail is below 1e-6 agree with order 7 to 2e-14).
+#: HB7 the followed exponents equal those of order 7 to 1e-11, tested).
 TAIL = 1e-7
 #: ... and lowered by one when the harmonics ``+-(H-1)`` are below this fraction of it.
 SHORTER = 0.01
