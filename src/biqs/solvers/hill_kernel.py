@@ -36,8 +36,8 @@ guess than :data:`GAP_FRACTION` of its distance to the other exponents'
 families (``lambda_j + i k w`` and their conjugates, or ``w`` for its own);
 at the first orbit that fails (a collision of two exponents, a jump of the
 curve, a non-finite matrix) both exponents are sought again as roots of
-``det T`` at order ``N`` (:mod:`biqs.solvers.hill_recovery`), and where that fails
-too :func:`follow` returns, and the caller computes that orbit in full and calls
+``det T`` (:mod:`biqs.solvers.hill_recovery`; at the order ``H`` where their
+eigenvectors' tails allow it, else at ``N``), and where that fails too :func:`follow` returns, and the caller computes that orbit in full and calls
 it again from there.
 """
 
@@ -108,6 +108,9 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
     first = np.empty(d, dtype=np.complex128)
     order = np.zeros(d, dtype=np.int64)
     Qnew = np.empty_like(Q)
+    QH_space = np.empty(d * n, dtype=np.complex128)              # a recovery's, at order H
+    QnewH_space = np.empty(d * n, dtype=np.complex128)
+    saved = np.empty_like(pair)
     H = N                                          # the order of the truncated Hill problem
     recovered = 0
     why[0] = 0
@@ -189,19 +192,37 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
             for i in range(d):
                 if not _modulus(new[i] - guess[i]) < GAP_FRACTION * _gap(new, pair, i, d, w):
                     why[0] = 3
-        if why[0] != 0:                            # both again, from det T, at order N
-            H = N
+        if why[0] != 0:                            # both again, from det T
             for i in range(d):
                 if pair[i] >= 0 and pair[i] < i:
                     guess[i] = np.conj(guess[pair[i]])
                     _conjugate(past[0, pair[i]], N, past[0, i])
                 Q[i] = past[0, i]
-            op = (L0_space.reshape((n, n)), L1_space.reshape((n, n)), m_space)
-            _block(spec[k], w, masses, kb, s, op[0], op[1], op[2])
-            if not _recover(op, N, w, guess, Q, pair, new, Qnew,
-                            J_space.reshape((n + 1, n + 1)), piv, F_space,
-                            A_space.reshape((n, n)), stats):
-                return k
+            found = False
+            if H < N:                              # at order H, kept where the tails allow
+                saved[:] = pair
+                QH = QH_space[:d * m].reshape((d, m))
+                QnewH = QnewH_space[:d * m].reshape((d, m))
+                for i in range(d):
+                    _window(Q[i], N, H, QH[i])
+                found = _recover(op, H, w, guess, QH, pair, new, QnewH, J, piv, F,
+                                 A_space[:m * m].reshape((m, m)), stats)
+                for i in range(d):
+                    if found and _tail(QnewH[i], H, 0) > TAIL * TAIL:
+                        found = False
+                if found:
+                    for i in range(d):
+                        _unwindow(QnewH[i], N, H, Qnew[i])
+                else:
+                    pair[:] = saved
+            if not found:                          # at order N
+                H = N
+                op = (L0_space.reshape((n, n)), L1_space.reshape((n, n)), m_space)
+                _block(spec[k], w, masses, kb, s, op[0], op[1], op[2])
+                if not _recover(op, N, w, guess, Q, pair, new, Qnew,
+                                J_space.reshape((n + 1, n + 1)), piv, F_space,
+                                A_space.reshape((n, n)), stats):
+                    return k
             recovered += 1
             why[0] = 0
             known[:] = 0
