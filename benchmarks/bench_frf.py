@@ -108,11 +108,19 @@ def optional_packages() -> dict:
 
 def best_time(call, repeats: int) -> float:
     """The shortest of ``repeats`` wall-clock times of ``call()`` (seconds)."""
-    best = np.inf
+    return best_times([call], repeats)[0]
+
+
+def best_times(calls, repeats: int) -> list[float]:
+    """The shortest of ``repeats`` wall-clock times of each of ``calls`` (seconds), the calls
+    taken in turn: a ratio of two of them is not biased by a slow spell of the machine
+    that a run of one call's repeats would fall in."""
+    best = [np.inf] * len(calls)
     for _ in range(repeats):
-        start = time.perf_counter()
-        call()
-        best = min(best, time.perf_counter() - start)
+        for i, call in enumerate(calls):
+            start = time.perf_counter()
+            call()
+            best[i] = min(best[i], time.perf_counter() - start)
     return best
 
 

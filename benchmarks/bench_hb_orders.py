@@ -31,7 +31,7 @@ from biqs.analysis.frequency_response import frequency_response
 from biqs.solvers.harmonic_balance import HarmonicBalance, half_peak_to_peak
 from biqs.solvers.stability import hill_exponents
 
-from bench_frf import best_time   # the one timer of the HB benchmarks (benchmarks/ is on the path)
+from bench_frf import best_time, best_times   # the HB timers (benchmarks/ is on the path)
 
 OMEGA = np.linspace(0.3, 30.0, 1000)
 FORCE = 2.0
@@ -122,10 +122,10 @@ def stability(p: biqs.Params) -> dict:
     for form, orders in (("taylor", (1, 3, 5, 7)), ("exact", (5, "auto"))):
         iso = biqs.BIQS(p, form=form)
         for N in orders:
-            none = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N,
-                                                        stability=None), 7)
-            hill = best_time(lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N,
-                                                        stability="hill"), 7)
+            none, hill = best_times(
+                [lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N, stability=None),
+                 lambda: frequency_response(iso, OMEGA, FORCE, harmonics=N, stability="hill")],
+                9)
             key = f"hb{N}" if form == "taylor" else f"exact_hb{N}"
             out[key] = {"sweep_s": none, "sweep_with_hill_s": hill,
                         "hill_cost_ratio": hill / none}

@@ -142,7 +142,7 @@ def render(results: dict[str, dict]) -> str:
             + f"; exact: {st['exact_hb5']['hill_cost_ratio']:.3g}×"
             + (f" / {st['exact_hbauto']['hill_cost_ratio']:.3g}×" if "exact_hbauto" in st
                else "")
-            + " the sweep alone (best of 7 each) | | | |")
+            + " the sweep alone (best of 9 each, taken in turn) | | | |")
         rows.append(
             "| Hill's exponents along the curve (HB5 / HB7): followed orbit to orbit | "
             + " / ".join(_s(st[k]["followed_s"]) for k in ("hb5", "hb7"))
