@@ -58,9 +58,9 @@ GAP_FRACTION = 0.25
 #: eigenvectors' harmonics ``+-H`` are below this fraction of their largest one (the
 #: exponents' truncation error is about its square: rounding; on the reference curve at
 #: HB7 the followed exponents equal those of order 7 to 1e-11, tested).
-TAIL = 1e-7
+TAIL = 1e-6
 #: ... and lowered by one when the harmonics ``+-(H-1)`` are below this fraction of it.
-SHORTER = 0.01
+SHORTER = 0.1
 
 
 def _gap(lam, pair, i, d, w):                               # pragma: no cover - compiled
