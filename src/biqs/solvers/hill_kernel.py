@@ -112,6 +112,14 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
     QnewH_space = np.empty(d * n, dtype=np.complex128)
     saved = np.empty_like(pair)
     H = N                                          # the order of the truncated Hill problem
+    built = N                                      # and of the work space's views
+    t = s
+    m = n
+    op = (L0_space.reshape((n, n)), L1_space.reshape((n, n)), m_space)
+    J = J_space.reshape((n + 1, n + 1))
+    F = F_space
+    q = q_space
+    moved = moved_space
     recovered = 0
     why[0] = 0
     stats = why[2:4]
@@ -133,15 +141,17 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
             extrapolated[i] = g
             first[i] = g
         while True:                                # at order H, raised while a tail is long
-            t = 2 * H + 1                          # Hill's problem at order H
-            m = blocks * t
-            op = (L0_space[:m * m].reshape((m, m)), L1_space[:m * m].reshape((m, m)),
-                  m_space[:m])
-            _block(spec[k], w, masses, kb, t, op[0], op[1], op[2])
-            J = J_space[:(m + 1) ** 2].reshape((m + 1, m + 1))
-            F = F_space[:work_size(m)]
-            q = q_space[:m]
-            moved = moved_space[:m]
+            if H != built:                         # the work space of order H
+                t = 2 * H + 1
+                m = blocks * t
+                op = (L0_space[:m * m].reshape((m, m)), L1_space[:m * m].reshape((m, m)),
+                      m_space[:m])
+                J = J_space[:(m + 1) ** 2].reshape((m + 1, m + 1))
+                F = F_space[:work_size(m)]
+                q = q_space[:m]
+                moved = moved_space[:m]
+                built = H
+            _block(spec[k], w, masses, kb, t, op[0], op[1], op[2])   # Hill's problem at H
             longer = False
             for i in range(d):
                 guess[i] = extrapolated[i]
@@ -217,9 +227,9 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
                     pair[:] = saved
             if not found:                          # at order N
                 H = N
-                op = (L0_space.reshape((n, n)), L1_space.reshape((n, n)), m_space)
-                _block(spec[k], w, masses, kb, s, op[0], op[1], op[2])
-                if not _recover(op, N, w, guess, Q, pair, new, Qnew,
+                full_op = (L0_space.reshape((n, n)), L1_space.reshape((n, n)), m_space)
+                _block(spec[k], w, masses, kb, s, full_op[0], full_op[1], full_op[2])
+                if not _recover(full_op, N, w, guess, Q, pair, new, Qnew,
                                 J_space.reshape((n + 1, n + 1)), piv, F_space,
                                 A_space.reshape((n, n)), stats):
                     return k
