@@ -93,7 +93,9 @@ def page(browser, server):
     page = browser.new_page()
     page.requested = []
     page.on("request", lambda r: page.requested.append(r.url))
-    page.goto(server)
+    # the first page of a fresh checkout compiles the numba kernels (Hill's follower alone
+    # about 25 s here) before it is served; later runs load them from the cache
+    page.goto(server, timeout=180000)
     page.wait_for_selector(LOADED, timeout=60000)
     yield page
     page.close()
