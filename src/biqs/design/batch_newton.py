@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..solvers.dense_solve import solve_in_place as _solve_in_place
 from ..solvers.nonlinear import SolveResult, _finish
 from .batch_force import numba
 
@@ -106,34 +107,16 @@ def _jacobian(omega, FT, Lidx, Lval, d2, m1, m2, kb, free, gs, g, h, spec, J
 
 
 def _solve(J, R, step, LU):                                  # pragma: no cover - compiled
-    """``step = J^-1 R`` by Gaussian elimination with partial pivoting (non-finite: 0)."""
+    """``step = J^-1 R`` by Gaussian elimination with partial pivoting (non-finite, or
+    ``J`` singular: 0)."""
     n = R.size
     for i in range(n):
         for j in range(n):
             LU[i, j] = J[i, j]
         step[i] = R[i]
-    for k in range(n):
-        p = k
-        big = abs(LU[k, k])
-        for i in range(k + 1, n):
-            if abs(LU[i, k]) > big:
-                big, p = abs(LU[i, k]), i
-        if p != k:
-            for j in range(n):
-                LU[k, j], LU[p, j] = LU[p, j], LU[k, j]
-            step[k], step[p] = step[p], step[k]
-        for i in range(k + 1, n):
-            f = LU[i, k] / LU[k, k]
-            for j in range(k + 1, n):
-                LU[i, j] -= f * LU[k, j]
-            step[i] -= f * step[k]
-    for k in range(n - 1, -1, -1):
-        acc = step[k]
-        for j in range(k + 1, n):
-            acc -= LU[k, j] * step[j]
-        step[k] = acc / LU[k, k]
+    solved = _solve_in_place(LU, step)
     for i in range(n):
-        if not np.isfinite(step[i]):
+        if not (solved and np.isfinite(step[i])):
             step[i] = 0.0
 
 
@@ -204,6 +187,7 @@ def _newton(X, omega, design, A, S, Sd, FT, Lidx, Lval, Pj, d2, consts, m1, m2, 
 
 if numba is not None:
     _jit = numba.njit(cache=True, error_model="numpy")
+    _solve_in_place = numba.njit(error_model="numpy")(_solve_in_place)   # see hb_point_kernel
     _residual, _jacobian, _solve, _merit, _norm = (
         _jit(f) for f in (_residual, _jacobian, _solve, _merit, _norm))
     _newton = _jit(_newton)

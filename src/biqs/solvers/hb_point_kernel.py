@@ -23,6 +23,8 @@ try:
 except ImportError:              # the numpy path stays available without numba
     numba = None
 
+from .dense_solve import solve_in_place as _solve_in_place
+
 __all__: list[str] = []
 
 
@@ -107,28 +109,8 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
         else:
             S[i, i] += a1 * a2 / t
             rhs[i] = (a2 * r1 - a1 * r2) / t
-    for k in range(s):                       # Gaussian elimination, partial pivoting
-        p = k
-        big = abs(S[k, k])
-        for i in range(k + 1, s):
-            if abs(S[i, k]) > big:
-                big, p = abs(S[i, k]), i
-        if not big > 0.0:
-            return False
-        if p != k:
-            for j in range(s):
-                S[k, j], S[p, j] = S[p, j], S[k, j]
-            rhs[k], rhs[p] = rhs[p], rhs[k]
-        for i in range(k + 1, s):
-            fct = S[i, k] / S[k, k]
-            for j in range(k + 1, s):
-                S[i, j] -= fct * S[k, j]
-            rhs[i] -= fct * rhs[k]
-    for k in range(s - 1, -1, -1):
-        acc = rhs[k]
-        for j in range(k + 1, s):
-            acc -= S[k, j] * rhs[j]
-        rhs[k] = acc / S[k, k]
+    if not _solve_in_place(S, rhs):          # Gaussian elimination, partial pivoting
+        return False
     for i in range(s):
         du = rhs[i]
         if free and i == 0:
@@ -166,4 +148,8 @@ def _norms(X, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb, free
 if numba is not None:
     # reassociation lets the compiler vectorise the sums; NaN and inf keep their meaning
     _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+    # compiled into the kernels below (not cached on its own: the design Newton compiles the
+    # same function with other flags, and numba's cache would not tell the two apart)
+    _solve_in_place = numba.njit(error_model="numpy", fastmath={"reassoc", "contract"})(
+        _solve_in_place)
     _residual, _step, _norms = _jit(_residual), _jit(_step), _jit(_norms)
