@@ -79,38 +79,48 @@ def _gap(lam, pair, i, d, w):                               # pragma: no cover -
     return gap
 
 
-def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
+def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why, real, cplx, ints
             ):                                                # pragma: no cover - compiled
     """Fill ``lam[k]`` (K, d) for ``k = start, ...`` from ``lam[start - 1]`` and its
-    eigenvectors ``Q`` (d, d'); the first orbit not taken (``why``: see :func:`follow`)."""
+    eigenvectors ``Q`` (d, d'); the first orbit not taken (``why``: see :func:`follow`).
+    ``real``, ``cplx``, ``ints``: the work space (:func:`work_space`)."""
     K, d = lam.shape
     s = 2 * N + 1
     blocks = masses.size
     n = blocks * s
-    L0_space = np.empty(n * n)                                   # Hill's matrices, of the
-    L1_space = np.empty(n * n)                                   # order H solved
-    m_space = np.empty(n)
-    J_space = np.empty((n + 1) ** 2, dtype=np.complex128)       # work space, of the
-    A_space = np.empty(n * n, dtype=np.complex128)               # largest order
-    piv = np.empty(n + 1, dtype=np.int64)
-    F_space = np.empty(work_size(n), dtype=np.complex128)
-    past = np.empty((3, d, n), dtype=np.complex128)              # its last eigenvectors,
-    known = np.zeros(d, dtype=np.int64)                          # pinned at pin[i]
-    pin = np.full(d, -1, dtype=np.int64)
+    L0_space, at = _part(real, 0, n * n)                          # Hill's matrices, of the
+    L1_space, at = _part(real, at, n * n)                         # order H solved
+    m_space, at = _part(real, at, n)
+    _check(real, at)
+    J_space, at = _part(cplx, 0, (n + 1) ** 2)                    # work space, of the
+    A_space, at = _part(cplx, at, n * n)                          # largest order
+    F_space, at = _part(cplx, at, work_size(n))
+    past_space, at = _part(cplx, at, 3 * d * n)                   # its last eigenvectors,
+    full, at = _part(cplx, at, n)                                 # pinned at pin[i]
+    q_space, at = _part(cplx, at, n)
+    moved_space, at = _part(cplx, at, n)
+    polished, at = _part(cplx, at, n)
+    new, at = _part(cplx, at, d)
+    guess, at = _part(cplx, at, d)
+    extrapolated, at = _part(cplx, at, d)
+    first, at = _part(cplx, at, d)
+    Qnew_space, at = _part(cplx, at, d * n)
+    QH_space, at = _part(cplx, at, d * n)                         # a recovery's, at order H
+    QnewH_space, at = _part(cplx, at, d * n)
+    _check(cplx, at)
+    piv, at = _part(ints, 0, n + 1)
+    known, at = _part(ints, at, d)
+    pin, at = _part(ints, at, d)
+    order, at = _part(ints, at, d)
+    saved, at = _part(ints, at, d)
+    _check(ints, at)
+    past = past_space.reshape((3, d, n))
+    Qnew = Qnew_space.reshape((d, n))
     for i in range(d):
-        past[0, i] = Q[i]
-    full = np.empty(n, dtype=np.complex128)
-    q_space = np.empty(n, dtype=np.complex128)
-    moved_space = np.empty(n, dtype=np.complex128)
-    new = np.empty(d, dtype=np.complex128)
-    guess = np.empty(d, dtype=np.complex128)
-    extrapolated = np.empty(d, dtype=np.complex128)
-    first = np.empty(d, dtype=np.complex128)
-    order = np.zeros(d, dtype=np.int64)
-    Qnew = np.empty_like(Q)
-    QH_space = np.empty(d * n, dtype=np.complex128)              # a recovery's, at order H
-    QnewH_space = np.empty(d * n, dtype=np.complex128)
-    saved = np.empty_like(pair)
+        known[i] = 0
+        pin[i] = -1
+        order[i] = 0
+        _copy(Q[i], past[0, i])
     H = N                                          # the order of the truncated Hill problem
     built = N                                      # and of the work space's views
     t = s
@@ -207,16 +217,16 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
                 if pair[i] >= 0 and pair[i] < i:
                     guess[i] = np.conj(guess[pair[i]])
                     _conjugate(past[0, pair[i]], N, past[0, i])
-                Q[i] = past[0, i]
+                _copy(past[0, i], Q[i])
             found = False
             if H < N:                              # at order H, kept where the tails allow
-                saved[:] = pair
+                _copy(pair, saved)
                 QH = QH_space[:d * m].reshape((d, m))
                 QnewH = QnewH_space[:d * m].reshape((d, m))
                 for i in range(d):
                     _window(Q[i], N, H, QH[i])
                 found = _recover(op, H, w, guess, QH, pair, new, QnewH, J, piv, F,
-                                 A_space[:m * m].reshape((m, m)), stats)
+                                 A_space[:m * m].reshape((m, m)), polished[:m], stats)
                 for i in range(d):
                     if found and _tail(QnewH[i], H, 0) > TAIL * TAIL:
                         found = False
@@ -224,18 +234,19 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
                     for i in range(d):
                         _unwindow(QnewH[i], N, H, Qnew[i])
                 else:
-                    pair[:] = saved
+                    _copy(saved, pair)
             if not found:                          # at order N
                 H = N
                 full_op = (L0_space.reshape((n, n)), L1_space.reshape((n, n)), m_space)
                 _block(spec[k], w, masses, kb, s, full_op[0], full_op[1], full_op[2])
                 if not _recover(full_op, N, w, guess, Q, pair, new, Qnew,
                                 J_space.reshape((n + 1, n + 1)), piv, F_space,
-                                A_space.reshape((n, n)), stats):
+                                A_space.reshape((n, n)), polished, stats):
                     return k
             recovered += 1
             why[0] = 0
-            known[:] = 0
+            for i in range(d):
+                known[i] = 0
         elif H > 1:                                # the next orbit one order lower, when
             shorter = True                         # the eigenvectors allow it
             for i in range(d):
@@ -246,16 +257,33 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why
                 H -= 1
         for i in range(d):
             lam[k, i] = new[i]
-            past[2, i] = past[1, i]
-            past[1, i] = past[0, i]
-            past[0, i] = Qnew[i]
+            _copy(past[1, i], past[2, i])
+            _copy(past[0, i], past[1, i])
+            _copy(Qnew[i], past[0, i])
             if known[i] > 0:
                 known[i] = min(known[i] + 1, 3)
         why[1] = recovered
         why[4] += blocks * (2 * H + 1)
     for i in range(d):
-        Q[i] = past[0, i]
+        _copy(past[0, i], Q[i])
     return K
+
+
+def _part(work, at, size):                                  # pragma: no cover - compiled
+    """The ``size`` entries of ``work`` from ``at`` on, and the offset after them."""
+    return work[at:at + size], at + size
+
+
+def _copy(source, out):                                     # pragma: no cover - compiled
+    """``out[:] = source`` (an array assignment may allocate a copy: not here)."""
+    for j in range(out.size):
+        out[j] = source[j]
+
+
+def _check(work, at):                                       # pragma: no cover - compiled
+    """Raise unless the parts taken end where ``work`` does."""
+    if at != work.size:
+        raise ValueError("the Hill follower's work space does not match its order")
 
 
 def _extrapolate(past, i, order, out):                     # pragma: no cover - compiled
@@ -281,7 +309,19 @@ def _largest(p):                                            # pragma: no cover -
 _gap = compiled(_gap)
 _extrapolate = compiled(_extrapolate, inline=True)
 _largest = compiled(_largest, inline=True)
+_part = compiled(_part, inline=True)
+_check = compiled(_check, inline=True)
+_copy = compiled(_copy, inline=True)
 _follow = compiled(_follow)
+
+
+def work_space(n: int, d: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The follower's work arrays (real, complex, integer) for Hill's problems of size
+    ``d' = n`` and ``d`` exponents (:func:`_follow` is compiled without reference counting
+    and cannot allocate them)."""
+    complex_size = (n + 1) ** 2 + n * n + work_size(n) + 6 * d * n + 4 * n + 4 * d
+    return (np.empty(2 * n * n + n), np.empty(complex_size, dtype=np.complex128),
+            np.empty(n + 1 + 4 * d, dtype=np.int64))
 
 
 def follow(spec: np.ndarray, omega: np.ndarray, harmonics: int, masses: np.ndarray, kb: float,
@@ -321,6 +361,8 @@ def follow(spec: np.ndarray, omega: np.ndarray, harmonics: int, masses: np.ndarr
     N = int(harmonics)
     if why is not None and why.shape != (5,):
         raise ValueError(f"why must have shape (5,), got {why.shape}")
-    return int(_follow(c(spec, dtype=float), c(omega, dtype=float),
-                       c(masses, dtype=float), float(kb), N, lam, Q, c(pair, dtype=np.int64),
-                       int(start), np.zeros(5, dtype=np.int64) if why is None else why))
+    masses = c(masses, dtype=float)
+    real, cplx, ints = work_space(masses.size * (2 * N + 1), lam.shape[1])
+    return int(_follow(c(spec, dtype=float), c(omega, dtype=float), masses, float(kb), N,
+                       lam, Q, c(pair, dtype=np.int64), int(start),
+                       np.zeros(5, dtype=np.int64) if why is None else why, real, cplx, ints))

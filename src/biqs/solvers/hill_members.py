@@ -149,5 +149,5 @@ def canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
 
 
 _centre = compiled(_centre)
-_select_one = compiled(_select_one)
+_select_one = compiled(_select_one, allocates=True)
 _canonical = compiled(_canonical)

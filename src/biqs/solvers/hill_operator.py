@@ -33,17 +33,22 @@ __all__ = ["matrices", "available", "compiled"]
 available = numba is not None
 
 
-def compiled(function, inline: bool = False):
+def compiled(function, inline: bool = False, allocates: bool = False):
     """``function`` compiled as every Hill kernel is (numba, cached, numpy's error model,
     reassociation for vector instructions), or ``function`` itself without numba.
 
     ``inline``: compiled into each caller (numba's IR inlining): for the small functions
     called once per chord step, where a call's own cost (about 30 ns) is that of the
-    arithmetic at HB1."""
+    arithmetic at HB1.  ``allocates``: the function creates arrays, and so counts the
+    references to them.  The others are compiled without numba's reference counting
+    (``_nrt=False``): their callers own every array they see, and the atomic increments
+    and decrements of each array argument and view were a third of the follower's time at
+    HB1 (measured with ``perf``).  Such a function cannot allocate (numba refuses to
+    compile it)."""
     if not available:
         return function
     return numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"},
-                      inline="always" if inline else "never")(function)
+                      inline="always" if inline else "never", _nrt=allocates)(function)
 
 
 def _product(x, i, j):                                      # pragma: no cover - compiled
@@ -170,21 +175,25 @@ def _mean_harmonic(q, N):                                   # pragma: no cover -
     return num / den if den > 0 else 0.0
 
 
+def _exponential(q, o, N, k):                              # pragma: no cover - compiled
+    """``p_k`` of the coordinate at ``o`` of ``q`` (zero beyond the order ``N``)."""
+    if k == 0:
+        return q[o] + 0.0j
+    if abs(k) > N:
+        return 0.0j
+    a, c = q[o + 2 * abs(k) - 1], q[o + 2 * abs(k)]
+    return (a - 1j * c) * 0.5 if k > 0 else (a + 1j * c) * 0.5
+
+
 def _shift(q, N, j, out):                                   # pragma: no cover - compiled
     """``out`` = the eigenvector of the member ``lambda + i j w``: ``p'_k = p_{k+j}``."""
     s = 2 * N + 1
-    p = np.empty(s, dtype=np.complex128)           # p_k at p[k + N]
     for b in range(q.size // s):
         o = b * s
-        p[N] = q[o]
-        for k in range(1, N + 1):
-            a, c = q[o + 2 * k - 1], q[o + 2 * k]
-            p[N + k] = (a - 1j * c) * 0.5
-            p[N - k] = (a + 1j * c) * 0.5
-        out[o] = p[N + j] if abs(j) <= N else 0.0
+        out[o] = _exponential(q, o, N, j)
         for k in range(1, N + 1):                  # a_k = p_k + p_-k, b_k = i (p_k - p_-k)
-            plus = p[N + k + j] if abs(k + j) <= N else 0.0
-            minus = p[N - k + j] if abs(-k + j) <= N else 0.0
+            plus = _exponential(q, o, N, k + j)
+            minus = _exponential(q, o, N, -k + j)
             out[o + 2 * k - 1] = plus + minus
             out[o + 2 * k] = 1j * (plus - minus)
 
@@ -236,6 +245,7 @@ _block = compiled(_block)
 _fill = compiled(_fill, inline=True)
 _apply = compiled(_apply, inline=True)
 _mean_harmonic = compiled(_mean_harmonic, inline=True)
+_exponential = compiled(_exponential, inline=True)
 _shift = compiled(_shift)
 _conjugate = compiled(_conjugate, inline=True)
 _window = compiled(_window, inline=True)

@@ -45,17 +45,11 @@ def _det(op, w, lam, scale, A, piv):                        # pragma: no cover -
 def _muller(op, g, h, roots, count, w, scale, A, piv):      # pragma: no cover - compiled
     """A root of ``det T(lambda)`` (deflated by ``roots[:count]``) near ``g`` by Muller's
     method from ``g - h, g + h, g``: (root, converged)."""
-    xs = np.empty(3, dtype=np.complex128)
-    fs = np.empty(3, dtype=np.complex128)
-    xs[0], xs[1], xs[2] = g - h, g + h, g
-    for t in range(3):
-        f = _det(op, w, xs[t], scale, A, piv)
-        for j in range(count):
-            f /= xs[t] - roots[j]
-        fs[t] = f
+    x0, x1, x2 = g - h, g + h, g
+    f0 = _deflated(op, w, x0, scale, A, piv, roots, count)
+    f1 = _deflated(op, w, x1, scale, A, piv, roots, count)
+    f2 = _deflated(op, w, x2, scale, A, piv, roots, count)
     for _ in range(MULLER_ITERATIONS):
-        x0, x1, x2 = xs[0], xs[1], xs[2]
-        f0, f1, f2 = fs[0], fs[1], fs[2]
         if f2 == 0:
             return x2, True
         r = (x2 - x1) / (x1 - x0)
@@ -69,14 +63,19 @@ def _muller(op, g, h, roots, count, w, scale, A, piv):      # pragma: no cover -
         x3 = x2 - (x2 - x1) * 2 * c / den
         if not (np.isfinite(x3.real) and np.isfinite(x3.imag)):
             return x2, False
-        f = _det(op, w, x3, scale, A, piv)
-        for j in range(count):
-            f /= x3 - roots[j]
-        xs[0], xs[1], xs[2] = x1, x2, x3
-        fs[0], fs[1], fs[2] = f1, f2, f
-        if abs(x3 - x2) <= TOL * max(abs(x3), w):
-            return x3, True
-    return xs[2], False
+        x0, x1, x2 = x1, x2, x3
+        f0, f1, f2 = f1, f2, _deflated(op, w, x3, scale, A, piv, roots, count)
+        if abs(x2 - x1) <= TOL * max(abs(x2), w):
+            return x2, True
+    return x2, False
+
+
+def _deflated(op, w, x, scale, A, piv, roots, count):       # pragma: no cover - compiled
+    """``det T(x)`` (scaled, :func:`_det`) divided by ``x - roots[j]``, ``j < count``."""
+    f = _det(op, w, x, scale, A, piv)
+    for j in range(count):
+        f /= x - roots[j]
+    return f
 
 
 def _self_conjugate(lam, w):                                # pragma: no cover - compiled
@@ -115,16 +114,16 @@ def _eigenvector(op, r, w, v, polished, J, piv, work, A, stats
     return r, True
 
 
-def _recover(op, N, w, guess, Q, pair, new, Qnew, J, piv, F, A, stats
+def _recover(op, N, w, guess, Q, pair, new, Qnew, J, piv, F, A, polished, stats
              ):                                               # pragma: no cover - compiled
     """Both exponents (``d = 2``) near their guesses where following failed (a collision):
     roots of ``det T`` by :func:`_muller` (the second deflated by the first and its
     conjugate), their eigenvectors (:func:`_eigenvector`), centred (:func:`_centre`);
-    ``pair`` rebuilt.  False where a root is missing, off centre or far from its guess."""
+    ``pair`` rebuilt.  False where a root is missing, off centre or far from its guess.
+    ``polished`` (d',) complex is work space."""
     d, n = Q.shape
     if d != 2:
         return False
-    polished = np.empty(n, dtype=np.complex128)
     L0, _, m = op
     scale = 0.0                # about the largest entry of T(0)
     for i in range(n):
@@ -166,6 +165,7 @@ def _recover(op, N, w, guess, Q, pair, new, Qnew, J, piv, F, A, stats
 
 
 _det = compiled(_det)
+_deflated = compiled(_deflated, inline=True)
 _muller = compiled(_muller)
 _self_conjugate = compiled(_self_conjugate)
 _eigenvector = compiled(_eigenvector)
