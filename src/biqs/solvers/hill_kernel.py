@@ -13,7 +13,7 @@ previous one (Hill's matrices: :mod:`biqs.solvers.hill_operator`):
   quadratically in the orbit index from the three before (the eigenvector is
   normalised by its largest entry, kept while it stays at least half the
   largest, so that successive eigenvectors are comparable);
-* Newton on the bordered system ``[T(lambda) p; p[pin] - 1] = 0``, factorised
+* Newton on ``T(lambda) p = 0`` with ``p[pin] = 1`` fixed, factorised
   once and then iterated with that factorisation (chord steps) until the
   correction of ``lambda`` falls below :data:`~biqs.solvers.hill_linalg.TOL` of
   ``max(|lambda|, w)``, refactorised where the chord stalls
@@ -92,7 +92,7 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why, real, cplx, in
     L1_space, at = _part(real, at, n * n)                         # order H solved
     m_space, at = _part(real, at, n)
     _check(real, at)
-    J_space, at = _part(cplx, 0, (n + 1) ** 2)                    # work space, of the
+    J_space, at = _part(cplx, 0, n * n)                           # work space, of the
     A_space, at = _part(cplx, at, n * n)                          # largest order
     F_space, at = _part(cplx, at, work_size(n))
     past_space, at = _part(cplx, at, 3 * d * n)                   # its last eigenvectors,
@@ -108,7 +108,7 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why, real, cplx, in
     QH_space, at = _part(cplx, at, d * n)                         # a recovery's, at order H
     QnewH_space, at = _part(cplx, at, d * n)
     _check(cplx, at)
-    piv, at = _part(ints, 0, n + 1)
+    piv, at = _part(ints, 0, n)
     known, at = _part(ints, at, d)
     pin, at = _part(ints, at, d)
     order, at = _part(ints, at, d)
@@ -126,7 +126,7 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why, real, cplx, in
     t = s
     m = n
     op = (L0_space.reshape((n, n)), L1_space.reshape((n, n)), m_space)
-    J = J_space.reshape((n + 1, n + 1))
+    J = J_space.reshape((n, n))
     F = F_space
     q = q_space
     moved = moved_space
@@ -156,7 +156,7 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why, real, cplx, in
                 m = blocks * t
                 op = (L0_space[:m * m].reshape((m, m)), L1_space[:m * m].reshape((m, m)),
                       m_space[:m])
-                J = J_space[:(m + 1) ** 2].reshape((m + 1, m + 1))
+                J = J_space[:m * m].reshape((m, m))
                 F = F_space[:work_size(m)]
                 q = q_space[:m]
                 moved = moved_space[:m]
@@ -240,7 +240,7 @@ def _follow(spec, omega, masses, kb, N, lam, Q, pair, start, why, real, cplx, in
                 full_op = (L0_space.reshape((n, n)), L1_space.reshape((n, n)), m_space)
                 _block(spec[k], w, masses, kb, s, full_op[0], full_op[1], full_op[2])
                 if not _recover(full_op, N, w, guess, Q, pair, new, Qnew,
-                                J_space.reshape((n + 1, n + 1)), piv, F_space,
+                                J_space.reshape((n, n)), piv, F_space,
                                 A_space.reshape((n, n)), polished, stats):
                     return k
             recovered += 1
@@ -319,9 +319,9 @@ def work_space(n: int, d: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The follower's work arrays (real, complex, integer) for Hill's problems of size
     ``d' = n`` and ``d`` exponents (:func:`_follow` is compiled without reference counting
     and cannot allocate them)."""
-    complex_size = (n + 1) ** 2 + n * n + work_size(n) + 6 * d * n + 4 * n + 4 * d
+    complex_size = 2 * n * n + work_size(n) + 6 * d * n + 4 * n + 4 * d
     return (np.empty(2 * n * n + n), np.empty(complex_size, dtype=np.complex128),
-            np.empty(n + 1 + 4 * d, dtype=np.int64))
+            np.empty(n + 4 * d, dtype=np.int64))
 
 
 def follow(spec: np.ndarray, omega: np.ndarray, harmonics: int, masses: np.ndarray, kb: float,

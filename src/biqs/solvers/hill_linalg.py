@@ -1,9 +1,10 @@
-"""Newton on Hill's bordered eigenproblem, and the complex LU it factorises (numba).
+"""Newton on Hill's eigenproblem with a pinned eigenvector, and its complex LU (numba).
 
 For one orbit, :func:`_newton` finds the eigenpair of Hill's problem
 ``T(lambda) p = 0`` (:mod:`biqs.solvers.hill_operator`, size ``d'``) nearest a
-guess: Newton on ``[T(lambda) p; p[pin] - 1] = 0`` (one entry of the
-eigenvector pinned, so that followed eigenvectors vary smoothly), factorised by :func:`_lu` (partial pivoting, complex) and iterated by chord
+guess: Newton on ``T(lambda) p = 0`` with one entry of the eigenvector
+pinned, ``p[pin] = 1`` (so that followed eigenvectors vary smoothly),
+factorised by :func:`_lu` (partial pivoting, complex) and iterated by chord
 steps until the correction of ``lambda`` falls below :data:`TOL` of
 ``max(|lambda|, w)`` (or the steps' contraction says the rest is below it),
 refactorised where the chord stalls.  The followers of
@@ -78,13 +79,6 @@ def _lu_solve(A, piv, b):                                   # pragma: no cover -
         b[i] = acc * A[i, i]
 
 
-def _residual(op, w, lam, p, pin, F):                      # pragma: no cover - compiled
-    """``F = [T(lambda) p; p[pin] - 1]`` (d' + 1,)."""
-    n = p.size
-    _apply(op, w, lam, p, F, False)
-    F[n] = p[pin] - 1.0
-
-
 def _pinned(p):                                              # pragma: no cover - compiled
     """``p`` scaled in place so that its largest entry is 1: that entry's index (-1 when
     ``p`` is zero or not finite)."""
@@ -106,12 +100,18 @@ def _newton(op, w, lam, p, pin, J, piv, F, stats):          # pragma: no cover -
     """The eigenpair of ``T`` near ``(lam, p)``, ``p`` normalised by ``p[pin] = 1``:
     (lambda, converged); ``p`` updated in place.
 
-    ``F`` (:func:`work_size`,) complex is work space; ``stats[0]``, ``stats[1]`` count
-    the factorisations and the chord steps.  (Keeping a neighbouring orbit's
-    factorisation instead was measured slower: its chord steps contract by about 0.01
-    per step, and the two or three extra steps cost more than a factorisation.)"""
+    Newton on ``T(lambda) p = 0`` in the unknowns ``lambda`` and ``p[j], j != pin``: its
+    Jacobian is ``T(lambda)`` with the column ``pin`` (which multiplies the fixed
+    ``p[pin]``) replaced by ``T'(lambda) p``, of size ``d'`` (the bordered system
+    ``[T, T'p; e_pin^T, 0]`` of size ``d' + 1`` gives the same steps: its last row only
+    says that ``p[pin]`` does not move).  ``J`` (d', d') and ``F`` (:func:`work_size`,)
+    complex are work space; ``stats[0]``, ``stats[1]`` count the factorisations and the
+    chord steps.  (Keeping a neighbouring orbit's factorisation instead was measured
+    slower: its chord steps contract by about 0.01 per step, and the two or three extra
+    steps cost more than a factorisation.)"""
     n = p.size
-    border = F[n + 1:2 * n + 1]
+    step = F[:n]
+    border = F[n:2 * n]
     if not (p[pin].real == 1.0 and p[pin].imag == 0.0):
         inverse = 1.0 / p[pin]
         for i in range(n):
@@ -121,22 +121,21 @@ def _newton(op, w, lam, p, pin, J, piv, F, stats):          # pragma: no cover -
         _fill(op, w, lam, J)
         _apply(op, w, lam, p, border, True)
         for i in range(n):
-            J[i, n] = border[i]
-            J[n, i] = 0.0
-        J[n, pin] = 1.0
-        J[n, n] = 0.0
+            J[i, pin] = border[i]
         stats[0] += 1
         if not _lu(J, piv):
             return lam, False
         previous = np.inf                          # the last correction of lambda
         for _ in range(CHORD_STEPS):
             stats[1] += 1
-            _residual(op, w, lam, p, pin, F)
-            _lu_solve(J, piv, F)
+            _apply(op, w, lam, p, step, False)     # the residual T(lambda) p
+            _lu_solve(J, piv, step)
+            correction = step[pin]
+            step[pin] = 0.0
             for i in range(n):
-                p[i] -= F[i]
-            lam -= F[n]
-            size = _modulus(F[n])
+                p[i] -= step[i]
+            lam -= correction
+            size = _modulus(correction)
             if not np.isfinite(size):
                 return lam, False
             tol = TOL * max(_modulus(lam), w)
@@ -150,13 +149,12 @@ def _newton(op, w, lam, p, pin, J, piv, F, stats):          # pragma: no cover -
 
 def work_size(n: int) -> int:
     """The size of :func:`_newton`'s work space ``F`` for ``d' = n``."""
-    return 2 * n + 1
+    return 2 * n
 
 
 _modulus = compiled(_modulus, inline=True)
 _lu = compiled(_lu)
 _lu_solve = compiled(_lu_solve, inline=True)
-_residual = compiled(_residual, inline=True)
 _pinned = compiled(_pinned, inline=True)
 _newton = compiled(_newton)
 work_size = compiled(work_size)
