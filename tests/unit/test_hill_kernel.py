@@ -101,6 +101,27 @@ def test_collisions_are_recovered_without_a_full_decomposition(monkeypatch):
     assert np.max(np.abs(followed - full) / np.maximum(np.abs(full), 1.0)) < 1e-10
 
 
+def test_hb1s_negative_real_multipliers_are_recovered_without_a_full_decomposition(monkeypatch):
+    """At HB1 the reference curve's two negative real multipliers near 14.2 rad/s have
+    ``Im lambda`` off ``w/2`` by 1.03e-4 of a turn (HB1's truncation error): Muller's
+    recovery still takes them as self-conjugate, so one call follows the whole curve
+    (it stopped there, and the orbit was decomposed in full), equal to the full
+    computation around them."""
+    hb, x, omega = _reference_curve(1)
+    calls, why = [], np.zeros(5, dtype=np.int64)
+    follow = hill_kernel.follow
+
+    def counted(*args, **kwargs):
+        calls.append(args[-1])
+        return follow(*args, why=why)
+    monkeypatch.setattr(stability, "follow", counted)
+    followed = stability.hill_exponents(hb, x, omega)
+    assert calls == [1] and why[1] >= 1
+    near = slice(440, 500)                    # 13.4 to 15.2 rad/s
+    full = stability.hill_exponents(hb, x[near], omega[near], tracked=False)
+    assert np.max(np.abs(followed[near] - full) / np.maximum(np.abs(full), 1.0)) < 1e-10
+
+
 def test_without_numba_every_orbit_is_computed_in_full(monkeypatch):
     hb, x, omega = _reference_curve(3)
     followed = stability.hill_exponents(hb, x[::10], omega[::10])

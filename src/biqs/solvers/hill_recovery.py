@@ -80,9 +80,11 @@ def _deflated(op, w, x, scale, A, piv, roots, count):       # pragma: no cover -
 
 def _self_conjugate(lam, w):                                # pragma: no cover - compiled
     """Is ``conj(lam)`` of ``lam``'s own family (``lam`` real, or ``Im lam = w/2`` to
-    ``1e-4`` of a turn: a positive or negative real multiplier)?"""
+    ``1e-3`` of a turn: a positive or negative real multiplier)?  The truncated Hill
+    problem places those at ``w/2`` only to its truncation error: 1.03e-4 of a turn on
+    the reference curve at HB1 (14.2 rad/s)."""
     turns = 2.0 * lam.imag / w
-    return abs(turns - np.floor(turns + 0.5)) <= 1e-4
+    return abs(turns - np.floor(turns + 0.5)) <= 1e-3
 
 
 def _eigenvector(op, r, w, v, polished, J, piv, work, A, stats
