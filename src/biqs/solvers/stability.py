@@ -247,8 +247,8 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
     pair nears the real axis: on the reference curve at 6.57-6.84 rad/s the followed
     pair stays complex (its sum within 5e-4 of Liouville's ``-mean(dQ/du') / m``), the
     full computation takes two real eigenvalues whose sum is 1 % off it, and RK4's
-    multipliers are real; both are 0.01-0.03 off RK4 in ``|mu|`` there, as HB1 is
-    elsewhere.  ``sums`` (K, 2, 4N+1), when the solver
+    multipliers are real; both are up to 0.04 off RK4's largest ``|mu|`` there (HB1's
+    orbit is not converged).  ``sums`` (K, 2, 4N+1), when the solver
     has them, are the Fourier sums of ``dQ/du`` and ``dQ/du'`` along the orbits
     (:func:`linearisation_sums`; the compiled sweep keeps them).
     """
