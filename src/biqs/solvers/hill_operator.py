@@ -51,58 +51,64 @@ def compiled(function, inline: bool = False, allocates: bool = False):
                       inline="always" if inline else "never", _nrt=allocates)(function)
 
 
-def _product(x, i, j):                                      # pragma: no cover - compiled
-    """The entry ``(i, j)`` of ``P diag(v) E`` on the real harmonics from the Fourier sums
-    ``x`` (4N+1,) of ``v`` (``[mean v, mean v cos l, mean v sin l, ...]``): the
-    product rules of ``cos j cos k``, ``cos j sin k``, ... (as
-    :func:`~biqs.solvers.hb_jacobian.product_tensor` tabulates them)."""
-    a, b = (i + 1) // 2, (j + 1) // 2              # the harmonics of row and column
-    if i == 0:
-        return x[0] if j == 0 else x[j]            # mean(v), mean(v cos k), mean(v sin k)
-    if j == 0:
-        return 2.0 * x[i]
+def _products(x, a, b):                                     # pragma: no cover - compiled
+    """The entries ``(cos a, cos b), (cos a, sin b), (sin a, cos b), (sin a, sin b)`` of
+    ``P diag(v) E`` on the real harmonics from the Fourier sums ``x`` (4N+1,) of ``v``
+    (``[mean v, mean v cos l, mean v sin l, ...]``): the product rules of
+    ``cos a cos b``, ``cos a sin b``, ... (as
+    :func:`~biqs.solvers.hb_jacobian.product_tensor` tabulates them).  The harmonic 0
+    has one row and column (``cos 0``): for ``a = 0`` the first two are its row's
+    entries, for ``b = 0`` the first and third its column's; the others are zero."""
+    if a == 0:
+        if b == 0:
+            return x[0], 0.0, 0.0, 0.0             # mean(v)
+        return x[2 * b - 1], x[2 * b], 0.0, 0.0    # mean(v cos b), mean(v sin b)
+    if b == 0:
+        return 2.0 * x[2 * a - 1], 0.0, 2.0 * x[2 * a], 0.0
     d, e = abs(a - b), a + b
     cd = x[2 * d - 1] if d > 0 else x[0]           # mean(v cos (a-b)), mean(v cos (a+b))
     ce = x[2 * e - 1]
-    if i % 2 == 1 and j % 2 == 1:                  # cos a cos b
-        return cd + ce
-    if i % 2 == 0 and j % 2 == 0:                  # sin a sin b
-        return cd - ce
     sd = 0.0 if d == 0 else (x[2 * d] if b > a else -x[2 * d])   # mean(v sin (b-a))
-    if i % 2 == 1:                                 # cos a sin b: sin(a+b) + sin(b-a)
-        return x[2 * e] + sd
-    return x[2 * e] - sd                           # sin a cos b: sin(a+b) + sin(a-b)
+    se = x[2 * e]
+    return cd + ce, se + sd, se - sd, cd - ce      # cos sin: sin(a+b) + sin(b-a), ...
 
 
 def _block(spec, w, masses, kb, t, L0, L1, m):               # pragma: no cover - compiled
     """Hill's ``L0``, ``L1`` (d_H, d_H) and ``m`` (d_H,) of one orbit truncated at the order
     ``H = (t - 1) / 2`` (``d_H = blocks t``; ``t = 2N+1`` untruncated), from the Fourier
     sums ``spec`` (2, 4N+1) of ``dQ/du`` and ``dQ/du'`` (``HarmonicBasis.product_analysis``)
-    by the product rules of :func:`_product`: ``L0 = Ku + w Cu D1 + m w**2 D2``,
+    by the product rules of :func:`_products`: ``L0 = Ku + w Cu D1 + m w**2 D2``,
     ``L1 = Cu + 2 m w D1`` per coordinate (and the coupling ``-Ku``, ``-Cu``, ``kb`` of two
     masses), as :func:`biqs.solvers.stability._hill_matrices` builds them from the tables of
     :func:`~biqs.solvers.hb_jacobian.product_tensor` (tested equal).  ``masses`` (1,)
-    holds ``m_eq`` (relative motion) or (2,) ``m1, m2``."""
+    holds ``m_eq`` (relative motion) or (2,) ``m1, m2``.  Filled a pair of harmonics
+    (row ``a``, column ``b``) at a time."""
     blocks = masses.size
-    for i in range(t):
-        for j in range(t):
-            stiff = _product(spec[0], i, j)
-            damp = _product(spec[1], i, j)
-            if j > 0:                              # + w (C D1): D1 maps cos b -> -b sin b
-                b = (j + 1) // 2
-                if j % 2 == 1:
-                    stiff -= w * b * _product(spec[1], i, j + 1)
-                else:
-                    stiff += w * b * _product(spec[1], i, j - 1)
-            if blocks == 1:
-                L0[i, j] = stiff
-                L1[i, j] = damp
-            else:
-                for bi in range(2):
-                    for bj in range(2):
-                        sign = 1.0 if bi == bj else -1.0
-                        L0[bi * t + i, bj * t + j] = sign * stiff
-                        L1[bi * t + i, bj * t + j] = sign * damp
+    H = (t - 1) // 2
+    for a in range(H + 1):
+        for b in range(H + 1):
+            kcc, kcs, ksc, kss = _products(spec[0], a, b)
+            ccc, ccs, csc, css = _products(spec[1], a, b)
+            # + w (C D1): D1 maps cos b -> -b sin b and sin b -> b cos b
+            kcc -= w * b * ccs
+            ksc -= w * b * css
+            kcs += w * b * ccc
+            kss += w * b * csc
+            for bi in range(blocks):
+                for bj in range(blocks):
+                    sign = 1.0 if bi == bj else -1.0
+                    r, c = bi * t + max(2 * a - 1, 0), bj * t + max(2 * b - 1, 0)
+                    L0[r, c] = sign * kcc
+                    L1[r, c] = sign * ccc
+                    if b > 0:
+                        L0[r, c + 1] = sign * kcs
+                        L1[r, c + 1] = sign * ccs
+                    if a > 0:
+                        L0[r + 1, c] = sign * ksc
+                        L1[r + 1, c] = sign * csc
+                        if b > 0:
+                            L0[r + 1, c + 1] = sign * kss
+                            L1[r + 1, c + 1] = sign * css
     _inertia(w, masses, kb, t, L0, L1, m)
 
 
@@ -239,7 +245,7 @@ def _tail(q, H, depth):                                     # pragma: no cover -
     return edge / big if big > 0 else 0.0
 
 
-_product = compiled(_product, inline=True)
+_products = compiled(_products, inline=True)
 _inertia = compiled(_inertia)
 _block = compiled(_block)
 _fill = compiled(_fill, inline=True)
