@@ -171,3 +171,19 @@ def test_the_hill_problem_is_truncated_where_the_eigenvectors_have_decayed(monke
     why[:] = 0
     stability.hill_exponents(hb, x[above], omega[above])
     assert why[4] <= (2 * 4 + 1) * (np.count_nonzero(above) - 1)
+
+
+def test_the_compiled_multipliers_are_numpys_exponentials():
+    """exp(lambda T) of canonical exponents: complex pairs (one exponential each), real
+    exponents, a lone member at the strip's edge, NaN (an orbit not solved) and an
+    exponent whose multiplier overflows."""
+    omega = np.array([1.0, 2.0, 3.0, 4.0, 0.5])
+    lam = np.array([[-0.1 + 0.3j, -0.1 - 0.3j], [0.2, -0.4], [-0.3 + 1.5j, -0.5 + 0.2j],
+                    [np.nan + 0j, np.nan + 0j], [200.0 + 0.1j, 200.0 - 0.1j]])
+    with np.errstate(over="ignore", invalid="ignore"):
+        expected = np.exp(lam * (2 * np.pi / omega)[:, None])
+    got = hill_members.multipliers(lam, omega)
+    finite = np.isfinite(expected)
+    assert np.allclose(got[finite], expected[finite], rtol=1e-15, atol=0)
+    assert np.array_equal(np.isnan(got), np.isnan(expected))
+    assert np.array_equal(np.isinf(np.abs(got)), np.isinf(np.abs(expected)))

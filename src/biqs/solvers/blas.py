@@ -8,10 +8,15 @@ it gains (the HB7 sweep of the reference curve: 0.59 s with OpenBLAS's two
 threads against 0.10 s with one, on a 2-core machine with six jobs running).
 :func:`one_blas_thread` holds BLAS to one thread for a block of work and
 restores the setting afterwards (threadpoolctl); it works as a decorator too.
+Setting and restoring the limit costs tens of microseconds (threadpoolctl asks
+each BLAS library loaded), as much as a whole HB1 sweep's arithmetic per
+point-thousand: a block nested in another (a sweep within a frequency
+response) keeps the limit its outer block set.
 """
 
 from __future__ import annotations
 
+import threading
 from contextlib import contextmanager
 from functools import lru_cache
 from typing import Iterator
@@ -26,8 +31,24 @@ def _controller():
     return ThreadpoolController()
 
 
+#: How deep this thread is in :func:`one_blas_thread` blocks.
+_nesting = threading.local()
+
+
 @contextmanager
 def one_blas_thread() -> Iterator[None]:
     """Within the block (or the decorated function), BLAS runs on one thread."""
+    depth = getattr(_nesting, "depth", 0)
+    if depth:                                    # an outer block holds the limit
+        _nesting.depth = depth + 1
+        try:
+            yield
+        finally:
+            _nesting.depth = depth
+        return
     with _controller().limit(limits=1, user_api="blas"):
-        yield
+        _nesting.depth = 1
+        try:
+            yield
+        finally:
+            _nesting.depth = 0

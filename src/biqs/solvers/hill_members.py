@@ -14,11 +14,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .hill_linalg import _newton, _pinned, compiled
+from .hill_linalg import _newton, _pinned, available, compiled
 from .hill_operator import _mean_harmonic, _shift
 from .hill_operator import _mean_harmonic as _centroid
 
-__all__ = ["centroid", "select", "canonical", "SAME_FAMILY", "SAME_FAMILY_TURNS",
+__all__ = ["centroid", "select", "canonical", "multipliers", "SAME_FAMILY", "SAME_FAMILY_TURNS",
            "CENTRE_SLACK", "EDGE_SLACK", "NOT_CENTRED"]
 
 #: Two Hill eigenvalues belong to one family ``lambda + i k w`` when their real parts agree
@@ -130,6 +130,23 @@ def _canonical(lam, omega, out):                            # pragma: no cover -
             out[k, j + 1] = x
 
 
+def _exponentials(lam, omega, out):                         # pragma: no cover - compiled
+    """``out = exp(lam T)`` (K, d), ``T = 2 pi / omega``: one complex exponential per
+    complex pair (the conjugate of the previous entry's where ``lam`` is its conjugate,
+    as :func:`_canonical` orders a pair), a real one for a real exponent."""
+    K, d = lam.shape
+    for k in range(K):
+        T = 2.0 * np.pi / omega[k]
+        for i in range(d):
+            x = lam[k, i]
+            if i > 0 and x.real == lam[k, i - 1].real and x.imag == -lam[k, i - 1].imag:
+                out[k, i] = np.conj(out[k, i - 1])
+            elif x.imag == 0.0:
+                out[k, i] = np.exp(x.real * T)
+            else:
+                out[k, i] = np.exp(x * T)
+
+
 def select(lam: np.ndarray, vec: np.ndarray, omega: float, d: int, harmonics: int
            ) -> tuple[np.ndarray, np.ndarray]:
     """The ``d`` centred exponents among one orbit's Hill eigenvalues ``lam`` (m,) with
@@ -151,3 +168,17 @@ def canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
 _centre = compiled(_centre)
 _select_one = compiled(_select_one, allocates=True)
 _canonical = compiled(_canonical)
+_exponentials = compiled(_exponentials)
+
+
+def multipliers(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    """The Floquet multipliers ``exp(lambda T)`` (K, d) of the exponents ``lam`` (K, d) at
+    ``omega`` (K,) (compiled: a third of numpy's time on a curve's complex pairs)."""
+    T = 2 * np.pi / np.asarray(omega, dtype=float)
+    if not available:
+        with np.errstate(over="ignore", invalid="ignore"):
+            return np.exp(lam * T[:, None])
+    out = np.empty_like(lam, dtype=complex)
+    _exponentials(np.ascontiguousarray(lam, dtype=complex),
+                  np.ascontiguousarray(omega, dtype=float), out)
+    return out

@@ -283,9 +283,7 @@ def hill_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray, *,
     """Floquet multipliers ``exp(lambda T)`` (K, d) by Hill's method (:func:`hill_exponents`)."""
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     lam = hill_exponents(hb, x, omega, sums=sums)
-    T = 2 * np.pi / np.broadcast_to(omega, lam.shape[:1])
-    with np.errstate(over="ignore", invalid="ignore"):
-        return np.exp(lam * T[:, None])
+    return hill_members.multipliers(lam, np.broadcast_to(omega, lam.shape[:1]))
 
 
 def floquet_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
