@@ -87,7 +87,6 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
             b += GT[p, m] * h[m]
         spec[p] = a
         spec[L + p] = b
-    S = np.empty((s, s))
     for i in range(s):                       # four entries each (zero-padded: straight code)
         for j in range(s):
             e = i * s + j
@@ -148,8 +147,14 @@ def _norms(X, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb, free
 if numba is not None:
     # reassociation lets the compiler vectorise the sums; NaN and inf keep their meaning
     _jit = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+    # The per-point functions take their work space from the caller and allocate nothing:
+    # compiled without numba's reference counting (``_nrt=False``), as the Hill kernels are
+    # (:func:`biqs.solvers.hill_operator.compiled`): the atomic increments and decrements
+    # of their many array arguments were measured at a fifth of the sweep kernel's time.
+    _counted_free = numba.njit(cache=True, error_model="numpy",
+                               fastmath={"reassoc", "contract"}, _nrt=False)
     # compiled into the kernels below (not cached on its own: the design Newton compiles the
     # same function with other flags, and numba's cache would not tell the two apart)
-    _solve_in_place = numba.njit(error_model="numpy", fastmath={"reassoc", "contract"})(
-        _solve_in_place)
-    _residual, _step, _norms = _jit(_residual), _jit(_step), _jit(_norms)
+    _solve_in_place = numba.njit(error_model="numpy", fastmath={"reassoc", "contract"},
+                                 _nrt=False)(_solve_in_place)
+    _residual, _step, _norms = _counted_free(_residual), _counted_free(_step), _jit(_norms)
