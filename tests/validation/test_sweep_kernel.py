@@ -95,6 +95,24 @@ def test_residual_norms_are_numpys():
     np.testing.assert_allclose(np.delete(got, 7), np.delete(ref, 7), rtol=1e-9)
 
 
+@pytest.mark.parametrize("N", [1, 4])
+def test_the_kernels_linearisation_sums_are_numpys(N):
+    """The Fourier sums of dQ/du and dQ/du' that the kernel computes beside its residual
+    norms (for the points the numpy Newton solved in a sweep) equal
+    linearisation_sums, off the solutions too."""
+    from biqs.solvers.stability import linearisation_sums
+
+    hb = HarmonicBalance(biqs.BIQS(biqs.Params(), form="taylor"), N, 2.0)
+    omega = np.linspace(0.3, 30.0, 50)
+    X, _ = sweep(hb, omega, "newton", 1e-10)
+    X = X + 1e-3 * np.random.default_rng(2).standard_normal(X.shape)
+    sums = np.empty((omega.size, 2, 4 * N + 1))
+    norms = SweepKernel.of(hb).residual_norms(X, omega, sums=sums)
+    ref = linearisation_sums(hb, X, omega)
+    assert np.max(np.abs(sums - ref)) <= 1e-12 * np.max(np.abs(ref))
+    np.testing.assert_array_equal(norms, SweepKernel.of(hb).residual_norms(X, omega))
+
+
 @pytest.mark.parametrize("force", [2.0, 0.5])
 def test_a_sweeps_residuals_are_those_of_its_solutions(force):
     """The residual norms the compiled sweep keeps (its last residuals; numpy's points

@@ -238,15 +238,19 @@ def compiled_sweep(hb: HarmonicBalance, kernel: SweepKernel, omega: np.ndarray, 
     if sums_out is not None:
         sums = np.full((K, 2, 4 * hb.harmonics + 1), np.nan)
     X, iters = _compiled_sweep(hb, kernel, omega, tol, done, X, iters, norms, sums)
+    missing = np.isnan(norms)                    # numpy's points (and the first point's sums)
+    if sums is not None:
+        missing |= np.isnan(sums[:, 0, 0])
+    numpy_points = np.flatnonzero(missing)
+    if numpy_points.size and (residual_out is not None or sums_out is not None):
+        theirs = None if sums is None else np.empty((numpy_points.size,) + sums.shape[1:])
+        norms[numpy_points] = kernel.residual_norms(X[numpy_points], omega[numpy_points],
+                                                    sums=theirs)
+        if sums is not None:
+            sums[numpy_points] = theirs
     if sums_out is not None:
-        numpy_points = np.flatnonzero(np.isnan(sums[:, 0, 0]))
-        if numpy_points.size:
-            sums[numpy_points] = linearisation_sums(hb, X[numpy_points], omega[numpy_points])
         sums_out[:] = sums
     if residual_out is not None:
-        numpy_points = np.flatnonzero(np.isnan(norms))
-        if numpy_points.size:
-            norms[numpy_points] = kernel.residual_norms(X[numpy_points], omega[numpy_points])
         residual_out[:] = norms
     return X, iters
 

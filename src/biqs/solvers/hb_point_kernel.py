@@ -124,9 +124,24 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
     return True
 
 
-def _norms(X, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb, free, gs, fs, out
-           ):                                                # pragma: no cover - compiled
-    """``out[j] = max |R(X[j], omega[j])| / fs`` for every point (the residual of Section 3.2)."""
+def _sums_at(GT, g, h, w, sums, k):                         # pragma: no cover - compiled
+    """``sums[k]`` (2, L): the Fourier sums of ``dQ/du = g`` and ``dQ/du' = h / w`` on the
+    grid (M,) (:func:`biqs.solvers.stability.linearisation_sums`; ``GT`` (L, M))."""
+    L, M = GT.shape
+    for p in range(L):
+        a = 0.0
+        b = 0.0
+        for m in range(M):
+            a += GT[p, m] * g[m]
+            b += GT[p, m] * h[m]
+        sums[k, 0, p] = a
+        sums[k, 1, p] = b / w
+
+
+def _norms(X, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb, free, gs, fs, out,
+           sums):                                            # pragma: no cover - compiled
+    """``out[j] = max |R(X[j], omega[j])| / fs`` for every point (the residual of Section 3.2),
+    and, when ``sums`` has ``K`` rows, its linearisation's Fourier sums (:func:`_sums_at`)."""
     K, n = X.shape
     M = ET.shape[1]
     R, x = np.empty(n), np.empty(n)
@@ -142,6 +157,8 @@ def _norms(X, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb, free
                 break
             big = max(big, abs(R[i]) / fs)
         out[k] = big
+        if sums.shape[0] == K:
+            _sums_at(GT, g, h, omega[k], sums, k)
 
 
 if numba is not None:
@@ -157,4 +174,6 @@ if numba is not None:
     # same function with other flags, and numba's cache would not tell the two apart)
     _solve_in_place = numba.njit(error_model="numpy", fastmath={"reassoc", "contract"},
                                  _nrt=False)(_solve_in_place)
-    _residual, _step, _norms = _counted_free(_residual), _counted_free(_step), _jit(_norms)
+    _residual, _step, _sums_at = _counted_free(_residual), _counted_free(_step), \
+        _counted_free(_sums_at)
+    _norms = _jit(_norms)

@@ -47,7 +47,7 @@ import weakref
 import numpy as np
 
 from .hb_kernel_data import force_polynomials, grid_arrays, product_entries, remembered_polynomials
-from .hb_point_kernel import _norms, _residual, _step
+from .hb_point_kernel import _norms, _residual, _step, _sums_at
 
 try:
     import numba
@@ -164,14 +164,7 @@ def _sweep(X, iters, norms, sums, start, omega, ET, EDT, P, GT, Lidx, Lval, d2, 
         iters[k] = spent
         norms[k] = big
         if sums.shape[0] == K:                   # g, h are the last residual's: at x
-            for p in range(GT.shape[0]):
-                a = 0.0
-                b = 0.0
-                for m in range(M):
-                    a += GT[p, m] * g[m]
-                    b += GT[p, m] * h[m]
-                sums[k, 0, p] = a
-                sums[k, 1, p] = b / w
+            _sums_at(GT, g, h, w, sums, k)
     return K
 
 
@@ -258,15 +251,18 @@ class SweepKernel:
                           np.ascontiguousarray(omega, dtype=float),
                           *self._args, float(tol), MAX_STEPS, bool(predict)))
 
-    def residual_norms(self, X: np.ndarray, omega: np.ndarray) -> np.ndarray:
+    def residual_norms(self, X: np.ndarray, omega: np.ndarray,
+                       sums: np.ndarray | None = None) -> np.ndarray:
         """``max |R| / |A|`` (K,) of the HB equations at the points ``X`` (K, n), ``omega`` (K,).
 
         The residual of :meth:`~biqs.solvers.harmonic_balance.HarmonicBalance.evaluate`
-        to rounding (NaN where it is NaN).
+        to rounding (NaN where it is NaN).  ``sums`` (K, 2, 4N+1) float64, when given,
+        gets the Fourier sums of ``dQ/du`` and ``dQ/du'`` at the points
+        (:func:`biqs.solvers.stability.linearisation_sums`, to rounding).
         """
         out = np.empty(X.shape[0])
         _norms(np.ascontiguousarray(X, dtype=float), np.ascontiguousarray(omega, dtype=float),
-               *self._args, out)
+               *self._args, out, np.empty((0, 2, 1)) if sums is None else sums)
         return out
 
     def solve(self, omega: float, x0: np.ndarray, tol: float

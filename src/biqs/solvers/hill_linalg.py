@@ -119,16 +119,17 @@ def _newton(op, w, lam, p, pin, J, piv, F, stats):          # pragma: no cover -
         p[pin] = 1.0
     for _ in range(REFACTORISATIONS + 1):
         _fill(op, w, lam, J)
-        _apply(op, w, lam, p, border, True)
+        _apply(op, w, lam, p, step, border)        # the residual T(lambda) p, and T'(lambda) p
         for i in range(n):
             J[i, pin] = border[i]
         stats[0] += 1
         if not _lu(J, piv):
             return lam, False
         previous = np.inf                          # the last correction of lambda
-        for _ in range(CHORD_STEPS):
+        for c in range(CHORD_STEPS):
             stats[1] += 1
-            _apply(op, w, lam, p, step, False)     # the residual T(lambda) p
+            if c > 0:
+                _apply(op, w, lam, p, step, None)  # the residual at the new (lambda, p)
             _lu_solve(J, piv, step)
             correction = step[pin]
             step[pin] = 0.0

@@ -143,17 +143,11 @@ def _fill(op, w, lam, A):                                   # pragma: no cover -
         A[i, i] += lam2 * m[i]
 
 
-def _apply(op, w, lam, q, out, derivative):                 # pragma: no cover - compiled
-    """``out = T(lam) q`` (n,), and with ``derivative`` ``out = T'(lam) q`` instead."""
+def _apply(op, w, lam, q, out, slope):                      # pragma: no cover - compiled
+    """``out = T(lam) q`` (n,); with ``slope`` (n,) (not None) also ``slope = T'(lam) q``,
+    from the same products ``L1 q``."""
     L0, L1, m = op
     n = m.size
-    if derivative:
-        for i in range(n):
-            r1 = 0.0 + 0.0j
-            for j in range(n):
-                r1 += L1[i, j] * q[j]
-            out[i] = r1 + 2.0 * lam * m[i] * q[i]
-        return
     lam2 = lam * lam
     for i in range(n):
         r0 = 0.0 + 0.0j
@@ -162,6 +156,8 @@ def _apply(op, w, lam, q, out, derivative):                 # pragma: no cover -
             r0 += L0[i, j] * q[j]
             r1 += L1[i, j] * q[j]
         out[i] = r0 + lam * r1 + lam2 * m[i] * q[i]
+        if slope is not None:
+            slope[i] = r1 + 2.0 * lam * m[i] * q[i]
 
 
 def _mean_harmonic(q, N):                                   # pragma: no cover - compiled
