@@ -306,7 +306,7 @@ def _largest(p):                                            # pragma: no cover -
     return big
 
 
-_gap = compiled(_gap)
+_gap = compiled(_gap, inline=True)
 _extrapolate = compiled(_extrapolate, inline=True)
 _largest = compiled(_largest, inline=True)
 _part = compiled(_part, inline=True)

@@ -165,7 +165,7 @@ def canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
     return out
 
 
-_centre = compiled(_centre)
+_centre = compiled(_centre, inline=True)
 _select_one = compiled(_select_one, allocates=True)
 _canonical = compiled(_canonical)
 _exponentials = compiled(_exponentials)

@@ -242,7 +242,7 @@ def _tail(q, H, depth):                                     # pragma: no cover -
 
 
 _products = compiled(_products, inline=True)
-_inertia = compiled(_inertia)
+_inertia = compiled(_inertia, inline=True)
 _block = compiled(_block)
 _fill = compiled(_fill, inline=True)
 _apply = compiled(_apply, inline=True)
