@@ -129,7 +129,7 @@ def stability_costs(iso, harmonics: int) -> dict:
     def curve(stability):
         return lambda: frequency_response(iso, OMEGA, FORCE, harmonics=harmonics,
                                           stability=stability)
-    none, hill = best_time(curve(None), 5), best_time(curve("hill"), 5)
+    none, hill = best_times([curve(None), curve("hill")], 9)      # in turn (see best_times)
     floquet = best_time(curve("floquet"), 2)
     return {f"hb{harmonics}_sweep_s": none, f"hb{harmonics}_sweep_with_hill_s": hill,
             f"hb{harmonics}_sweep_with_floquet_s": floquet,

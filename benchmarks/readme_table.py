@@ -104,7 +104,7 @@ def render(results: dict[str, dict]) -> str:
             rows.append(
                 f"| cost of stability in a sweep (HB1 / HB5), Hill's method against RK4 Floquet | "
                 f"Hill: {st['hb1_hill_cost_ratio']:.3g}× / {st['hb5_hill_cost_ratio']:.3g}× the "
-                f"sweep alone | RK4 Floquet: {st['hb1_floquet_cost_ratio']:.3g}× / "
+                f"sweep alone (best of 9 each, taken in turn) | RK4 Floquet: {st['hb1_floquet_cost_ratio']:.3g}× / "
                 f"{st['hb5_floquet_cost_ratio']:.3g}× | | multipliers within "
                 f"{st['hill_vs_floquet_max_multiplier_difference_hb9']:.2g} (HB9) |")
     if "fold_curve" in results:
