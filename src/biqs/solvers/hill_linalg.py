@@ -125,8 +125,8 @@ def _newton(op, w, lam, p, pin, J, piv, F, stats):          # pragma: no cover -
         stats[0] += 1
         if not _lu(J, piv):
             return lam, False
-        previous = np.inf                          # the last correction of lambda
-        for c in range(CHORD_STEPS):
+        previous = np.inf              # the last correction of lambda, squared (as all here:
+        for c in range(CHORD_STEPS):   # no square roots in the chord's dependency chain)
             stats[1] += 1
             if c > 0:
                 _apply(op, w, lam, p, step, None)  # the residual at the new (lambda, p)
@@ -136,13 +136,13 @@ def _newton(op, w, lam, p, pin, J, piv, F, stats):          # pragma: no cover -
             for i in range(n):
                 p[i] -= step[i]
             lam -= correction
-            size = _modulus(correction)
+            size = correction.real * correction.real + correction.imag * correction.imag
             if not np.isfinite(size):
                 return lam, False
-            tol = TOL * max(_modulus(lam), w)
-            if size <= tol or (previous < np.inf and size * size <= 0.1 * tol * previous):
-                return lam, True                   # (the rest: about size**2 / previous)
-            if size > 0.3 * previous:              # the chord stalls: refactorise here
+            tol = TOL * TOL * max(lam.real * lam.real + lam.imag * lam.imag, w * w)
+            if size <= tol or (previous < np.inf and size * size <= 0.01 * tol * previous):
+                return lam, True               # (the rest: about |correction|**2 / previous)
+            if size > 0.09 * previous:         # the chord stalls (0.3 in modulus): refactorise
                 break
             previous = size
     return lam, False

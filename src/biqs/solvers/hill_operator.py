@@ -216,13 +216,15 @@ def _window(full, N, H, out):                               # pragma: no cover -
 
 
 def _unwindow(window, N, H, out):                           # pragma: no cover - compiled
-    """``out`` (blocks (2N+1),) = ``window`` (blocks (2H+1),), zero beyond the harmonic ``H``."""
+    """``out`` (blocks (2N+1),) = ``window`` (blocks (2H+1),), zero beyond the harmonic ``H``.
+
+    Each entry is written once: zeroing ``out`` first and then copying the window over
+    it made the next loads of ``out`` wait on two overlapping stores (measured: a sixth
+    of the follower's time at HB1 in the loop after it)."""
     s, t = 2 * N + 1, 2 * H + 1
-    for a in range(out.size):
-        out[a] = 0.0
     for b in range(out.size // s):
-        for k in range(t):
-            out[b * s + k] = window[b * t + k]
+        for k in range(s):
+            out[b * s + k] = window[b * t + k] if k < t else 0.0
 
 
 def _tail(q, H, depth):                                     # pragma: no cover - compiled
