@@ -235,8 +235,12 @@ def compiled_sweep(hb: HarmonicBalance, kernel: SweepKernel, omega: np.ndarray, 
     X, iters = np.empty((K, hb.size)), np.zeros(K, dtype=np.int64)
     norms = np.full(K, np.nan)                   # NaN: a point numpy solved (computed below)
     sums = None
-    if sums_out is not None:
-        sums = np.full((K, 2, 4 * hb.harmonics + 1), np.nan)
+    if sums_out is not None:                     # filled in place where the kernel can
+        shape = (K, 2, 4 * hb.harmonics + 1)
+        usable = (sums_out.shape == shape and sums_out.dtype == np.float64
+                  and sums_out.flags.c_contiguous)
+        sums = sums_out if usable else np.empty(shape)
+        sums.fill(np.nan)
     X, iters = _compiled_sweep(hb, kernel, omega, tol, done, X, iters, norms, sums)
     missing = np.isnan(norms)                    # numpy's points (and the first point's sums)
     if sums is not None:
@@ -248,7 +252,7 @@ def compiled_sweep(hb: HarmonicBalance, kernel: SweepKernel, omega: np.ndarray, 
                                                     sums=theirs)
         if sums is not None:
             sums[numpy_points] = theirs
-    if sums_out is not None:
+    if sums_out is not None and sums is not sums_out:
         sums_out[:] = sums
     if residual_out is not None:
         residual_out[:] = norms

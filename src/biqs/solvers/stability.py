@@ -200,15 +200,25 @@ def _centroids(vec: np.ndarray, harmonics: int) -> np.ndarray:
 
 def _pairs(lam: np.ndarray, omega: float) -> np.ndarray:
     """``pair[i] = j`` (d,) when ``lam[j]`` is the conjugate of ``lam[i]`` (a complex pair)."""
-    d = lam.size
-    pair = np.full(d, -1, dtype=np.int64)
-    for i in range(d):
-        for j in range(i + 1, d):
-            scale = max(abs(lam[i]), omega)
-            if (pair[i] < 0 and pair[j] < 0 and abs(lam[j] - np.conj(lam[i])) <= 1e-12 * scale
-                    and abs(lam[i].imag) > SAME_FAMILY_TURNS * omega):
+    values = [complex(v) for v in lam]              # Python scalars: a tenth of numpy's time
+    omega = float(omega)
+    pair = [-1] * len(values)
+    for i, a in enumerate(values):
+        for j in range(i + 1, len(values)):
+            b = values[j]
+            if (pair[i] < 0 and pair[j] < 0
+                    and abs(b - a.conjugate()) <= 1e-12 * max(abs(a), omega)
+                    and abs(a.imag) > SAME_FAMILY_TURNS * omega):
                 pair[i], pair[j] = j, i
-    return pair
+    return np.array(pair, dtype=np.int64)
+
+
+def _per_orbit(omega: np.ndarray | float, K: int) -> np.ndarray:
+    """``omega`` (K,) float64, contiguous, from one frequency or one per orbit."""
+    omega = np.asarray(omega, dtype=float)
+    if omega.shape == (K,):
+        return np.ascontiguousarray(omega)
+    return np.ascontiguousarray(np.broadcast_to(omega, (K,)))
 
 
 def _canonical(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
@@ -253,7 +263,7 @@ def hill_exponents(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
     (:func:`linearisation_sums`; the compiled sweep keeps them).
     """
     x = np.atleast_2d(np.asarray(x, dtype=float))
-    omega = np.ascontiguousarray(np.broadcast_to(np.asarray(omega, dtype=float), x.shape[:1]))
+    omega = _per_orbit(omega, x.shape[0])
     d = 2 if hb.free else 4
     N = hb.harmonics
     K = omega.size
@@ -283,7 +293,7 @@ def hill_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray, *,
     """Floquet multipliers ``exp(lambda T)`` (K, d) by Hill's method (:func:`hill_exponents`)."""
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     lam = hill_exponents(hb, x, omega, sums=sums)
-    return hill_members.multipliers(lam, np.broadcast_to(omega, lam.shape[:1]))
+    return hill_members.multipliers(lam, _per_orbit(omega, lam.shape[0]))
 
 
 def floquet_multipliers(hb: HarmonicBalance, x: np.ndarray, omega: np.ndarray,
