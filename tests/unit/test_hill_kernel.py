@@ -82,11 +82,9 @@ def _reference_curve(N):
     return HarmonicBalance(iso, N, 2.0), f.coefficients, omega
 
 
-def test_collisions_are_recovered_without_a_full_decomposition(monkeypatch):
-    """The reference curve at HB5: two exponents collide on the real axis near 6.7 rad/s and
-    at Im = w/2 near 13.7 rad/s; Muller's method on det T takes those orbits, so the whole
-    curve is followed from one full decomposition, and equals the full computation."""
-    hb, x, omega = _reference_curve(5)
+def _followed_counting_calls(monkeypatch, hb, x, omega):
+    """Hill's exponents of the curve, the orbits each call of the follower started from,
+    and the follower's diagnostics summed over the calls."""
     calls, why = [], np.zeros(5, dtype=np.int64)
     follow = hill_kernel.follow
 
@@ -94,7 +92,15 @@ def test_collisions_are_recovered_without_a_full_decomposition(monkeypatch):
         calls.append(args[-1])
         return follow(*args, why=why)
     monkeypatch.setattr(stability, "follow", counted)
-    followed = stability.hill_exponents(hb, x, omega)
+    return stability.hill_exponents(hb, x, omega), calls, why
+
+
+def test_collisions_are_recovered_without_a_full_decomposition(monkeypatch):
+    """The reference curve at HB5: two exponents collide on the real axis near 6.7 rad/s and
+    at Im = w/2 near 13.7 rad/s; Muller's method on det T takes those orbits, so the whole
+    curve is followed from one full decomposition, and equals the full computation."""
+    hb, x, omega = _reference_curve(5)
+    followed, calls, why = _followed_counting_calls(monkeypatch, hb, x, omega)
     assert calls == [1] and why[1] >= 4       # one call from orbit 1; collisions recovered
     assert why[2] < 1.3 * omega.size          # about one factorisation per orbit
     full = stability.hill_exponents(hb, x, omega, tracked=False)
@@ -108,14 +114,7 @@ def test_hb1s_negative_real_multipliers_are_recovered_without_a_full_decompositi
     (it stopped there, and the orbit was decomposed in full), equal to the full
     computation around them."""
     hb, x, omega = _reference_curve(1)
-    calls, why = [], np.zeros(5, dtype=np.int64)
-    follow = hill_kernel.follow
-
-    def counted(*args, **kwargs):
-        calls.append(args[-1])
-        return follow(*args, why=why)
-    monkeypatch.setattr(stability, "follow", counted)
-    followed = stability.hill_exponents(hb, x, omega)
+    followed, calls, why = _followed_counting_calls(monkeypatch, hb, x, omega)
     assert calls == [1] and why[1] >= 1
     near = slice(440, 500)                    # 13.4 to 15.2 rad/s
     full = stability.hill_exponents(hb, x[near], omega[near], tracked=False)

@@ -77,16 +77,9 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
 
     ``spec`` (2L,), ``S`` (s, s), ``A1``, ``tot``, ``rhs`` (s,) are work space.
     """
-    L, M = GT.shape
+    L = GT.shape[0]
     s = d2.size
-    for p in range(L):
-        a = 0.0
-        b = 0.0
-        for m in range(M):
-            a += GT[p, m] * g[m]
-            b += GT[p, m] * h[m]
-        spec[p] = a
-        spec[L + p] = b
+    _project(GT, g, h, spec[:L], spec[L:])
     for i in range(s):                       # four entries each (zero-padded: straight code)
         for j in range(s):
             e = i * s + j
@@ -124,18 +117,25 @@ def _step(w, R, g, h, GT, Lidx, Lval, d2, m1, m2, kb, free, gs, step, spec, S, A
     return True
 
 
+def _project(GT, g, h, a, b):                               # pragma: no cover - compiled
+    """``a = GT g``, ``b = GT h`` (L,): the Fourier sums of the grid values ``g``, ``h`` (M,)."""
+    L, M = GT.shape
+    for p in range(L):
+        x = 0.0
+        y = 0.0
+        for m in range(M):
+            x += GT[p, m] * g[m]
+            y += GT[p, m] * h[m]
+        a[p] = x
+        b[p] = y
+
+
 def _sums_at(GT, g, h, w, sums, k):                         # pragma: no cover - compiled
     """``sums[k]`` (2, L): the Fourier sums of ``dQ/du = g`` and ``dQ/du' = h / w`` on the
     grid (M,) (:func:`biqs.solvers.stability.linearisation_sums`; ``GT`` (L, M))."""
-    L, M = GT.shape
-    for p in range(L):
-        a = 0.0
-        b = 0.0
-        for m in range(M):
-            a += GT[p, m] * g[m]
-            b += GT[p, m] * h[m]
-        sums[k, 0, p] = a
-        sums[k, 1, p] = b / w
+    _project(GT, g, h, sums[k, 0], sums[k, 1])
+    for p in range(GT.shape[0]):
+        sums[k, 1, p] /= w
 
 
 def _norms(X, omega, ET, EDT, P, GT, Lidx, Lval, d2, f, dc, gc, m1, m2, kb, free, gs, fs, out,
@@ -174,6 +174,8 @@ if numba is not None:
     # same function with other flags, and numba's cache would not tell the two apart)
     _solve_in_place = numba.njit(error_model="numpy", fastmath={"reassoc", "contract"},
                                  _nrt=False)(_solve_in_place)
+    _project = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"},
+                          _nrt=False, inline="always")(_project)
     _residual, _step, _sums_at = _counted_free(_residual), _counted_free(_step), \
         _counted_free(_sums_at)
     _norms = _jit(_norms)
