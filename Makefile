@@ -5,7 +5,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: reproduce test bench docs clean
+.PHONY: reproduce test bench docs clean clean-numba
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -40,3 +40,9 @@ docs: $(STAMP)
 
 clean:
 	rm -rf $(VENV) results build docs/_build docs/api src/*.egg-info .pytest_cache .hypothesis
+
+# numba's cached kernels: numba checks a kernel's own source file only, so a kernel that
+# compiles in a function of another module keeps running the old code after that module is
+# edited. Clear them after editing a compiled module (a fresh install is unaffected).
+clean-numba:
+	find src -name '*.nbi' -delete -o -name '*.nbc' -delete
