@@ -11,7 +11,7 @@ from hypothesis.extra.numpy import arrays
 
 import biqs
 from biqs.analysis.impulse import DECAY_FRACTION, _decay_time
-from biqs.design import impulse_metrics, kernels, stream
+from biqs.design import impulse_metrics, lanes, stream
 from biqs.design.metrics import STATUS_LINKAGE_LIMIT, STATUS_OK
 
 # the module (the package's name impulse_metrics is the function)
@@ -27,29 +27,29 @@ def test_streamed_extremes_and_decay_time_equal_those_of_the_whole_history(u, dt
     """The running maximum and last exceedance give the history's decay time exactly,
     also when the maximum comes late (the threshold then rises after exceedances)."""
     track = np.empty((13, 1))
-    kernels._start(track)
+    lanes._start(track)
     for k, x in enumerate(u):
-        kernels._observe(track, 0, k, k * dt, x, 0.0, x, -x, 2 * x, 0.0, 0.5)
-    out = np.full(kernels._NOUT, np.nan)
-    kernels._finish(track, 0, out, u.size - 1, dt)
+        lanes._observe(track, 0, k, k * dt, x, 0.0, x, -x, 2 * x, 0.0, 0.5)
+    out = np.full(lanes._NOUT, np.nan)
+    lanes._finish(track, 0, out, u.size - 1, dt)
     t = np.arange(u.size) * dt
-    assert out[kernels._DECAY] == _decay_time(t, np.abs(u), DECAY_FRACTION)
-    assert out[kernels._UTOP] == u.max() and out[kernels._UBOTTOM] == u.min()
-    assert out[kernels._V2] == np.max(np.abs(u)) and out[kernels._A1] == np.max(np.abs(2 * u))
-    assert out[kernels._Y1] == np.max(np.abs(u - t * 0.5))
+    assert out[lanes._DECAY] == _decay_time(t, np.abs(u), DECAY_FRACTION)
+    assert out[lanes._UTOP] == u.max() and out[lanes._UBOTTOM] == u.min()
+    assert out[lanes._V2] == np.max(np.abs(u)) and out[lanes._A1] == np.max(np.abs(2 * u))
+    assert out[lanes._Y1] == np.max(np.abs(u - t * 0.5))
 
 
 def test_late_maximum_moves_the_last_exceedance():
     # 0.01 exceeds 2 % of the running maximum 0.1 at first, not of the final maximum 1.0
     u = np.array([0.0, 0.1, 0.01, 0.005, 1.0, 0.5, 0.03, 0.01, 0.0])
     track = np.empty((13, 1))
-    kernels._start(track)
+    lanes._start(track)
     for k, x in enumerate(u):
-        kernels._observe(track, 0, k, k * 0.1, x, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    out = np.full(kernels._NOUT, np.nan)
-    kernels._finish(track, 0, out, u.size - 1, 0.1)
+        lanes._observe(track, 0, k, k * 0.1, x, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    out = np.full(lanes._NOUT, np.nan)
+    lanes._finish(track, 0, out, u.size - 1, 0.1)
     # last above 0.02: sample 6 (0.03); next 0.01: 0.6 + 0.1 * (0.03 - 0.02) / (0.03 - 0.01)
-    assert out[kernels._DECAY] == pytest.approx(0.65, rel=1e-14)
+    assert out[lanes._DECAY] == pytest.approx(0.65, rel=1e-14)
 
 
 def test_a_design_at_rest_has_zero_metrics_and_no_decay():

@@ -48,7 +48,6 @@ from __future__ import annotations
 
 import inspect
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -61,9 +60,9 @@ from .load_config import LOAD_PARAMETERS, LoadSettings, parse_load
 from .srs_metrics import SrsSettings, parse_metrics
 from .periodic_metrics import periodic_metrics
 from .space import DesignSpace
+from .toml_file import read_toml
 
-__all__ = ["StudyConfig", "ImpulseSettings", "FrequencySettings", "load_config", "parse_config",
-           "read_toml"]
+__all__ = ["StudyConfig", "ImpulseSettings", "FrequencySettings", "load_config", "parse_config"]
 
 _IMPULSE_DEFAULTS = {k: p.default for k, p in inspect.signature(impulse_metrics).parameters.items()
                      if p.kind is p.KEYWORD_ONLY}
@@ -373,23 +372,6 @@ def _impulse(data: dict[str, Any], source: str, folder: Path | None,
     if "metrics" in data:
         values["srs"] = parse_metrics(data["metrics"], source)
     return ImpulseSettings(**values)
-
-
-def read_toml(path: str | Path, what: str = "study config") -> dict[str, Any]:
-    """The table of a TOML file, or a ParameterError naming the file and why.
-
-    The one reader of the design configs (study, optimisation, sensitivity,
-    robustness); ``what`` names the kind of file in the message.
-    """
-    path = Path(path)
-    try:
-        return tomllib.loads(path.read_bytes().decode("utf-8"))
-    except OSError as exc:
-        raise ParameterError(f"cannot read the {what} {path}: {exc.strerror}",
-                             field="config", value=str(path)) from None
-    except (UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise ParameterError(f"the {what} {path} is not valid TOML: {exc}",
-                             field="config", value=str(path)) from None
 
 
 def load_config(path: str | Path) -> StudyConfig:

@@ -35,10 +35,10 @@ import numba
 import numpy as np
 
 from ..solvers.rk import RK4
+from .lanes import (LANES, _JIT, _RK_A2, _RK_A3, _RK_B0, _RK_B1, _RK_B2, _RK_B3, _V1END,
+                    _V2END, FORM_EXACT, _exact, _exact_full, _finish, _lanes, _left, _observe,
+                    _polynomial, _start)
 from .srs_kernel import srs_sample, srs_tail
-from .kernels import (LANES, _JIT, _NCOEF, _RK_A2, _RK_A3, _RK_B0, _RK_B1, _RK_B2, _RK_B3, _V1END,
-                      _V2END, FORM_EXACT, _exact, _exact_full, _finish, _lanes, _left, _observe,
-                      _polynomial, _start)
 
 __all__ = ["load_kernel", "LOAD_CODES", "LOAD_COLUMNS", "STAGE_START", "STAGE_MID",
            "STAGE_END"]
@@ -337,7 +337,7 @@ def load_kernel(form, full, coef, body, bounds, code, load, ts, fs, n_load, n_st
     Parameters
     ----------
     form : int
-        :data:`~biqs.design.kernels.FORM_EXACT` or ``FORM_POLYNOMIAL``.
+        :data:`~biqs.design.lanes.FORM_EXACT` or ``FORM_POLYNOMIAL``.
     full : bool
         ``[y1, y2, y1', y2']`` (``kb > 0``) or ``[u, u', y_c, y_c']`` (``kb = 0``).
     coef : ndarray, shape (B, N_COEFFICIENTS)

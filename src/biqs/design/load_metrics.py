@@ -179,7 +179,7 @@ def _numba(params, todo, values, status, message, *, isolator, form, impulses, d
            t_end, dt, kind, history, srs) -> None:
     """The compiled kernel on the designs ``todo`` (in place), metrics as the reference's."""
     from .impulse_metrics import _leave_error, _model, _steps, _stroke_of_extremes
-    from .kernels import COLUMNS
+    from .lanes import COLUMNS
     from .load_kernels import LOAD_CODES, load_kernel
     from .stream import StreamedImpulse, force_coefficients
 

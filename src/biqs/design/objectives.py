@@ -30,7 +30,8 @@ from typing import Any
 
 from .._validation import plain
 from ..errors import ParameterError
-from .config import StudyConfig, parse_config, read_toml
+from .config import StudyConfig, parse_config
+from .toml_file import read_toml
 from .metrics import IMPULSE_METRICS, METRICS
 from .study import study_metrics
 

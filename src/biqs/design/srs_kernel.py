@@ -19,7 +19,7 @@ import numba
 import numpy as np
 
 from ..analysis.shock import POINTS_PER_CYCLE, _pyyeti_srs
-from .kernels import _JIT
+from .lanes import _JIT
 
 __all__ = ["filter_constants", "srs_sample", "srs_tail"]
 

@@ -20,7 +20,8 @@ from ..models.base import Isolator
 from ..models.biqs import BIQS
 from ..models.equations import CentreOfMass
 from ..models.smd import SMD
-from .kernels import COLUMNS, FORM_EXACT, FORM_POLYNOMIAL, N_COEFFICIENTS, impulse_kernel
+from .kernels import impulse_kernel
+from .lanes import COLUMNS, FORM_EXACT, FORM_POLYNOMIAL, N_COEFFICIENTS
 
 __all__ = ["StreamedImpulse", "stream_impulse", "force_coefficients"]
 

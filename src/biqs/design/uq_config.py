@@ -34,7 +34,8 @@ from typing import Any, Mapping
 
 from .._validation import plain
 from ..errors import ParameterError
-from .config import StudyConfig, parse_config, read_toml
+from .config import StudyConfig, parse_config
+from .toml_file import read_toml
 from .metrics import METRICS, PARAMETERS, PERIODIC_METRICS
 from .objectives import Constraint, parse_constraints
 from .study import study_metrics
