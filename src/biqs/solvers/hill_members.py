@@ -174,8 +174,8 @@ _exponentials = compiled(_exponentials)
 def multipliers(lam: np.ndarray, omega: np.ndarray) -> np.ndarray:
     """The Floquet multipliers ``exp(lambda T)`` (K, d) of the exponents ``lam`` (K, d) at
     ``omega`` (K,) (compiled: a third of numpy's time on a curve's complex pairs)."""
-    T = 2 * np.pi / np.asarray(omega, dtype=float)
     if not available:
+        T = 2 * np.pi / np.asarray(omega, dtype=float)
         with np.errstate(over="ignore", invalid="ignore"):
             return np.exp(lam * T[:, None])
     out = np.empty_like(lam, dtype=complex)

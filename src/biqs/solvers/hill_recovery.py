@@ -17,12 +17,17 @@ from .hill_linalg import TOL, _lu, _lu_solve, _newton, _pinned, compiled
 from .hill_members import NOT_CENTRED, _centre
 from .hill_operator import _conjugate, _fill
 
-__all__ = ["MULLER_ITERATIONS"]
+__all__ = ["MULLER_ITERATIONS", "SELF_CONJUGATE_TURNS"]
 
 #: Muller iterations per root (:func:`_muller`).
 MULLER_ITERATIONS = 60
 #: A root farther than this fraction of ``w`` from its guess is refused.
 GUESS_FRACTION = 0.25
+#: A recovered root is self-conjugate (a real multiplier) when ``2 Im(lambda) / w`` is this
+#: close to a whole number: the truncated Hill problem puts a negative real multiplier's
+#: exponents at ``w/2`` only to its truncation error (1.03e-4 of a turn on the reference
+#: curve at HB1, 14.2 rad/s).
+SELF_CONJUGATE_TURNS = 1e-3
 
 
 def _det(op, w, lam, scale, A, piv):                        # pragma: no cover - compiled
@@ -80,11 +85,9 @@ def _deflated(op, w, x, scale, A, piv, roots, count):       # pragma: no cover -
 
 def _self_conjugate(lam, w):                                # pragma: no cover - compiled
     """Is ``conj(lam)`` of ``lam``'s own family (``lam`` real, or ``Im lam = w/2`` to
-    ``1e-3`` of a turn: a positive or negative real multiplier)?  The truncated Hill
-    problem places those at ``w/2`` only to its truncation error: 1.03e-4 of a turn on
-    the reference curve at HB1 (14.2 rad/s)."""
+    :data:`SELF_CONJUGATE_TURNS`: a positive or negative real multiplier)?"""
     turns = 2.0 * lam.imag / w
-    return abs(turns - np.floor(turns + 0.5)) <= 1e-3
+    return abs(turns - np.floor(turns + 0.5)) <= SELF_CONJUGATE_TURNS
 
 
 def _eigenvector(op, r, w, v, polished, J, piv, work, A, stats
