@@ -275,7 +275,7 @@ _announced: set[tuple[str, str]] = set()
 
 
 def resolve_backend(backend: str, module: str, law=None, *, numpy_seconds: float | None = None,
-                    what: str = "kernels") -> str:
+                    what: str = "kernels", covered: bool = True) -> str:
     """``"numpy"`` or ``"compiled"`` for a request ``backend`` (module docstring).
 
     Parameters
@@ -289,13 +289,19 @@ def resolve_backend(backend: str, module: str, law=None, *, numpy_seconds: float
         The numpy path's estimated run time; None: quick.
     what : str
         What the kernels do, for the notice.
+    covered : bool
+        Whether the module's ``warm(law)`` compiles the variant this call runs
+        (False, for instance, for a constants count outside the law's
+        :attr:`~biqs.models.base.ForceLaw.sizes`): if not, the marker does not
+        say it is compiled.
     """
     check_backend(backend)
+    warm_already = covered and is_warm(module, law)
     if backend != "auto":
-        if backend == "compiled" and not is_warm(module, law):
+        if backend == "compiled" and not warm_already:
             _announce(module, law, what)
         return backend
-    if is_warm(module, law):
+    if warm_already:
         return "compiled"
     if numpy_seconds is None or numpy_seconds <= NUMPY_BUDGET_SECONDS:
         start_background_warmup()

@@ -56,6 +56,11 @@ class ForceLaw:
         The internal force.
     derivatives : callable ``derivatives(p, u, du) -> (dQ/du, dQ/du')``
         Its partial derivatives.
+    sizes : tuple of int
+        The lengths ``P`` of ``p`` that its models pack.  The compiled RK4
+        unrolls its loops over ``p`` and so is compiled for each length:
+        ``biqs warmup`` compiles it for these, and another length compiles at
+        its first use.
 
     Notes
     -----
@@ -71,6 +76,7 @@ class ForceLaw:
     name: str
     force: Callable
     derivatives: Callable
+    sizes: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
         LAWS.setdefault(self.name, self)

@@ -119,7 +119,7 @@ def exact_derivatives(p, u, du):
 
 
 #: The exact BIQS force, Eqs. (13)-(14) and (23).
-EXACT_LAW = ForceLaw("biqs-exact", exact_force, exact_derivatives)
+EXACT_LAW = ForceLaw("biqs-exact", exact_force, exact_derivatives, sizes=(9,))
 
 
 def _horner(coefficients: Sequence[np.ndarray], u: np.ndarray) -> np.ndarray:

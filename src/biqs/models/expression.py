@@ -308,7 +308,7 @@ def force_expression(text: str, parameters: tuple[str, ...]) -> ForceExpression:
     name = f"custom-{key}"
     law = LAWS.get(name)
     if law is None:
-        law = ForceLaw(name, *_generate(name, key, q, dq, used))
+        law = ForceLaw(name, *_generate(name, key, q, dq, used), sizes=(max(len(used), 1),))
     return ForceExpression(text=text.strip(), expression=q, derivatives=dq, parameters=used,
                            polynomial_degree=degree, at_rest=q.subs({u: 0, du: 0}), key=key,
                            law=law)

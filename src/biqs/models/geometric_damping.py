@@ -48,7 +48,7 @@ def geometric_damping_derivatives(p, u, du):
 
 #: The force of the axial spring and damper with the two transverse dampers.
 GEOMETRIC_DAMPING_LAW = ForceLaw("geometric-damping", geometric_damping_force,
-                                 geometric_damping_derivatives)
+                                 geometric_damping_derivatives, sizes=(4,))
 
 
 class GeometricDamping(DeclaredIsolator):

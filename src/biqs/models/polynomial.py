@@ -24,7 +24,7 @@ from ..errors import ParameterError
 from .base import ForceLaw, Isolator, polynomial_force_degree
 from .parameters import INERTER, KB, M1, M2, NONNEGATIVE, REAL, Declared, Parameter
 
-__all__ = ["Polynomial", "POLYNOMIAL_LAW", "polynomial_constants"]
+__all__ = ["Polynomial", "POLYNOMIAL_LAW", "COEFFICIENT_COUNTS", "polynomial_constants"]
 
 
 def polynomial_force(p, u, du):
@@ -53,14 +53,22 @@ def polynomial_derivatives(p, u, du):
     return damping_slope * du + stiffness, damping + 0.0 * u
 
 
+#: The coefficient counts of ``D`` and ``G`` that the law's kernels are compiled for: the
+#: SMD's (2) and the Taylor BIQS's (5).  A polynomial with fewer pads up to the next
+#: (zeros of higher order change no value), so that it runs the same compiled kernels.
+COEFFICIENT_COUNTS = (2, 5)
+
 #: The law of every polynomial isolator (the Taylor BIQS, the SMD, :class:`Polynomial`).
-POLYNOMIAL_LAW = ForceLaw("polynomial", polynomial_force, polynomial_derivatives)
+POLYNOMIAL_LAW = ForceLaw("polynomial", polynomial_force, polynomial_derivatives,
+                          sizes=tuple(2 * n for n in COEFFICIENT_COUNTS))
 
 
 def polynomial_constants(damping: Sequence[ArrayLike], elastic: Sequence[ArrayLike]
                          ) -> tuple[ArrayLike, ...]:
-    """The law's ``p`` for the coefficients of ``D`` and ``G`` (padded with zeros to one length)."""
+    """The law's ``p`` for the coefficients of ``D`` and ``G``, each padded with zeros to the
+    same length: the next of :data:`COEFFICIENT_COUNTS` (or their own beyond)."""
     n = max(len(damping), len(elastic), 1)
+    n = next((count for count in COEFFICIENT_COUNTS if count >= n), n)
     zero = 0.0
     return (tuple(damping) + (zero,) * (n - len(damping))
             + tuple(elastic) + (zero,) * (n - len(elastic)))

@@ -60,7 +60,7 @@ def qzs_derivatives(p, u, du):
 
 
 #: The exact three-spring force (module docstring).
-QZS_LAW = ForceLaw("qzs", qzs_force, qzs_derivatives)
+QZS_LAW = ForceLaw("qzs", qzs_force, qzs_derivatives, sizes=(5,))
 
 
 def qzs_kv(ko: ArrayLike, L0: ArrayLike, a: ArrayLike) -> np.ndarray:

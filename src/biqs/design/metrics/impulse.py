@@ -202,9 +202,11 @@ def impulse_metrics(designs: Mapping[str, ArrayLike], *, isolator: str | Concept
     if todo:
         model = batch.model
         check_step_size(model, dt)
+        # the kernel is compiled for each constants count; the warm-up, for the law's sizes
         chosen = _jit.resolve_backend(backend, KERNEL_MODULE, model.law,
                                       numpy_seconds=estimated_seconds(n_steps, len(todo), False),
-                                      what="RK4 kernel")
+                                      what="RK4 kernel",
+                                      covered=model.packed_constants.shape[1] in model.law.sizes)
         if chosen == "compiled":
             compiled_metrics(model, todo, values, status, message, load=load, t_end=t_end,
                              dt=dt, n_steps=n_steps, srs=srs)

@@ -314,18 +314,14 @@ def run_kernel(law, constants: np.ndarray, body: np.ndarray, state0: np.ndarray,
 
 
 def warm(law) -> None:
-    """Compile (or load from numba's cache) the kernel of ``law`` for the constants counts
-    of the built-in models that use it (the exact BIQS; the SMD and the Taylor BIQS);
-    another count (a :class:`~biqs.models.polynomial.Polynomial` of other degree) is
-    compiled at its first use.  ``law`` None: nothing (every kernel here takes a law)."""
+    """Compile (or load from numba's cache) the kernel of ``law`` for each constants count of
+    its :attr:`~biqs.models.base.ForceLaw.sizes`.  ``law`` None: nothing (every kernel here
+    takes a law)."""
     if law is None:
         return
-    for count in _CONSTANTS_COUNTS.get(law.name, ()):
+    for count in law.sizes:
         empty = np.zeros((0, count))
         run_kernel(law, empty, np.zeros((0, _NBODY)), np.zeros((0, 4)), np.zeros((0, 2)),
                    False, True, 0, np.zeros((0, _NLOAD)), np.zeros(1), np.zeros(1), 0, 0, 1,
                    0.01, NO_SRS, np.zeros((0, _NOUT)), np.zeros((0, 0)))
 
-
-#: The constants counts ``P`` of the built-in models, by law name.
-_CONSTANTS_COUNTS = {"biqs-exact": (9,), "polynomial": (4, 10)}

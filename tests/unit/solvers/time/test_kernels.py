@@ -115,6 +115,40 @@ def test_auto_takes_the_kernel_when_compiled_and_numpy_for_small_work_otherwise(
         np.testing.assert_allclose(value, cold.values[name], rtol=1e-12, err_msg=name)
 
 
+def test_a_constants_count_the_warm_up_does_not_compile_is_not_taken_as_compiled(monkeypatch):
+    # a polynomial of degree 6 packs 14 constants; the law's sizes are those of its models
+    model = biqs.Polynomial(2.0, 100.0, damping=(1.0,), elastic=(0.0, 1200.0) + (0.0,) * 4 + (1e5,))
+    assert model.packed_constants.shape[1] == 14 not in model.law.sizes
+    calls = []
+    for name in ("compiled_metrics", "numpy_metrics"):
+        original = getattr(impulse_metrics_module, name)
+        monkeypatch.setattr(impulse_metrics_module, name,
+                            lambda *a, _f=original, _n=name, **k: calls.append(_n) or _f(*a, **k))
+    monkeypatch.setattr(_jit, "start_background_warmup", lambda: None)
+    monkeypatch.setattr(_jit, "is_warm", lambda module, law=None: True)
+    impulse_metrics({"k1": np.array([1200.0]), "k6": np.array([1e5])}, t_end=1.0,
+                    isolator="polynomial")
+    assert calls == ["numpy_metrics"]
+
+
+@pytest.mark.parametrize("model", [
+    biqs.BIQS(biqs.Params()), biqs.BIQS(biqs.Params(), form="taylor"),
+    biqs.SMD.equivalent(biqs.Params()), biqs.QZS(), biqs.GeometricDamping(),
+    biqs.Polynomial(2.0, 100.0, damping=(1.0,), elastic=(0.0, 1200.0)),
+    biqs.Polynomial(2.0, 100.0, damping=(1.0, 0.0, 3.0), elastic=(0.0, 1200.0, 0.0, 1e5))],
+    ids=["exact", "taylor", "smd", "qzs", "geometric-damping", "linear", "duffing"])
+def test_the_warm_up_compiles_the_count_each_built_in_model_packs(model):
+    assert model.packed_constants.shape[1] in model.law.sizes
+
+
+def test_a_polynomial_padded_to_a_compiled_count_keeps_its_force():
+    short = biqs.Polynomial(2.0, 100.0, damping=(1.0, 0.5), elastic=(0.0, 1200.0, 0.0, 1e5))
+    u, du = np.linspace(-0.05, 0.05, 11), np.linspace(-1.0, 1.0, 11)
+    expected = (1.0 + 0.5 * u) * du + 1200.0 * u + 1e5 * u**3
+    np.testing.assert_allclose(short.force(u, du), expected, rtol=1e-15, atol=1e-12)
+    assert short.packed_constants.shape[1] == 10
+
+
 @pytest.mark.parametrize("backend", ["numpy", "compiled"])
 def test_bad_steps_are_refused_alike(backend):
     designs = {"k": np.array([1200.0])}
