@@ -7,10 +7,13 @@ STAMP  := $(VENV)/.installed
 
 .PHONY: reproduce test bench docs clean clean-numba
 
+# pip byte-compiles what it installs one file at a time; compileall does it on every core
+# (the imports then read .pyc files even where PYTHONDONTWRITEBYTECODE is set).
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test]'
+	$(PY) -m pip install --quiet --no-compile -e '.[test]'
+	$(PY) -m compileall -q -j 0 $(VENV)/lib src
 	touch $(STAMP)
 
 # The explorer's browser tests drive Debian's chromium (no browser download): installed
