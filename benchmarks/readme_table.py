@@ -182,7 +182,7 @@ def render(results: dict[str, dict]) -> str:
             f"scipy least_squares, one impulse response per residual: {_s(r['alternative_s'])} "
             f"from one start, {_s(r['alternative_with_multistart_s'])} with the same multi-start "
             f"| {r['alternative_with_multistart_s'] / r['fit_s']:.3g}× (same search) | every estimate within {worst:.2g} standard errors of "
-            "the truth | target: seconds |")
+            "the truth |")
     if "reproduce" in results:
         r = results["reproduce"]
         figures = {k: v for k, v in r["seconds"].items() if k.startswith("fig")}
