@@ -64,11 +64,13 @@ BACKENDS = ("auto", "numpy", "compiled")
 NUMPY_BUDGET_SECONDS = 3.0
 #: The modules that define compiled kernels, each with ``warm(law)`` (``law`` None for
 #: its kernels that take no force law) and ``COMPILE_SECONDS``, the time its kernels take
-#: to compile on a 2-core machine (for the notice).
+#: to compile on a 2-core machine (for the notice).  The longest to compile come first, so
+#: that the processes of a parallel warm-up end together; the sweep comes after the point
+#: functions and the Newton it calls, which it then loads instead of compiling them again.
 KERNEL_MODULES: tuple[str, ...] = (
+    "biqs.solvers.time.rk4_kernel", "biqs.solvers.stability.floquet",
     "biqs.solvers.hb.point_kernel", "biqs.solvers.hb.amplitude",
-    "biqs.solvers.paths.newton_kernel", "biqs.solvers.paths.sweep_kernel",
-    "biqs.solvers.stability.floquet", "biqs.solvers.time.rk4_kernel")
+    "biqs.solvers.paths.newton_kernel", "biqs.solvers.paths.sweep_kernel")
 
 #: Options every compiled function of biqs is built with.
 FLAGS: dict[str, Any] = {"cache": True, "error_model": "numpy", "nogil": True}
