@@ -17,8 +17,8 @@ with ``form`` for the BIQS, its angle as ``theta0_deg`` (degrees) and ``u_range
 write (DESIGN.md, "Isolator concepts").  :func:`read_design_toml` is strict:
 bytes that are not UTF-8 TOML, an unknown concept, key or option, a value that
 is not a number or is out of its domain are refused with one line naming it,
-through the concept catalogue's own checks
-(:func:`biqs.models.concepts.build_models`).  Nothing in the file is executed
+through the reader of every biqs design file
+(:func:`biqs.models.concept_spec.parse_concept`, then the concept's own checks).  Nothing in the file is executed
 (a force law is parsed, never evaluated).  No Panel here.
 """
 
@@ -30,13 +30,10 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ParameterError
-from ..models.concepts import build_models
+from ..models.concept_spec import CONCEPT_KEYS, parse_concept
 from .design import ExplorerDesign
 
-__all__ = ["design_toml", "read_design_toml", "CONCEPT_KEYS"]
-
-#: The top-level keys of a design file that choose the concept (the rest are parameters).
-CONCEPT_KEYS = ("isolator", "form", "u_range", "custom")
+__all__ = ["design_toml", "read_design_toml"]
 
 
 def _number(value: float, integer: bool) -> str:
@@ -104,33 +101,29 @@ def read_design_toml(data: bytes, name: str = "imported.toml") -> dict[str, Any]
     """
     name = Path(name).name
     table = _parse(data, name)
-    fields: dict[str, Any] = {"isolator": table.pop("isolator", "biqs")}
-    custom = table.pop("custom", {})
-    options: dict[str, Any] = {}
-    try:
-        if not isinstance(fields["isolator"], str):
-            raise ParameterError(f"isolator must be a name, got {fields['isolator']!r}")
-        if not isinstance(custom, dict):
-            raise ParameterError("custom must be a table: [custom] force = \"...\"")
-        if "form" in table:
-            options["form"] = fields["form"] = table.pop("form")
-        if "u_range" in table or "u_range" in custom:
-            u_range = table.pop("u_range", None) or custom.pop("u_range")
-            options["u_range"] = fields["u_range"] = tuple(u_range)
-        if "force" in custom:
-            options["force"] = fields["force"] = custom.pop("force")
-        if custom:
-            raise ParameterError(f"unknown key(s) {', '.join(sorted(custom))} in [custom]; "
-                                 "its keys are force, u_range")
+    given = {key: table.pop(key) for key in list(table) if key in CONCEPT_KEYS}
+    try:        # the concept's keys read as every design file of biqs reads them
+        concept = parse_concept(given, f"design file {name}")
         values = {("Cd" if key == "cd" else key): _value(key, value)
                   for key, value in table.items()}
-        batch = build_models(fields["isolator"], values, **options)
+        batch = concept.build(values)
     except (ParameterError, TypeError, ValueError) as exc:
-        raise ParameterError(f"design file {name}: {exc}", field="config", value=name) from None
+        text = str(exc)
+        raise ParameterError(text if f"design file {name}" in text
+                             else f"design file {name}: {text}", field="config",
+                             value=name) from None
     if batch.model is None:
         raise ParameterError(f"design file {name}: {batch.message[0]}", field="config",
                              value=name)
-    fields["values"] = {key: float(column[0]) for key, column in batch.table.items()}
+    fields: dict[str, Any] = {"isolator": concept.isolator,
+                              "values": {key: float(column[0])
+                                         for key, column in batch.table.items()}}
+    if concept.form is not None:
+        fields["form"] = concept.form
+    if concept.force is not None:
+        fields["force"] = concept.force
+    if concept.u_range is not None:
+        fields["u_range"] = tuple(concept.u_range)
     return fields
 
 

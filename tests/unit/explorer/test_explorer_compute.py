@@ -150,7 +150,7 @@ def test_toml_round_trips(tmp_path):
                                          (b'isolator = "qzs"\nn = 3\n',
                                           "unknown parameter 'n' of isolator 'qzs'"),
                                          (b'isolator = "qzs"\na = 0.5\n', "a must be <= L0"),
-                                         (b'isolator = "maglev"\n', "unknown isolator"),
+                                         (b'isolator = "maglev"\n', "isolator must be one of biqs, smd"),
                                          (b'isolator = "custom"\nk = 1.0\n', "needs its force"),
                                          (b'isolator = "smd"\nform = "exact"\n', "form"),
                                          (b"k = true\n", "k must be a finite number"),
@@ -159,7 +159,7 @@ def test_toml_round_trips(tmp_path):
 def test_an_imported_toml_is_validated_strictly(text, words):
     with pytest.raises(biqs.ParameterError, match=words) as info:
         read_design_toml(text, "/somewhere/bad.toml")
-    assert str(info.value).startswith("design file bad.toml")
+    assert "design file bad.toml" in str(info.value) and "/somewhere" not in str(info.value)
 
 
 def test_downloads_are_csv_of_the_views():
