@@ -35,6 +35,18 @@ def test_the_user_guide_pages_have_examples():
             "guide/optimisation-and-uncertainty.md", "guide/concepts.md"} <= names
 
 
+def test_the_concepts_page_introduces_each_concept_once():
+    """Each concept of the catalogue is introduced by one ``{class}`` reference on its page."""
+    import re
+
+    from biqs.models.concepts import CONCEPTS
+
+    text = (DOCS / "guide" / "concepts.md").read_text(encoding="utf-8")
+    for cls in CONCEPTS.values():
+        found = re.findall(r"\{class\}`biqs\.(?:models\.)?" + cls.__name__ + "`", text)
+        assert len(found) == 1, (cls.__name__, found)
+
+
 @pytest.mark.parametrize("page", doctest_pages(), ids=lambda p: p.relative_to(DOCS).as_posix())
 def test_the_examples_of_a_page_run_as_written(page, monkeypatch):
     monkeypatch.chdir(ROOT)
