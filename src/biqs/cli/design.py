@@ -27,6 +27,7 @@ from ..models.concept_spec import CONCEPT_KEYS, Concept, parse_concept
 from ..errors import ParameterError
 from ..models.base import Isolator
 from ..params import Params, canonical_keys
+from .concept_help import design_option
 from .messages import CliError
 
 #: The load tables a design file may hold beside the design (:mod:`biqs.cli.design_file`).
@@ -35,22 +36,15 @@ LOAD_TABLE_NAMES = ("impulse", "load")
 __all__ = ["LOAD_TABLE_NAMES", "read_toml", "CliDesign", "CONCEPT_FLAGS", "concept_options",
            "read_design_file", "build_design", "design_toml"]
 
-#: The flags of the concepts' declared parameters that the BIQS flags do not already give.
-CONCEPT_FLAGS = {"kv": "spring along the line of motion kv (N/m), qzs",
-                 "ko": "each oblique spring ko (N/m), qzs",
-                 "l0": "free length L0 of the oblique springs (m), qzs",
-                 "a": "distance a of the oblique springs' ends from the line of motion (m), qzs",
-                 "ch": "each transverse damper ch (N s/m), geometric-damping",
-                 "lh": "length lh of the transverse dampers (m), geometric-damping",
-                 "c0": "linear damping c0 (N s/m), polynomial",
-                 "k1": "linear stiffness k1 (N/m), polynomial"}
+#: The flags of the concepts' declared parameters that the BIQS flags do not already give
+#: (their help is read from the declarations: :mod:`biqs.cli.concept_help`).
+CONCEPT_FLAGS = ("kv", "ko", "l0", "a", "ch", "lh", "c0", "k1")
 
 
 def concept_options(func: Callable) -> Callable:
     """The concept flags: each concept's own parameters, ``--param``, ``--force-law``,
     ``--u-range``."""
-    opts = [click.option(f"--{name.replace('_', '-')}", name, type=float, default=None,
-                         help=text.capitalize() + ".") for name, text in CONCEPT_FLAGS.items()]
+    opts = [design_option(name) for name in CONCEPT_FLAGS]
     opts += [
         click.option("--param", "extra", multiple=True, metavar="NAME=VALUE",
                      help="Any parameter of the concept by name (repeatable): a polynomial's "

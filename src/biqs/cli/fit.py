@@ -38,7 +38,7 @@ from ..models.loads import MASSES
 from .messages import CliError, handle_errors
 from ..models.concept_spec import Concept
 from .design import build_design, design_toml
-from .options import PARAM_KEYS, model_options, overwrite_option, \
+from .options import ConceptCommand, PARAM_KEYS, model_options, overwrite_option, \
     params_options
 from .output import _replacing, prepare_folder, prepare_output, write_figure
 
@@ -165,7 +165,7 @@ def _write_residuals(path: Path, result: FitResult) -> None:
         writer.writerows(zip(*columns.values()))
 
 
-@click.command("fit")
+@click.command("fit", cls=ConceptCommand)
 @click.argument("records", nargs=-1, required=True, type=click.Path(dir_okay=False))
 @click.option("--free", "free", required=True,
               help="The parameters to identify, comma-separated (e.g. k,Cd).")

@@ -17,7 +17,7 @@ from ..models import SMD
 from ..models.loads.multitone import MultiTone
 from .messages import CliError, fmt, handle_errors
 from .design import build_design
-from .options import model_options, output_options, params_options
+from .options import ConceptCommand, model_options, output_options, params_options
 from .output import prepare_output, prepare_table_and_figure, write_columns, write_figure
 from .progress import progress_option
 from .frf_nonlinear import draw_extras, extra_json, extra_lines, extras
@@ -97,7 +97,7 @@ def _rk4_check(curve: FrequencyResponse, points: int,
         raise CliError(f"the RK4 check of --rk4-points {points}: {reason}{hint}") from None
 
 
-@click.command()
+@click.command(cls=ConceptCommand)
 @params_options
 @model_options
 @click.option("--omega", "omega_text", default="0.3:30:1000", show_default=True,

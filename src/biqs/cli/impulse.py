@@ -28,7 +28,7 @@ from ..models.loads import MASSES, PULSES, ForceHistory, Impulse, Load, pulse
 from .messages import CliError, fmt, handle_errors
 from .design import build_design
 from .design_file import read_design_load
-from .options import model_options, output_options, params_options
+from .options import ConceptCommand, model_options, output_options, params_options
 from .output import prepare_table_and_figure, write_columns, write_figure
 from .progress import progress_option
 
@@ -120,7 +120,7 @@ def describe_load(load: Load) -> dict[str, Any]:
     return out
 
 
-@click.command()
+@click.command(cls=ConceptCommand)
 @params_options
 @model_options
 @load_options

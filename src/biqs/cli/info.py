@@ -17,7 +17,7 @@ from ..models import BIQS, natural_frequencies, true_alpha4
 from ..models.concepts import CONCEPTS
 from .messages import fmt, handle_errors
 from .design import build_design
-from .options import params_options
+from .options import ConceptCommand, params_options
 
 __all__ = ["info"]
 
@@ -40,7 +40,7 @@ def _concept_info(design, as_json: bool) -> None:
     click.echo(f"valid range of u = y1 - y2: {fmt(lo)} < u < {fmt(hi)} m")
 
 
-@click.command()
+@click.command(cls=ConceptCommand)
 @params_options
 @click.option("--isolator", type=click.Choice(list(CONCEPTS)), default=None,
               help="The isolator concept (its parameters are the PARAMS flags); the BIQS by "

@@ -14,9 +14,10 @@ import click
 
 from ..models import FORMS
 from ..models.concepts import CONCEPTS
+from .concept_help import ConceptCommand, design_option
 from .design import concept_options
 
-__all__ = ["PARAM_KEYS", "params_options", "model_options", "output_options",
+__all__ = ["ConceptCommand", "PARAM_KEYS", "params_options", "model_options", "output_options",
            "overwrite_option"]
 
 #: Config-file keys and flags, mapped to Params fields.
@@ -31,17 +32,7 @@ def params_options(func: Callable) -> Callable:
                      help="A design file (TOML): isolator, form, u_range, [custom] force and the "
                           "concept's parameters, e.g. " + ", ".join(PARAM_KEYS)
                           + " (flags override it)."),
-        click.option("--m1", type=float, help="Capture-mechanism mass m1 (kg) [2]."),
-        click.option("--m2", type=float, help="Platform mass m2 (kg) [100]."),
-        click.option("--k", type=float, help="Spring stiffness k (N/m) [1200]."),
-        click.option("--n", type=int, help="Number of layers n [2]."),
-        click.option("--theta0-deg", "theta0_deg", type=float, help="Assembly angle (deg) [30]."),
-        click.option("--l", type=float, help="Rod length l (m) [0.2]."),
-        click.option("--c", type=float, help="Joint friction c [0.2]."),
-        click.option("--Cd", "--cd", "Cd", type=float, help="Linear damper Cd (N s/m) [0.1]."),
-        click.option("--kb", type=float, help="Spring to ground kb (N/m) [0]."),
-        click.option("--inerter", type=float,
-                     help="Inerter b between the masses (kg), the force b (y1'' - y2'') [0]."),
+        *(design_option(dest, int if dest == "n" else float) for dest in PARAM_KEYS),
     ]
     func = concept_options(func)
     for opt in reversed(opts):
@@ -57,7 +48,8 @@ def model_options(func: Callable) -> Callable:
     return click.option("--isolator", type=click.Choice(list(CONCEPTS)), default=None,
                         help="The isolator concept (its parameters are the PARAMS flags): the "
                              "BIQS (default), an SMD (of a BIQS design: its equivalent SMD), "
-                             "qzs, geometric-damping, polynomial, or custom (--force-law).")(func)
+                             "qzs, geometric-damping, polynomial, or custom (--force-law).  With "
+                             "--help, the help of that concept's flags alone.")(func)
 
 
 def overwrite_option(func: Callable) -> Callable:

@@ -23,7 +23,7 @@ from ..models.loads.psd import PSD
 from ..models.loads.random import RandomForce
 from .messages import CliError, handle_errors
 from .design import build_design
-from .options import model_options, params_options
+from .options import ConceptCommand, model_options, params_options
 from .output import prepare_table_and_figure, write_columns
 from .progress import progress_option
 
@@ -58,7 +58,7 @@ def make_psd(psd_csv: str | None, band: str | None, level: float | None,
     return PSD.band(low, high, level)
 
 
-@click.command("random")
+@click.command("random", cls=ConceptCommand)
 @params_options
 @model_options
 @click.option("--psd", "psd_csv", type=click.Path(dir_okay=False), default=None,

@@ -20,7 +20,7 @@ from ..models import SMD
 from .impulse import describe_load, load_options, load_response, make_load
 from .messages import CliError, fmt, handle_errors
 from .design import build_design
-from .options import model_options, output_options, params_options
+from .options import ConceptCommand, model_options, output_options, params_options
 from .output import prepare_table_and_figure, write_columns, write_figure
 from .progress import progress_option
 
@@ -47,7 +47,7 @@ def frequencies(freq: str | None, freq_range: str | None) -> np.ndarray:
     return frequency_grid(low, high, count)
 
 
-@click.command()
+@click.command(cls=ConceptCommand)
 @params_options
 @model_options
 @load_options
