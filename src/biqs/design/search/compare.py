@@ -6,7 +6,10 @@ objectives, each generation one batch of designs) once per concept of a
 :class:`~biqs.design.config.compare.CompareConfig`, evaluates every metric of
 each concept's best design, and says which concept wins and by how much
 (:attr:`CompareResult.sentence`).  The winner is the best feasible concept in
-the first objective; a concept with no feasible design never wins.
+the first objective; a concept with no feasible design never wins.  A best
+design that sits on a bound of its concept's design space (the optimum may lie
+beyond it), or that has not decayed by ``t_end`` (its ``decay_time`` is NaN), is
+flagged in the summary and the sentence (:attr:`ConceptOutcome.cautions`).
 :func:`best_histories` and :func:`best_frequency_responses` are the responses
 of the best designs (the figures of ``biqs compare``).
 """
@@ -27,6 +30,7 @@ from ...analysis.time.transient import transient_response
 from ...errors import ParameterError
 from ...models.base import Isolator
 from ...models.concept_spec import Concept
+from ...status import Status
 from ..config.compare import CompareConfig, load_compare_config, parse_compare_config
 from ..config.load import LOAD_PARAMETERS
 from ..config.objectives import Constraint, OptimizationConfig
@@ -35,7 +39,26 @@ from ..metrics.catalogue import metric
 from .optimization import OptimizationResult, optimize
 
 __all__ = ["compare", "CompareResult", "ConceptOutcome", "best_histories",
-           "best_frequency_responses"]
+           "best_frequency_responses", "BOUND_FRACTION", "on_bounds"]
+
+#: A best value closer to an end of its range than this fraction of the range is on it
+#: (an optimiser stopped after a few generations lands near a bound, not on it).
+BOUND_FRACTION = 0.01
+
+
+def on_bounds(best: Mapping[str, float], ranges: Mapping[str, tuple[float, float]]
+              ) -> tuple[tuple[str, float, str, tuple[float, float]], ...]:
+    """The free parameters of ``best`` on an end of their range: ``(name, value, "low" or
+    "high", (low, high))`` each, within :data:`BOUND_FRACTION` of the range's width."""
+    out = []
+    for name, (low, high) in ranges.items():
+        if name not in best:
+            continue
+        value, width = float(best[name]), high - low
+        for end, bound in (("low", low), ("high", high)):
+            if abs(value - bound) <= BOUND_FRACTION * width:
+                out.append((name, value, end, (float(low), float(high))))
+    return tuple(out)
 
 
 @dataclass(frozen=True)
@@ -64,6 +87,14 @@ class ConceptOutcome:
         The whole optimisation (history, Pareto front).
     model : Isolator
         The best design's model (one design).
+    status : Status
+        How the best design's computation ended (``NOT_DECAYED``: its response
+        has not decayed by ``t_end``).
+    status_message : str
+        Its failures in words ("" when ok).
+    at_bounds : tuple of (name, value, end, (low, high))
+        Its free parameters on an end of their range (:func:`on_bounds`): the
+        optimum may lie outside the design space.
     """
 
     label: str
@@ -77,13 +108,34 @@ class ConceptOutcome:
     seconds: float
     optimization: OptimizationResult
     model: Isolator
+    status: Status = Status.OK
+    status_message: str = ""
+    at_bounds: tuple[tuple[str, float, str, tuple[float, float]], ...] = ()
+
+    @property
+    def cautions(self) -> tuple[str, ...]:
+        """What to doubt about the best design, in words: each bound it sits on, and a
+        response that has not decayed (empty when neither)."""
+        out = [f"{name} = {value:.4g} on the {end} end of its range [{lo:.4g}, {hi:.4g}] "
+               "(the optimum may lie outside)" for name, value, end, (lo, hi) in self.at_bounds]
+        if self.status == Status.NOT_DECAYED:
+            out.append("its response has not decayed by t_end (decay_time is NaN; "
+                       "a longer t_end would say when it does)")
+        elif self.status != Status.OK:
+            out.append(f"{self.status.label}: {self.status_message}")
+        return tuple(out)
 
     def as_dict(self) -> dict[str, Any]:
         """Plain data (an entry of ``compare.json``)."""
         return {"isolator": self.concept.as_dict(), "parameters": self.parameters,
                 "free": self.free, "metrics": self.metrics, "feasible": self.feasible,
                 "violation": self.violation, "evaluations": self.evaluations,
-                "seconds": self.seconds, "message": self.optimization.message}
+                "seconds": self.seconds, "message": self.optimization.message,
+                "status": self.status.label,
+                "at_bounds": [{"parameter": name, "value": value, "end": end,
+                               "range": list(bounds)}
+                              for name, value, end, bounds in self.at_bounds],
+                "cautions": list(self.cautions)}
 
 
 @dataclass(frozen=True)
@@ -118,6 +170,7 @@ class CompareResult:
                               for name in self._shown())
             state = "feasible" if o.feasible else f"INFEASIBLE (violation {o.violation:.3g})"
             lines.append(f"{label:>18s}: {shown}; {state}; {o.evaluations} designs")
+            lines += [f"{'':>18s}  caution: {c}" for c in o.cautions]
         return "\n".join(lines + [self.sentence])
 
     def _shown(self) -> list[str]:
@@ -191,12 +244,25 @@ def _outcome(label: str, config: OptimizationConfig, result: OptimizationResult
     return ConceptOutcome(label=label, concept=study.concept, parameters=dict(result.parameters),
                           free=dict(result.best), metrics=metrics, feasible=result.feasible,
                           violation=result.violation, evaluations=result.evaluations,
-                          seconds=result.seconds, optimization=result, model=model)
+                          seconds=result.seconds, optimization=result, model=model,
+                          status=Status(int(values["status"][0])),
+                          status_message=str(values["status_message"][0]),
+                          at_bounds=on_bounds(result.best, study.space.ranges))
 
 
 def _sentence(outcomes: dict[str, ConceptOutcome], objectives, constraints
               ) -> tuple[str | None, str]:
-    """The winner and the sentence that says it."""
+    """The winner and the sentence that says it, with the cautions of the concepts it names."""
+    winner, text, named = _verdict(outcomes, objectives, constraints)
+    for o in named:
+        if o.cautions:
+            text += f" Caution, {o.label}'s best design: {'; '.join(o.cautions)}."
+    return winner, text
+
+
+def _verdict(outcomes: dict[str, ConceptOutcome], objectives, constraints
+             ) -> tuple[str | None, str, tuple[ConceptOutcome, ...]]:
+    """The winner, the sentence that says it and the concepts the sentence names."""
     name, sense = objectives[0]
     unit = metric(name).units
     sign = 1.0 if sense == "minimize" else -1.0
@@ -206,7 +272,7 @@ def _sentence(outcomes: dict[str, ConceptOutcome], objectives, constraints
     if not feasible:
         least = min(outcomes.values(), key=lambda o: o.violation)
         return None, (f"No concept meets the constraints ({limits}); the least violating is "
-                      f"{least.label} (violation {least.violation:.3g}).")
+                      f"{least.label} (violation {least.violation:.3g})."), (least,)
     best = feasible[0]
     pareto = " (first objective; the Pareto fronts show the trade-off)" \
         if len(objectives) > 1 else ""
@@ -214,12 +280,12 @@ def _sentence(outcomes: dict[str, ConceptOutcome], objectives, constraints
     if len(feasible) == 1:
         others = [o.label for o in outcomes.values() if o is not best]
         tail = f"; it is the only concept that meets {limits}" if others and limits else ""
-        return best.label, head + tail + "."
+        return best.label, head + tail + ".", (best,)
     second = feasible[1]
     a, b = best.metrics[name], second.metrics[name]
     word = "lower" if sense == "minimize" else "higher"
     by = f"{100 * abs(a - b) / abs(b):.1f} % {word} than" if b != 0 else f"{word} than"
-    return best.label, f"{head}, {by} {second.label} ({b:.4g} {unit})."
+    return best.label, f"{head}, {by} {second.label} ({b:.4g} {unit}).", (best, second)
 
 
 def compare(config: CompareConfig | Mapping[str, Any] | str | Path,

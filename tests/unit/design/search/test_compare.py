@@ -155,3 +155,30 @@ def test_bad_comparisons_are_refused_before_any_work(change, match):
     data = document({"smd": {"ranges": {"k": [20.0, 400.0]}}}) | change
     with pytest.raises(ParameterError, match=match):
         parse_compare_config(data, source="c.toml")
+
+
+def test_a_best_design_on_a_bound_or_not_decayed_is_flagged():
+    """The stroke of an impulse falls as the SMD stiffens: on k in [20, 40] the optimum is k = 40
+    (a brute-force line says so), and a 1 s run of a lightly damped SMD has not decayed."""
+    ks = np.linspace(20.0, 40.0, 21)
+    line = impulse_metrics({"k": ks, "Cd": np.full(ks.size, 0.5)}, isolator="smd",
+                           backend="numpy", impulse=0.6, t_end=1.0, dt=0.01)
+    assert np.argmin(line.values["max_abs_u"]) == ks.size - 1
+    data = document({"smd": {"ranges": {"k": [20.0, 40.0]}, "fixed": {"Cd": 0.5}}},
+                    population=6, generations=6)
+    data["impulse"]["t_end"] = 1.0
+    data["objective"] = {"minimize": ["max_abs_u"]}
+    data["constraints"] = {}
+    result = compare(data, progress=False)
+    o = result.outcomes["smd"]
+    assert [(name, end) for name, _, end, _ in o.at_bounds] == [("k", "high")]
+    r = biqs.impulse_response(o.model, impulse=0.6, t_end=1.0, dt=0.01, progress=False)
+    assert not r.metrics.decayed and o.status == biqs.status.Status.NOT_DECAYED
+    for text in (result.sentence, result.summary()):
+        assert "on the high end of its range [20, 40]" in text
+        assert "not decayed by t_end" in text
+    assert compare_json_cautions(o) == list(o.cautions) and len(o.cautions) == 2
+
+
+def compare_json_cautions(outcome):
+    return outcome.as_dict()["cautions"]
