@@ -3,6 +3,9 @@
 For another concept than the BIQS (``--isolator``): its parameters, the linear
 stiffness and damping at rest, the natural frequencies of the linearisation
 (Eq. 21) and its valid range of ``u``.
+
+``--json`` prints standard JSON: an unbounded end of the valid range (a
+concept without a stroke limit, such as the SMD or a polynomial) is ``null``.
 """
 
 from __future__ import annotations
@@ -22,6 +25,16 @@ from .options import params_options
 __all__ = ["info"]
 
 
+def _ends(lo: float, hi: float) -> list[float | None]:
+    """The valid range of ``u`` for JSON: a finite end as a number, an unbounded one as None."""
+    return [float(x) if math.isfinite(x) else None for x in (lo, hi)]
+
+
+def _echo_json(data: dict[str, Any]) -> None:
+    """``data`` as standard JSON (``allow_nan=False``: no ``Infinity`` or ``NaN``)."""
+    click.echo(json.dumps(data, indent=2, allow_nan=False))
+
+
 def _concept_info(design, as_json: bool) -> None:
     """``biqs info`` of a concept other than the BIQS."""
     model = design.model
@@ -29,9 +42,9 @@ def _concept_info(design, as_json: bool) -> None:
     lo, hi = model.bounds()
     data = {"isolator": design.isolator, "params": design.as_dict(),
             "linear_stiffness": float(model.linear_stiffness),
-            "natural_frequencies": [om1, om2], "u_range": [lo, hi]}
+            "natural_frequencies": [om1, om2], "u_range": _ends(lo, hi)}
     if as_json:
-        click.echo(json.dumps(data, indent=2))
+        _echo_json(data)
         return
     click.echo(f"{design.isolator} design: " + ", ".join(f"{k}={fmt(v)}"
                                                         for k, v in data["params"].items()))
@@ -45,7 +58,8 @@ def _concept_info(design, as_json: bool) -> None:
 @click.option("--isolator", type=click.Choice(list(CONCEPTS)), default=None,
               help="The isolator concept (its parameters are the PARAMS flags); the BIQS by "
                    "default.")
-@click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+@click.option("--json", "as_json", is_flag=True,
+              help="Print JSON (an unbounded end of the valid range of u is null).")
 @handle_errors
 def info(config: str | None, isolator: str | None, as_json: bool, **flags: Any) -> None:
     """Taylor coefficients, natural frequencies and the valid range of u."""
@@ -63,11 +77,11 @@ def info(config: str | None, isolator: str | None, as_json: bool, **flags: Any) 
         "alpha4_exact": float(true_alpha4(p.n, p.theta0, p.l, p.k)),
         "natural_frequencies": [om1, om2],
         "natural_frequencies_hz": [om1 / (2 * math.pi), om2 / (2 * math.pi)],
-        "u_range": [float(iso.u_min), float(iso.u_max)],
+        "u_range": _ends(iso.u_min, iso.u_max),
         "smd_equivalent": {"k": float(iso.alphas[0]), "Cd": float(iso.gammas[0])},
     }
     if as_json:
-        click.echo(json.dumps(data, indent=2))
+        _echo_json(data)
         return
     click.echo("BIQS design: " + ", ".join(f"{k}={fmt(v)}" for k, v in p.as_dict().items())
                + f" (theta0 = {fmt(p.theta0_deg)} deg)")

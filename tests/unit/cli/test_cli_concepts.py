@@ -145,3 +145,22 @@ def test_a_study_of_another_concept_is_shown_by_its_own_parameters(tmp_path, cap
     assert set(best[0]) >= {"kv", "ko", "L0", "a", "Cd"} and "n" not in best[0]
     code, out, _ = run(["study", "show", store, "--best", "max_abs_a2"], capsys)
     assert code == 0 and out.splitlines()[0].endswith("designs (grid), qzs")
+
+
+def _strict(text: str):
+    """``json.loads`` that refuses the non-standard constants Infinity, -Infinity and NaN."""
+    def refuse(name: str):
+        raise ValueError(f"{name} is not JSON")
+    return json.loads(text, parse_constant=refuse)
+
+
+@pytest.mark.parametrize("args", [["--isolator", "smd"], ["--isolator", "polynomial"],
+                                  ["--isolator", "qzs", "--u-range", "-0.05:0.05"], []])
+def test_info_json_is_standard_json_with_null_for_an_unbounded_end(args, capsys):
+    code, out, err = run(["info", "--json", *args], capsys)
+    assert code == 0, err
+    lo, hi = _strict(out)["u_range"]
+    if args[:2] in (["--isolator", "smd"], ["--isolator", "polynomial"]):
+        assert (lo, hi) == (None, None)
+    else:
+        assert lo < 0 < hi
