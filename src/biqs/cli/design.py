@@ -228,9 +228,8 @@ def build_design(config: str | None, isolator: str | None, form: str | None,
         Params().replace(**fields)
     try:
         batch = concept.build(table)
-    except ParameterError as exc:
-        raise CliError(f"{exc}; its parameters are {_describe(concept, keys)}"
-                       if str(exc).startswith("unknown parameter") else str(exc)) from None
+    except ParameterError as exc:           # its words name the concept's parameters
+        raise CliError(str(exc)) from None
     if batch.model is None:
         raise CliError(str(batch.message[0]))
     values_out = {k: float(v[0]) for k, v in batch.table.items()}

@@ -263,15 +263,20 @@ def _checked_values(parameters: tuple[Parameter, ...],
                     ) -> tuple[dict[str, np.ndarray], np.ndarray]:
     """Every parameter's values (B,) in its own units (defaults filled in, aliases converted),
     and per design the message of its first value outside its domain ("" if none)."""
+    missing = [p.name for p in parameters if p.name not in given and p.default is None]
+    if len(missing) == 1:
+        raise ParameterError(f"parameter {missing[0]} of isolator {name!r} has no default: "
+                             "give its value", field=missing[0])
+    if missing:
+        raise ParameterError(f"parameters {', '.join(missing)} of isolator {name!r} have no "
+                             "default: give their values", field=missing[0],
+                             limit=tuple(missing))
     values: dict[str, np.ndarray] = {}
     message = np.full(size, "", dtype=object)
     for parameter in parameters:
         if parameter.name in given:
             column, alias = given[parameter.name]
             column = np.broadcast_to(column, (size,))
-        elif parameter.default is None:
-            raise ParameterError(f"parameter {parameter.name} of isolator {name!r} has no "
-                                 "default: give its value", field=parameter.name)
         else:
             column, alias = np.full(size, parameter.default), None
         domain, key = (alias.domain, alias.name) if alias else (parameter.domain, parameter.name)

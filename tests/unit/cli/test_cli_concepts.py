@@ -164,3 +164,15 @@ def test_info_json_is_standard_json_with_null_for_an_unbounded_end(args, capsys)
         assert (lo, hi) == (None, None)
     else:
         assert lo < 0 < hi
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--isolator", "polynomial", "--param", "BAD=1"],
+     "unknown parameter 'BAD' of isolator 'polynomial'; its parameters are m1, m2, kb, inerter"),
+    (["--isolator", "custom", "--force-law", "k*u + k3*u**3 + c*du"],
+     "parameters c, k, k3 of isolator 'custom' have no default"),
+])
+def test_a_parameter_error_says_each_thing_once(args, words, capsys):
+    code, out, err = run(["impulse", *args], capsys)
+    assert code == 2 and err.startswith("biqs: error: ") and err.count("\n") == 1
+    assert words in err and err.count("its parameters are") <= 1

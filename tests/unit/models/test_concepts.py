@@ -173,6 +173,9 @@ def test_custom_parameters_come_from_the_expression():
     assert batch.model.batch_shape == (2,) and batch.model.u_max.tolist() == [0.1, 0.1]
     with pytest.raises(ParameterError, match="parameter k of isolator 'custom' has no default"):
         build_models("custom", {"c": 1.0}, force="k*u + c*du")
+    with pytest.raises(ParameterError, match="parameters c, k, k3 of isolator 'custom' have no "
+                                             "default: give their values"):
+        build_models("custom", {}, force="k*u + k3*u**3 + c*du")
     with pytest.raises(ParameterError, match="needs its force law"):
         build_models("custom", {"k": 1.0})
     with pytest.raises(ParameterError, match="function 'gamma' is not allowed"):
