@@ -212,6 +212,10 @@ def build_design(config: str | None, isolator: str | None, form: str | None,
         raise CliError(f"unknown key(s) {', '.join(unknown)} in config file {config}; known "
                        f"keys: {', '.join(CONCEPT_KEYS)}, {', '.join(by_dest.values())}")
     table = {by_dest[key.lower()]: value for key, value in values.items()}
+    overridden = {by_dest.get(k.lower(), k) for k in given_flags} | _names(concept,
+                                                                          set(_extra(extra)))
+    _check_file_values(concept, keys, {k: v for k, v in table.items() if k not in overridden},
+                       config)
     for key, value in given_flags.items():
         if key.lower() not in by_dest:
             raise CliError(f"--{key.replace('_', '-')} is not a parameter of isolator {name}; "
@@ -240,6 +244,29 @@ def _number(key: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise CliError(f"{key} must be a finite number, got {value!r}")
     return float(value)
+
+
+def _check_file_values(concept: Concept, keys: set[str], table: dict[str, Any],
+                       config: str | None) -> None:
+    """Each parameter value the design file gives a number within its domain, or one line
+    naming the file, the parameter, its value and its limit."""
+    domains = {}
+    for parameter in concept.parameters(tuple(keys)):
+        domains[parameter.name] = parameter.domain
+        domains.update({a.name: a.domain for a in parameter.aliases})
+    for name, value in table.items():
+        domain = domains.get(name)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                not math.isfinite(value):
+            words = domain.describe(name) if domain is not None else ""
+            within = f" ({words})" if words and not words.endswith("number") else ""
+            raise CliError(f"{name} in config file {config} must be a finite number{within}, "
+                           f"got {value!r}")
+        if domain is not None and not bool(domain.contains(float(value))):
+            message = domain.message(name, float(value))
+            where = f"{name} in config file {config}"
+            raise CliError(where + message[len(name):] if message.startswith(name + " ")
+                           else f"config file {config}: {message}")
 
 
 def _names(concept: Concept, keys: set[str]) -> set[str]:

@@ -83,7 +83,8 @@ def test_unknown_config_key(tmp_path, capsys):
     assert code == 2 and "unknown key(s) layers" in err and err.count("\n") == 1
     cfg.write_text("n = 'three'\n")
     code, _, err = run(["info", "--config", str(cfg)], capsys)
-    assert code == 2 and "n must be a positive integer" in err
+    assert code == 2 and f"n in config file {cfg} must be a finite number (n integer >= 1), " \
+        "got 'three'" in err
 
 
 def test_help_and_version(capsys):

@@ -63,3 +63,27 @@ def test_binary_config_error_names_the_file(tmp_path, capsys):
     code, _, err = run(["info", "--config", str(cfg)], capsys)
     assert code == 2 and err.count("\n") == 1
     assert f"config file {cfg} is not TOML text" in err
+
+
+@pytest.mark.parametrize("text, words", [
+    ('k = "abc"\n', "k in config file {} must be a finite number (k > 0), got 'abc'"),
+    ('isolator = "smd"\nk = "abc"\n', "k in config file {} must be a finite number (k > 0), got 'abc'"),
+    ('isolator = "polynomial"\nk3 = "abc"\n', "k3 in config file {} must be a finite number, got 'abc'"),
+    ('k = -1.0\n', "k in config file {} must be > 0, got -1.0"),
+    ('isolator = "smd"\nk = -1.0\n', "k in config file {} must be > 0, got -1.0"),
+    ('theta0_deg = 95\n', "theta0_deg in config file {} must satisfy 0 < theta0_deg < 90"),
+    ('n = 2.5\n', "n in config file {} must be a positive integer, got 2.5"),
+])
+def test_a_bad_value_in_a_design_file_names_the_file(text, words, tmp_path, capsys):
+    cfg = tmp_path / "design.toml"
+    cfg.write_text(text)
+    code, out, err = run(["impulse", "--config", str(cfg), "--t-end", "1"], capsys)
+    assert code == 2 and err.startswith("biqs: error: ") and err.count("\n") == 1
+    assert words.format(cfg) in err
+
+
+def test_a_flag_overrides_a_bad_value_of_the_design_file(tmp_path, capsys):
+    cfg = tmp_path / "design.toml"
+    cfg.write_text('k = -1.0\n')
+    code, out, err = run(["info", "--config", str(cfg), "--k", "1200"], capsys)
+    assert code == 0, err
