@@ -33,7 +33,7 @@ from .messages import CliError
 LOAD_TABLE_NAMES = ("impulse", "load")
 
 __all__ = ["LOAD_TABLE_NAMES", "read_toml", "CliDesign", "CONCEPT_FLAGS", "concept_options",
-           "read_design_file", "build_design", "design_toml"]
+           "read_design_file", "build_design", "design_toml", "DEGREE_DIGITS"]
 
 #: The flags of the concepts' declared parameters that the BIQS flags do not already give.
 CONCEPT_FLAGS = {"kv": "spring along the line of motion kv (N/m), qzs",
@@ -287,11 +287,19 @@ def _describe(concept: Concept, keys: set[str]) -> str:
     return " ".join(_flag(n) for n in _all_names(concept, keys) if n != "theta0")
 
 
+#: Significant digits of an angle written in degrees (the radian-to-degree rounding, about
+#: 1e-15, is below them; no measurement resolves an angle to 1e-12).
+DEGREE_DIGITS = 12
+
+
 def design_toml(concept: Concept, values: dict[str, float], comments: tuple[str, ...] = ()
                 ) -> str:
     """A design file (``--config``) of one design: the concept's keys and its parameters.
 
-    The BIQS angle is written as ``theta0_deg`` (degrees), whole numbers as integers.
+    The BIQS angle is written as ``theta0_deg`` (degrees) in :data:`DEGREE_DIGITS`
+    significant digits (so that 30 degrees, stored in radians, reads back as
+    ``30.0``, not ``29.999999999999996``), whole numbers as integers, every other
+    value as its shortest round-trip form.
     """
     lines = [f"# {c}" for c in comments]
     lines.append(f"isolator = {concept.isolator!r}".replace("'", '"'))
@@ -302,7 +310,7 @@ def design_toml(concept: Concept, values: dict[str, float], comments: tuple[str,
     whole = {p.name for p in concept.parameters(tuple(values)) if p.integer}
     for key, value in values.items():
         if key == "theta0" and concept.isolator in ("biqs", "smd") and "n" in values:
-            lines.append(f"theta0_deg = {math.degrees(value)!r}")
+            lines.append(f"theta0_deg = {float(f'{math.degrees(value):.{DEGREE_DIGITS}g}')!r}")
         elif key in whole:
             lines.append(f"{key} = {int(value)}")
         else:

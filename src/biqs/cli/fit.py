@@ -38,8 +38,7 @@ from ..models.loads import MASSES
 from .messages import CliError, handle_errors
 from ..models.concept_spec import Concept
 from .design import build_design, design_toml
-from .options import PARAM_KEYS, model_options, overwrite_option, \
-    params_options
+from .options import model_options, overwrite_option, params_options
 from .output import _replacing, prepare_folder, prepare_output, write_figure
 
 __all__ = ["fit", "fitted_toml", "OUTPUTS"]
@@ -131,30 +130,21 @@ def _read_records(paths: tuple[str, ...], impulse: str | None, force_csv: tuple[
 
 
 def fitted_toml(result: FitResult) -> str:
-    """The fitted design as a ``--config`` file.
+    """The fitted design as a ``--config`` file: the concept's design file.
 
-    A BIQS is written in the keys of :data:`~biqs.cli.options.PARAM_KEYS` (the
-    file every command reads); another concept as ``isolator = "..."`` and its own
-    parameters (the design-file form of the concepts).
+    :func:`~biqs.cli.design.design_toml` of the fitted concept (``isolator``, the
+    BIQS's ``form``, a stroke or a custom force) and every parameter of the fitted
+    design, under comments giving each estimate with its standard error and 95 %
+    interval; every command's ``--config`` reads it back.
     """
-    design = result.design()
-    lines = [f"# biqs fit: {result.concept} fitted to "
+    lines = [f"biqs fit: {result.concept} fitted to "
              f"{', '.join(r.name for r in result.records)} ({result.status.label})"]
     for p in result.parameters.values():
-        lines.append(f"# {p.name} = {p.value:.6g} +- {p.std:.3g} {p.units} (95 % "
+        lines.append(f"{p.name} = {p.value:.6g} +- {p.std:.3g} {p.units} (95 % "
                      f"[{p.ci95[0]:.6g}, {p.ci95[1]:.6g}])")
-    if result.concept == "biqs":
-        form = result.options.get("form", "exact")
-        lines.append(f"# form {form}: biqs impulse --config fitted.toml --form {form}")
-        fields = {v: k for k, v in PARAM_KEYS.items()}
-        for name in ("m1", "m2", "k", "n", "theta0", "l", "c", "Cd", "kb"):
-            key = fields[name]
-            value = design["theta0_deg" if name == "theta0" else name]
-            lines.append(f"{key} = {int(value)}" if key == "n" else f"{key} = {float(value)!r}")
-        return "\n".join(lines) + "\n"
     concept = Concept(result.concept, **{k: v for k, v in result.options.items()
-                                         if k in ("force", "u_range", "equivalent")})
-    return design_toml(concept, dict(result.values), tuple(line[2:] for line in lines))
+                                         if k in ("form", "force", "u_range", "equivalent")})
+    return design_toml(concept, dict(result.values), tuple(lines))
 
 
 def _write_residuals(path: Path, result: FitResult) -> None:

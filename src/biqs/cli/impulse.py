@@ -135,7 +135,7 @@ def impulse(config: str | None, isolator: str | None, form: str | None, impulse:
             progress: bool | None, **flags: Any) -> None:
     """Response to an impulse or a finite load on the capture mechanism (Section 4.6).
 
-    Accelerations are reported in m/s² and in mg; the metrics are taken from the
+    Accelerations are reported in m/s2 and in mg; the metrics are taken from the
     load's onset (the drift line through its centroid), decay_time counted from it.
     """
     csv_out, plot_out = prepare_table_and_figure(csv_path, plot_path, overwrite, as_json)

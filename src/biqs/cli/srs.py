@@ -60,7 +60,7 @@ def frequencies(freq: str | None, freq_range: str | None) -> np.ndarray:
               help="LO:HI:N, N log-spaced frequencies in Hz.  [default: 0.1:20:100]")
 @click.option("--signs", is_flag=True, help="Also the positive and negative spectra.")
 @click.option("--compare-smd", is_flag=True, help="Also the equivalent SMD, and the ratio.")
-@output_options("Print the spectrum as JSON (frequency_hz, srs in m/s², srs_mg, ...).",
+@output_options("Print the spectrum as JSON (frequency_hz, srs in m/s2, srs_mg, ...).",
                 "Write the spectrum.", "Write a PNG of the SRS (log-log) and the ratio.")
 @progress_option
 @handle_errors
@@ -115,8 +115,8 @@ def srs(config: str | None, isolator: str, form: str | None, impulse: float,
         return
     if to_stdout:
         return      # standard output carries the CSV only
-    header = f"{'f (Hz)':>12s} {'SRS (m/s^2)':>14s} {'SRS (mg)':>12s}"
-    click.echo(header + (f" {'SMD (m/s^2)':>14s} {'ratio':>8s}" if compare_smd else ""))
+    header = f"{'f (Hz)':>12s} {'SRS (m/s2)':>14s} {'SRS (mg)':>12s}"
+    click.echo(header + (f" {'SMD (m/s2)':>14s} {'ratio':>8s}" if compare_smd else ""))
     for i, fi in enumerate(main.frequency_hz):
         line = f"{fmt(fi):>12s} {fmt(main.srs[i]):>14s} {fmt(main.srs_mg[i]):>12s}"
         if compare_smd:

@@ -1,7 +1,7 @@
 """Measured records: time histories after a load and stepped-sine frequency responses.
 
 A :class:`TimeRecord` holds sample times ``t`` (any rate, uniform or not) and
-any of the channels ``a1, a2`` (m/s²), ``y1, y2, u`` (m) of the two-mass system
+any of the channels ``a1, a2`` (m/s2), ``y1, y2, u`` (m) of the two-mass system
 (``u = y1 - y2``), with its load: an ideal impulse ``I`` on ``m1`` (or ``m2``)
 at the trigger time (``t = 0`` by default; samples before it are a pre-trigger
 lead-in, the isolator at rest), or a measured force ``F(t)`` on the record's own
@@ -34,6 +34,7 @@ from numpy.typing import ArrayLike
 
 from ..errors import RecordError
 from ..models.loads import MASSES, ForceHistory
+from ..quantities import SERIES
 
 __all__ = ["TimeRecord", "FrequencyRecord", "Record", "TIME_CHANNELS",
            "FREQUENCY_CHANNELS", "CHANNEL_UNITS", "DIRECTIONS"]
@@ -43,9 +44,8 @@ TIME_CHANNELS = ("a1", "a2", "y1", "y2", "u")
 #: The measured outputs a frequency record may hold.
 FREQUENCY_CHANNELS = ("amplitude_y1", "amplitude_y2", "transmissibility")
 #: Units of every column.
-CHANNEL_UNITS = {"t": "s", "a1": "m/s^2", "a2": "m/s^2", "y1": "m", "y2": "m", "u": "m",
-                 "F": "N", "omega": "rad/s", "amplitude_y1": "m", "amplitude_y2": "m",
-                 "transmissibility": "1"}
+CHANNEL_UNITS = {name: SERIES[name].units for name in ("t", *TIME_CHANNELS, "omega",
+                                                        *FREQUENCY_CHANNELS)} | {"F": "N"}
 #: Sweep directions of a frequency record.
 DIRECTIONS = ("up", "down")
 

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import json
+import math
+import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from biqs.cli.design import build_design
 from tests.unit.cli.test_cli import run
 from tests.unit.identify.synthetic import biqs_force, impulse_history
 
@@ -41,6 +44,16 @@ def test_fit_writes_its_files_and_the_fitted_design_runs(record, tmp_path, capsy
     assert rows[0] == "record,channel,x,measured,model,residual,weighted"
     assert len(rows) == 1 + 2 * 1013
     assert "k " in out and "wrote" in out
+    assert "m/s2 (smoother)" in out                     # the units of biqs.quantities
+    fitted = tomllib.loads((tmp_path / "res" / "fitted.toml").read_text())
+    assert fitted["isolator"] == "biqs" and fitted["form"] == "exact"
+    assert fitted["theta0_deg"] == 30.0                 # the start's angle (fixed), not 29.99..
+    back = build_design(str(tmp_path / "res" / "fitted.toml"), None, None)
+    design = document["design"]
+    assert back.isolator == "biqs" and back.values["k"] == k["value"]
+    assert back.values["theta0"] == pytest.approx(math.radians(design["theta0_deg"]), rel=1e-15)
+    assert {n: back.values[n] for n in design if n not in ("isolator", "form", "theta0_deg")} \
+        == {n: v for n, v in design.items() if n not in ("isolator", "form", "theta0_deg")}
     code, out, err = run(["impulse", "--config", "res/fitted.toml", "--t-end", "2"], capsys)
     assert code == 0, err
     code, again, _ = run(["impulse", "--k", repr(k["value"]), "--t-end", "2"], capsys)
