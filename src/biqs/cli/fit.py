@@ -33,12 +33,13 @@ import click
 
 from ..identify import FitResult, TimeRecord, fit as fit_records, read_record, restoring_force
 from ..identify.estimate import MULTISTART, STARTS
-from ..identify.records import DIRECTIONS, Record
+from ..identify.records import DIRECTIONS, FREQUENCY_CHANNELS, TIME_CHANNELS, Record
 from ..models.loads import MASSES
 from .messages import CliError, handle_errors
 from ..models.concept_spec import Concept
 from .design import build_design, design_toml
 from .options import model_options, overwrite_option, params_options
+from .progress import progress_option
 from .output import _replacing, prepare_folder, prepare_output, write_figure
 
 __all__ = ["fit", "fitted_toml", "OUTPUTS"]
@@ -89,10 +90,23 @@ def _per_record(values: list | None, count: int, option: str) -> list:
     return values
 
 
+def _check_noise(noise: dict[str, float], paths: tuple[str, ...],
+                 headers: list[list[str]]) -> None:
+    """Every ``--noise`` channel is a channel of some record, or one line naming the channels
+    the records hold."""
+    held = [[c for c in header if c in TIME_CHANNELS + FREQUENCY_CHANNELS] for header in headers]
+    for name, sigma in noise.items():
+        if not any(name in channels for channels in held):
+            where = "; ".join(f"{path}: {', '.join(channels) or 'none'}"
+                              for path, channels in zip(paths, held))
+            raise CliError(f"--noise {name}={sigma:g}: no record has a channel {name} (the "
+                           f"channels of the record{'s' if len(paths) > 1 else ''}: {where})")
+
+
 def _read_records(paths: tuple[str, ...], impulse: str | None, force_csv: tuple[str, ...],
                   force: str | None, on: str, trigger: float, direction: str | None,
                   noise: dict[str, float]) -> list[Record]:
-    kinds = []
+    kinds, headers = [], []
     for path in paths:
         try:
             with open(path, encoding="utf-8") as fh:
@@ -102,7 +116,9 @@ def _read_records(paths: tuple[str, ...], impulse: str | None, force_csv: tuple[
             raise CliError(f"cannot read record {path}: {exc.strerror}") from None
         except UnicodeDecodeError:
             raise CliError(f"record {path} is not UTF-8 text") from None
-        kinds.append("frequency" if first.split(",")[0].strip() == "omega" else "time")
+        headers.append([c.strip() for c in first.split(",")])
+        kinds.append("frequency" if headers[-1][0] == "omega" else "time")
+    _check_noise(noise, paths, headers)
     times = [i for i, k in enumerate(kinds) if k == "time"]
     if force is not None and len(times) == len(paths):
         raise CliError("--force A is the amplitude of a frequency record; these are time records "
@@ -114,17 +130,15 @@ def _read_records(paths: tuple[str, ...], impulse: str | None, force_csv: tuple[
     files = _per_record(list(force_csv) or None, len(times), "--force-csv")
     forces = _per_record(_numbers(force, "--force"), len(paths) - len(times), "--force")
     records, t_index, f_index = [], 0, 0
-    for path, kind in zip(paths, kinds):
+    for path, kind, header in zip(paths, kinds, headers):
         if kind == "time":
             options = {"impulse": impulses[t_index], "force_csv": files[t_index]}
             t_index += 1
         else:
             options = {"force": forces[f_index]}
             f_index += 1
-        header = Path(path).read_text(encoding="utf-8").split("\n", 1)[0]
-        columns = {c.strip() for c in header.split(",")}
         records.append(read_record(path, on=on, trigger=trigger, direction=direction,
-                                   noise={k: v for k, v in noise.items() if k in columns},
+                                   noise={k: v for k, v in noise.items() if k in header},
                                    **options))
     return records
 
@@ -188,12 +202,13 @@ def _write_residuals(path: Path, result: FitResult) -> None:
               help="Folder of fit.json, fitted.toml, residuals.csv, fit.png, rfs.png.")
 @click.option("--json", "as_json", is_flag=True, help="Print fit.json instead of the summary.")
 @overwrite_option
+@progress_option
 @handle_errors
 def fit(records: tuple[str, ...], free: str, config: str | None, isolator: str | None,
         form: str | None, impulse: str | None, force_csv: tuple[str, ...], force: str | None,
         on: str, trigger: float, direction: str | None, bounds: tuple[str, ...],
         noise: tuple[str, ...], multistart: int, starts: int, seed: int, bootstrap: int,
-        out: str, as_json: bool, overwrite: bool, **flags: Any) -> None:
+        out: str, as_json: bool, overwrite: bool, progress: bool | None, **flags: Any) -> None:
     """Identify an isolator's parameters from measured records (least squares)."""
     for name, value in (("--multistart", multistart), ("--starts", starts),
                         ("--bootstrap", bootstrap)):
@@ -209,7 +224,7 @@ def fit(records: tuple[str, ...], free: str, config: str | None, isolator: str |
     outputs = {name: prepare_output(str(folder / name), f"--out {name}", overwrite)
                for name in OUTPUTS}
     result = fit_records(model, loaded, names, _bounds(bounds) or None, multistart=multistart,
-                         starts=starts, seed=seed, bootstrap=bootstrap)
+                         starts=starts, seed=seed, bootstrap=bootstrap, progress=progress)
     document = result.as_dict()
     with _replacing(outputs["fit.json"].path) as target:
         target.write_text(json.dumps(document, indent=2) + "\n")

@@ -29,6 +29,7 @@ from scipy.stats import qmc
 
 from ..errors import ParameterError, RecordError
 from ..models.base import Isolator
+from ..solvers.progress import Progress
 from ..status import Status
 from .design import DesignTable, default_bounds
 from .evaluate import Evaluator
@@ -108,6 +109,21 @@ def _channels(records: Sequence[Record]) -> tuple[Channel, ...]:
     return tuple(out)
 
 
+def _stop_words(status: int, tol: float, max_evaluations: int) -> str:
+    """Why a local search stopped, in biqs's words (from the status of
+    :func:`scipy.optimize.least_squares`)."""
+    if status == 0:
+        return (f"the local search stopped at its limit of {max_evaluations} residual "
+                "evaluations before converging")
+    if status < 0:
+        return "the local search could not start (improper input)"
+    return {1: f"converged: the gradient of the cost fell below {tol:g}",
+            2: f"converged: the cost changed by less than {tol:g} (relative) in a step",
+            3: f"converged: the parameters moved by less than {tol:g} (relative) in a step",
+            }.get(status, f"converged: the cost and the parameters changed by less than "
+                          f"{tol:g} (relative) in a step")
+
+
 def _local(problem: Problem, z0: np.ndarray, tol: float, max_evaluations: int):
     z0 = np.clip(z0, 1e-9, 1.0 - 1e-9)
     with warnings.catch_warnings():
@@ -149,7 +165,7 @@ def fit(model: Isolator, records: Record | Sequence[Record], free: Sequence[str]
         bounds: Mapping[str, tuple[float, float]] | None = None, *,
         multistart: int = MULTISTART, starts: int = STARTS, seed: int = 0,
         bootstrap: int = 0, dt: float | None = None, tol: float = 1e-8,
-        max_evaluations: int = 100) -> FitResult:
+        max_evaluations: int = 100, progress: bool | None = None) -> FitResult:
     """Fit the free parameters of an isolator to measured records.
 
     Parameters
@@ -184,6 +200,10 @@ def fit(model: Isolator, records: Record | Sequence[Record], free: Sequence[str]
         ``ftol``, ``xtol`` and ``gtol`` of the local search.
     max_evaluations : int
         Residual evaluations per local search.
+    progress : bool or None
+        A bar of the designs evaluated on stderr: True always, False never, None
+        on a terminal once the fit has run for a few seconds
+        (:class:`~biqs.solvers.progress.Progress`).
 
     Returns
     -------
@@ -210,11 +230,20 @@ def fit(model: Isolator, records: Record | Sequence[Record], free: Sequence[str]
         raise RecordError(f"the records hold {total} samples, not more than the {len(names)} "
                           f"free parameters ({', '.join(names)}): nothing is left to estimate "
                           "the noise", field="samples", value=total, limit=len(names))
+    with Progress(progress, None, 0.0, desc="fit", unit="design") as bar:
+        return _fit(table, names, records, lo, hi, multistart, starts, seed, bootstrap, dt,
+                    tol, max_evaluations, bar)
+
+
+def _fit(table: DesignTable, names: tuple[str, ...], records: tuple, lo: np.ndarray,
+         hi: np.ndarray, multistart: int, starts: int, seed: int, bootstrap: int,
+         dt: float | None, tol: float, max_evaluations: int, bar: Progress) -> FitResult:
+    """:func:`fit` of checked input, its evaluations counted on ``bar``."""
     theta0 = np.array([table.values[n] for n in names])
     corners = lo + (hi - lo) * np.array([[(i >> j) & 1 for j in range(len(names))]
                                          for i in range(2 ** min(len(names), 6))])
     evaluator = Evaluator.build(table, names, records, theta0, corners, dt)
-    problem = Problem(evaluator, _channels(records), lo, hi)
+    problem = Problem(evaluator, _channels(records), lo, hi, bar=bar)
     runs, screened = _search(problem, problem.unit(theta0), multistart, starts, seed, tol,
                              max_evaluations)
     best = runs[0]
@@ -307,13 +336,14 @@ def _result(problem: Problem, table: DesignTable, names: tuple[str, ...], record
     status = Status.OK if best.status > 0 else Status.NOT_CONVERGED
     fits = tuple(LocalFit(start=problem.theta(np.asarray(getattr(run, "x0", run.x))),
                           end=problem.theta(run.x), cost=float(run.cost), iterations=int(run.nfev),
-                          message=str(run.message)) for run in runs)
+                          message=_stop_words(run.status, tol, max_evaluations))
+                 for run in runs)
     model = problem.evaluator.model(theta)
     return FitResult(
         concept=table.concept, options=dict(table.options), free=names, parameters=estimates,
         values=table.with_values(names, theta), correlation=cov.correlation,
         covariance=cov.matrix, condition=cov.condition, residual_rms=math.sqrt(chi2 / N),
         chi2=chi2, samples=N, dof=cov.dof, aic=N * level + 2 * p, bic=N * level + p * math.log(N),
-        status=status, message=str(best.message), warnings=tuple(notes + warn), model=model,
+        status=status, message=_stop_words(best.status, tol, max_evaluations), warnings=tuple(notes + warn), model=model,
         records=records, channels=problem.channels, predictions=tuple(problem.predictions(best.x)),
         fits=fits, screened=screened, evaluations=problem.evaluations, bootstrap=replicas)

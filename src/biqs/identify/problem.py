@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..solvers.progress import Progress
 from .evaluate import Evaluator
 
 __all__ = ["Channel", "Problem", "FAILED_RESIDUAL", "STEP"]
@@ -75,6 +76,8 @@ class Problem:
         Added to every residual (a bootstrap replica's data).
     evaluations : int
         Designs evaluated so far.
+    bar : Progress or None
+        Advanced by the designs of each evaluation (:class:`biqs.solvers.progress.Progress`).
     """
 
     evaluator: Evaluator
@@ -83,6 +86,7 @@ class Problem:
     hi: np.ndarray
     offset: np.ndarray | None = None
     evaluations: int = 0
+    bar: Progress | None = field(default=None, repr=False)
     _cache: dict = field(default_factory=dict, repr=False)
 
     @property
@@ -112,6 +116,8 @@ class Problem:
         z = np.atleast_2d(z)
         predictions, ok = self.evaluator.predict(self.theta(z))
         self.evaluations += z.shape[0]
+        if self.bar is not None:
+            self.bar.advance(z.shape[0])
         R = np.empty((z.shape[0], self.size))
         for c, where in zip(self.channels, self.slices):
             R[:, where] = (predictions[c.record][c.name] - c.data) / c.sigma

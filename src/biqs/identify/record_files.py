@@ -47,6 +47,13 @@ def _read_table(path: str | Path) -> tuple[list[str], list[list[float]]]:
         raise _fail(name, "the file is empty (a header row t,... or omega,... is expected)",
                     field="header")
     header = [cell.strip() for cell in rows[0]]
+    if "t" not in header and "omega" not in header:
+        toml = len(header) == 1 and "=" in header[0]
+        raise _fail(name, ("it looks like a TOML design file, not a record: " if toml else
+                           f"the header {','.join(header)!r} names neither t nor omega: ")
+                    + "a record is a CSV file whose header row names its columns, t and its "
+                    "channels (a time record, e.g. t,a1,u) or omega and its channels (a "
+                    "frequency record, e.g. omega,amplitude_y2)", field="header", value=header)
     if len(set(header)) != len(header):
         raise _fail(name, f"a column appears twice in the header {','.join(header)}",
                     field="header", value=header)
@@ -103,13 +110,7 @@ def read_record(path: str | Path, *, impulse: float | None = None,
     header, rows = _read_table(path)
     data = np.array(rows, dtype=float).reshape(len(rows), len(header))
     columns = {column: data[:, i] for i, column in enumerate(header)}
-    if "t" in columns:
-        known = ("t", *TIME_CHANNELS, "F")
-    elif "omega" in columns:
-        known = ("omega", *FREQUENCY_CHANNELS)
-    else:
-        raise _fail(name, f"the first column names neither t (a time record) nor omega (a "
-                    f"frequency record): {','.join(header)}", field="header", value=header)
+    known = ("t", *TIME_CHANNELS, "F") if "t" in columns else ("omega", *FREQUENCY_CHANNELS)
     unknown = [c for c in header if c not in known]
     if unknown:
         raise _fail(name, f"unknown column(s) {', '.join(unknown)}; a {known[0]} record has "

@@ -68,6 +68,8 @@ class LocalFit:
     iterations : int
         Residual evaluations of :func:`scipy.optimize.least_squares`.
     message : str
+        Why it stopped, in biqs's words (e.g. ``"converged: the cost changed by
+        less than 1e-08 (relative) in a step"``).
     """
 
     start: np.ndarray
@@ -106,6 +108,7 @@ class FitResult:
     status : Status
         ``OK`` or ``NOT_CONVERGED`` (the local search did not converge).
     message : str
+        Why the best local search stopped (:attr:`LocalFit.message`).
     warnings : tuple of str
         Identifiability, estimates on a bound, a changed HB order.
     model : Isolator

@@ -44,6 +44,7 @@ def test_fit_writes_its_files_and_the_fitted_design_runs(record, tmp_path, capsy
     assert rows[0] == "record,channel,x,measured,model,residual,weighted"
     assert len(rows) == 1 + 2 * 1013
     assert "k " in out and "wrote" in out
+    assert "ok (converged: " in out and "ftol" not in out + json.dumps(document)
     assert "m/s2 (smoother)" in out                     # the units of biqs.quantities
     fitted = tomllib.loads((tmp_path / "res" / "fitted.toml").read_text())
     assert fitted["isolator"] == "biqs" and fitted["form"] == "exact"
@@ -70,6 +71,9 @@ def test_fit_writes_its_files_and_the_fitted_design_runs(record, tmp_path, capsy
     (["--free", "k", "--impulse", "0.6", "--bounds", "k=1"], "--bounds takes NAME=LOW:HIGH"),
     (["--free", "k", "--impulse", "0.6", "--force", "2"], "--force A is the amplitude"),
     (["--free", "k", "--impulse", "0.6", "--multistart", "-1"], "--multistart must be >= 0"),
+    (["--free", "k", "--impulse", "0.6", "--noise", "a2=0.01"],
+     "--noise a2=0.01: no record has a channel a2 (the channels of the record: "),
+    (["--free", "k", "--impulse", "0.6", "--noise", "t=0.01"], "no record has a channel t"),
 ])
 def test_bad_input_is_one_line_and_writes_nothing(record, tmp_path, capsys, monkeypatch, args,
                                                   words):
@@ -86,3 +90,22 @@ def test_a_record_with_nan_is_refused_naming_its_row(tmp_path, capsys):
     code, out, err = run(["fit", str(bad), "--free", "k", "--impulse", "0.6", "--out",
                           str(tmp_path / "res")], capsys)
     assert code == 2 and "row 3: a1 = 'nan' is not a finite number" in err
+
+
+def test_a_design_file_given_as_a_record_says_what_a_record_is(tmp_path, capsys):
+    design = tmp_path / "fitted.toml"
+    design.write_text('# a design\nisolator = "biqs"\nk = 1100.0\n')
+    code, out, err = run(["fit", str(design), "--free", "k", "--impulse", "0.6", "--out",
+                          str(tmp_path / "res")], capsys)
+    assert code == 2 and err.count("\n") == 1
+    assert f"record {design}: it looks like a TOML design file, not a record: a record is a " \
+        "CSV file whose header row names its columns" in err
+    assert not (tmp_path / "res").exists()
+
+
+@pytest.mark.parametrize("flag, bar", [("--progress", True), ("--no-progress", False)])
+def test_fit_shows_or_hides_its_progress_bar(record, tmp_path, capsys, flag, bar):
+    code, out, err = run(["fit", str(record), "--free", "k", "--impulse", "0.6", "--multistart",
+                          "0", "--starts", "1", "--out", str(tmp_path / "res"), flag], capsys)
+    assert code == 0, err
+    assert ("fit: " in err and "design" in err) is bar

@@ -186,3 +186,18 @@ def test_the_result_exports_its_estimates_and_its_fit():
     assert len(rows["x"]) == result.samples
     assert result.design()["isolator"] == "smd"
     assert "k " in result.summary()
+
+
+def test_the_stop_is_told_in_biqs_words_and_the_bar_counts_the_designs(capsys):
+    record = smd_record(0.01, seed=5)
+    done = fit(biqs.SMD(M1, M2, K, CD), record, ["k"], multistart=0, starts=1, progress=True)
+    assert done.message.startswith("converged: ") and "`" not in done.message
+    assert all(f.message.startswith("converged: ") for f in done.fits)
+    err = capsys.readouterr().err
+    assert f"fit: {done.evaluations}design" in err        # the bar's last count: every design
+    cut = fit(biqs.SMD(M1, M2, 3 * K, CD), record, ["k"], multistart=0, starts=1,
+              max_evaluations=2, progress=False)
+    assert cut.status == biqs.Status.NOT_CONVERGED
+    assert cut.message == ("the local search stopped at its limit of 2 residual evaluations "
+                           "before converging")
+    assert capsys.readouterr().err == ""
