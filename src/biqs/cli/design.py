@@ -50,7 +50,7 @@ def concept_options(func: Callable) -> Callable:
     """The concept flags: each concept's own parameters, ``--param``, ``--force-law``,
     ``--u-range``."""
     opts = [click.option(f"--{name.replace('_', '-')}", name, type=float, default=None,
-                         help=text.capitalize() + ".") for name, text in CONCEPT_FLAGS.items()]
+                         help=text[0].upper() + text[1:] + ".") for name, text in CONCEPT_FLAGS.items()]
     opts += [
         click.option("--param", "extra", multiple=True, metavar="NAME=VALUE",
                      help="Any parameter of the concept by name (repeatable): a polynomial's "
