@@ -34,7 +34,7 @@ from .messages import CliError
 LOAD_TABLE_NAMES = ("impulse", "load")
 
 __all__ = ["LOAD_TABLE_NAMES", "read_toml", "CliDesign", "CONCEPT_FLAGS", "concept_options",
-           "read_design_file", "build_design", "design_toml"]
+           "read_design_file", "build_design", "design_toml", "DEGREE_DIGITS"]
 
 #: The flags of the concepts' declared parameters that the BIQS flags do not already give
 #: (their help is read from the declarations: :mod:`biqs.cli.concept_help`).
@@ -206,6 +206,10 @@ def build_design(config: str | None, isolator: str | None, form: str | None,
         raise CliError(f"unknown key(s) {', '.join(unknown)} in config file {config}; known "
                        f"keys: {', '.join(CONCEPT_KEYS)}, {', '.join(by_dest.values())}")
     table = {by_dest[key.lower()]: value for key, value in values.items()}
+    overridden = {by_dest.get(k.lower(), k) for k in given_flags} | _names(concept,
+                                                                          set(_extra(extra)))
+    _check_file_values(concept, keys, {k: v for k, v in table.items() if k not in overridden},
+                       config)
     for key, value in given_flags.items():
         if key.lower() not in by_dest:
             raise CliError(f"--{key.replace('_', '-')} is not a parameter of isolator {name}; "
@@ -222,9 +226,8 @@ def build_design(config: str | None, isolator: str | None, form: str | None,
         Params().replace(**fields)
     try:
         batch = concept.build(table)
-    except ParameterError as exc:
-        raise CliError(f"{exc}; its parameters are {_describe(concept, keys)}"
-                       if str(exc).startswith("unknown parameter") else str(exc)) from None
+    except ParameterError as exc:           # its words name the concept's parameters
+        raise CliError(str(exc)) from None
     if batch.model is None:
         raise CliError(str(batch.message[0]))
     values_out = {k: float(v[0]) for k, v in batch.table.items()}
@@ -235,6 +238,29 @@ def _number(key: str, value: Any) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise CliError(f"{key} must be a finite number, got {value!r}")
     return float(value)
+
+
+def _check_file_values(concept: Concept, keys: set[str], table: dict[str, Any],
+                       config: str | None) -> None:
+    """Each parameter value the design file gives a number within its domain, or one line
+    naming the file, the parameter, its value and its limit."""
+    domains = {}
+    for parameter in concept.parameters(tuple(keys)):
+        domains[parameter.name] = parameter.domain
+        domains.update({a.name: a.domain for a in parameter.aliases})
+    for name, value in table.items():
+        domain = domains.get(name)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+                not math.isfinite(value):
+            words = domain.describe(name) if domain is not None else ""
+            within = f" ({words})" if words and not words.endswith("number") else ""
+            raise CliError(f"{name} in config file {config} must be a finite number{within}, "
+                           f"got {value!r}")
+        if domain is not None and not bool(domain.contains(float(value))):
+            message = domain.message(name, float(value))
+            where = f"{name} in config file {config}"
+            raise CliError(where + message[len(name):] if message.startswith(name + " ")
+                           else f"config file {config}: {message}")
 
 
 def _names(concept: Concept, keys: set[str]) -> set[str]:
@@ -255,11 +281,19 @@ def _describe(concept: Concept, keys: set[str]) -> str:
     return " ".join(_flag(n) for n in _all_names(concept, keys) if n != "theta0")
 
 
+#: Significant digits of an angle written in degrees (the radian-to-degree rounding, about
+#: 1e-15, is below them; no measurement resolves an angle to 1e-12).
+DEGREE_DIGITS = 12
+
+
 def design_toml(concept: Concept, values: dict[str, float], comments: tuple[str, ...] = ()
                 ) -> str:
     """A design file (``--config``) of one design: the concept's keys and its parameters.
 
-    The BIQS angle is written as ``theta0_deg`` (degrees), whole numbers as integers.
+    The BIQS angle is written as ``theta0_deg`` (degrees) in :data:`DEGREE_DIGITS`
+    significant digits (so that 30 degrees, stored in radians, reads back as
+    ``30.0``, not ``29.999999999999996``), whole numbers as integers, every other
+    value as its shortest round-trip form.
     """
     lines = [f"# {c}" for c in comments]
     lines.append(f"isolator = {concept.isolator!r}".replace("'", '"'))
@@ -270,7 +304,7 @@ def design_toml(concept: Concept, values: dict[str, float], comments: tuple[str,
     whole = {p.name for p in concept.parameters(tuple(values)) if p.integer}
     for key, value in values.items():
         if key == "theta0" and concept.isolator in ("biqs", "smd") and "n" in values:
-            lines.append(f"theta0_deg = {math.degrees(value)!r}")
+            lines.append(f"theta0_deg = {float(f'{math.degrees(value):.{DEGREE_DIGITS}g}')!r}")
         elif key in whole:
             lines.append(f"{key} = {int(value)}")
         else:
