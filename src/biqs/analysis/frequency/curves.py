@@ -16,11 +16,8 @@ of one quantity at once):
 Folds of a path are refined the same way, as extrema of ``w`` along it
 (:meth:`CurveRefiner.fold`).  The result is a :class:`Peak`; ``refined`` says whether it is located to
 :data:`REFINE_TOLERANCE` between the points (False only where the curve jumps
-next to it, as a sweep does at a fold: a sweep's maximum that cannot be refined
-between its neighbours, the grid being too coarse for the curve's bend, is
-refined on a finer sweep of :data:`RESWEEP_POINTS` between them, where that
-sweep joins the same two solutions).  :func:`peaks` is the older grid-level tool
-(parabola through three points), kept for callers of that function.
+next to it, as a sweep does at a fold).  :func:`peaks` is the older grid-level
+tool (parabola through three points), kept for callers of that function.
 """
 
 from __future__ import annotations
@@ -29,17 +26,14 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ...errors import ConvergenceError, GeometryLimitError, ParameterError
+from ...errors import ParameterError
 from ...solvers.hb.balance import HarmonicBalance
 from ...solvers.paths.continuation import Fold
 from ...solvers.paths.refine import (JUMP_FRACTION, OMEGA_DOWN, OMEGA_UP, PROBE_RESIDUAL,
     QUANTITY_INDEX, Candidates, curve_x_scale, quantities, refine_maxima)
-from ...solvers.paths.solve import same_solution
-from ...solvers.paths.sweep import sweep
 from ...solvers.stability.floquet import is_stable, multipliers
 
-__all__ = ["Peak", "CurveRefiner", "QUANTITIES", "REFINE_TOLERANCE", "RESWEEP_POINTS",
-           "JUMP_FRACTION",
+__all__ = ["Peak", "CurveRefiner", "QUANTITIES", "REFINE_TOLERANCE", "JUMP_FRACTION",
            "PROBE_RESIDUAL", "curve_scaling", "local_maxima", "peaks", "response_quantities"]
 
 #: The quantities whose peaks and maxima are reported.
@@ -49,9 +43,6 @@ QUANTITIES = tuple(QUANTITY_INDEX)
 #: force, so the value is good to ~1e-12 and the frequency to ~1e-6 of the peak's width
 #: (the value's flatness at a maximum is the limit).
 REFINE_TOLERANCE = 1e-6
-#: Points of the finer sweep between a sweep's neighbours where its maximum could not be
-#: refined (a grid too coarse for the curve's bend, or a jump).
-RESWEEP_POINTS = 33
 
 
 @dataclass(frozen=True)
@@ -78,9 +69,6 @@ class Peak:
     boundary : bool
         The maximum is an end point of the curve (the quantity still rises
         beyond the frequency range): a maximum of the range, not of the response.
-    between : bool
-        The value is of a point re-solved between the curve's points (even when
-        not ``refined``: then the search stopped at a jump on one side).
     """
 
     quantity: str
@@ -90,21 +78,11 @@ class Peak:
     grid_index: int
     stable: bool | None
     boundary: bool = False
-    between: bool = False
-
-    def describe(self) -> str:
-        """How the maximum was located, in words (the tag of a summary line)."""
-        text = ("refined" if self.refined else
-                "re-solved between the points, but the curve jumps on one side of it"
-                if self.between else "grid value: the curve jumps next to it")
-        return text + (", at the end of the frequency range (the maximum may lie beyond it)"
-                       if self.boundary else "")
 
     def as_dict(self) -> dict:
         """Plain numbers for JSON."""
         return {"omega": float(self.omega), "value": float(self.value),
                 "refined": bool(self.refined), "boundary": bool(self.boundary),
-                "between": bool(self.between),
                 "stable": None if self.stable is None else bool(self.stable)}
 
 
@@ -149,16 +127,11 @@ class CurveRefiner:
         (True means ``"hill"``, False None).
     backend : {"numpy", "compiled"}
         The solver of a sweep's probes.
-    resweep : bool
-        Where a sweep's maximum cannot be refined between its neighbours, sweep
-        them again with :data:`RESWEEP_POINTS` and refine it there (a grid too
-        coarse for the curve's bend); it stays unrefined where the curve jumps.
     """
 
     def __init__(self, hb: HarmonicBalance, omega: np.ndarray, coefficients: np.ndarray, *,
-                 along_path: bool, stability: str | bool | None, backend: str = "numpy",
-                 resweep: bool = True) -> None:
-        self.resweep = resweep
+                 along_path: bool, stability: str | bool | None, backend: str = "numpy"
+                 ) -> None:
         self.hb = hb
         self.omega = np.asarray(omega, dtype=float)
         self.X = np.asarray(coefficients, dtype=float)
@@ -205,36 +178,9 @@ class CurveRefiner:
                 continue
             node = None if found.at_node[c] < 0 else int(lo[c] + found.at_node[c])
             w = float(found.omega[c]) if node is None else float(self.omega[node])
-            peak = Peak(quantity, w, float(found.value[c]), bool(found.refined[c]), int(k),
-                        self._stable(found.x[c], w), boundary=node in (0, P - 1),
-                        between=node is None)
-            out.append(peak if peak.refined else self._resweep(quantity, peak, lo[c], hi[c]))
+            out.append(Peak(quantity, w, float(found.value[c]), bool(found.refined[c]), int(k),
+                            self._stable(found.x[c], w), boundary=node in (0, P - 1)))
         return tuple(out)
-
-    def _resweep(self, quantity: str, peak: Peak, lo: int, hi: int) -> Peak:
-        """``peak`` refined on a finer sweep between the points ``lo`` and ``hi``
-        (:data:`RESWEEP_POINTS`), where that sweep joins the same two solutions (else
-        the curve jumps between them, and ``peak`` is returned)."""
-        if self.along_path or not self.resweep:
-            return peak
-        omega = np.linspace(self.omega[lo], self.omega[hi], RESWEEP_POINTS)
-        try:
-            X, _ = sweep(self.hb, omega, "newton", PROBE_RESIDUAL, backend=self.backend)
-        except (ConvergenceError, GeometryLimitError):     # the finer sweep fails: keep the peak
-            return peak
-        ends = same_solution(X[[0, -1]], self.X[[lo, hi]], self.x_scale)
-        if not ends.all():
-            return peak
-        finer = CurveRefiner(self.hb, omega, X, along_path=False, stability=self.stability,
-                             backend=self.backend, resweep=False)
-        k = int(np.nanargmax(response_quantities(self.hb, X)[quantity]))
-        best = finer.maximum_near(quantity, k)
-        if not best.refined:
-            return peak
-        P = self.omega.size
-        at_end = (best.omega == self.omega[0] and lo == 0) or \
-            (best.omega == self.omega[-1] and hi == P - 1)
-        return replace(best, grid_index=peak.grid_index, boundary=at_end)
 
     def maximum_near(self, quantity: str, k: int) -> Peak:
         """The maximum of ``quantity`` between the points ``k - 1`` and ``k + 1``, refined."""

@@ -227,8 +227,9 @@ class FrequencyResponse:
         """The summary as text lines (what ``biqs frf`` prints), headed by ``label``."""
         s = self.summary()
 
-        def tag(refined: bool) -> str:
-            return "refined" if refined else "grid value: the curve jumps next to it"
+        def tag(refined: bool, boundary: bool = False) -> str:
+            return ("refined" if refined else "grid value, next to a jump") + \
+                (", at the end of the range" if boundary else "")
 
         lines = [f"{label.upper() + ': ' if label else ''}{s['points']} points, "
                  f"HB{s['harmonics']} ({s['strategy']}), max residual {s['max_residual']:.2e}, "
@@ -240,11 +241,12 @@ class FrequencyResponse:
                          f"change by {last.change:.2g} with N + 2 "
                          f"({'<=' if chosen.converged else '>'} {chosen.tolerance:g}), "
                          f"{chosen.samples} AFT samples")
-        for pk in self.peaks("amplitude_y1"):
-            lines.append(f"  peak of A_y1: {pk.value:.6g} at omega = {pk.omega:.6g} "
-                         f"({pk.describe()})")
-        mt = self.maximum("transmissibility")
-        lines.append(f"  max T_d: {mt.value:.6g} at omega = {mt.omega:.6g} ({mt.describe()})")
+        for pk in s["peaks_y1"]:
+            lines.append(f"  peak of A_y1: {pk['amplitude']:.6g} at omega = {pk['omega']:.6g} "
+                         f"({tag(pk['refined'])})")
+        mt = s["max_transmissibility"]
+        lines.append(f"  max T_d: {mt['value']:.6g} at omega = {mt['omega']:.6g} "
+                     f"({tag(mt['refined'], mt['boundary'])})")
         for fd in s["folds"]:
             lines.append(f"  fold ({fd['kind']}) at omega = {fd['omega']:.10g} "
                          f"({tag(fd['refined'])})")
