@@ -136,6 +136,7 @@ class ConceptCommand(click.Command):
     """
 
     def parse_args(self, ctx: click.Context, args: list[str]) -> list[str]:
+        """Note the ``--isolator`` of ``args`` (for the help), then parse them as click does."""
         ctx.meta[META_KEY] = chosen_isolator(args)
         return super().parse_args(ctx, args)
 
