@@ -34,6 +34,12 @@ def pytest_configure(config):
         config.biqs_warmup = (len(pairs), time.perf_counter() - start)
 
 
+def pytest_collection_modifyitems(config, items):
+    """The tests marked slow first, so that the test processes end together (a long test
+    handed out last would run on one core while the other waits)."""
+    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+
+
 def pytest_report_header(config):
     """The compile time of the warm-up, in the run's header."""
     done = getattr(config, "biqs_warmup", None)
