@@ -109,13 +109,17 @@ def biqs_curve():
 
 
 def test_multitone_hb_matches_long_rk4_runs(biqs_curve):
-    """The steady orbit of 60 s of RK4 from rest (transients decay by e^-10): its harmonics."""
+    """The steady orbit of 20 s of RK4 from rest: its harmonics.
+
+    The linearised isolator's transients decay at 1.51 /s (eigenvalues of its
+    2x2 system), so by e^-30 in 20 s: far below the 2e-4 asserted.
+    """
     f = biqs_curve
     pick = np.array([3, 9, 13, 21, 30])                # 3, 5, 6.33, 9, 12 rad/s
     w = f.omega[pick]
     S = 128                                            # RK4: 5e-6 off, 2e-4 asserted
     T = 2 * np.pi / w
-    periods = np.ceil(60.0 / T).astype(int)
+    periods = np.ceil(20.0 / T).astype(int)
     r = integrate(ISO, periods * T, T / S, forcing=TONES.at(w))
     for col, (j, p) in enumerate(zip(pick, periods)):
         u = np.ravel(r.y1[:, col] - r.y2[:, col])[p * S - S:p * S]     # the last period
@@ -131,7 +135,7 @@ def test_multitone_hb_matches_long_rk4_runs(biqs_curve):
         assert 0.5 * np.ptp(u) == pytest.approx(hb_u, rel=1e-4)
     # the Fig. 8 check under the same force, at curve points (2, 5.33, 8.67, 12 rad/s): y1
     # and y2 themselves (the centre of mass started without mean drift)
-    s = f.compare_steady_state(4, settle_time=60.0).summary()
+    s = f.compare_steady_state(4, settle_time=20.0).summary()
     assert s["max_relative_difference_y1"] < 2e-4 and s["max_relative_difference_y2"] < 2e-4
 
 
