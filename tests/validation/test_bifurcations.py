@@ -132,16 +132,16 @@ def test_a_period_doubling_is_located_typed_and_confirmed_by_rk4(helmholtz_path)
     hb = HarmonicBalance(HELMHOLTZ, 9, 0.08)
     rk4 = floquet_multipliers(hb, pd.x[None], np.array([pd.omega]), steps=4000)[0]
     assert np.min(np.abs(rk4 + 1.0)) < 1e-6
-    # long RK4 runs (120 T, one batch of the two) from the orbit: period 1 on the stable
-    # side, period 2 past the PD (settled to ~1e-14 by 100 T)
+    # long RK4 runs (80 T, one batch of the two) from the orbit: period 1 on the stable
+    # side, period 2 past the PD (settled to ~1e-13 by 70 T, the last 6 periods checked)
     n = pd.x.size // 2
     a, b = pd.x[:n], pd.x[n:]
     i = np.arange(1, 10)
     w = pd.omega + np.array([+0.005, -0.005])
     y0 = [np.full(2, a[0] + a[1::2].sum() + 1e-3), np.full(2, b[0] + b[1::2].sum()),
           w * np.sum(i * a[2::2]), w * np.sum(i * b[2::2])]
-    T, S = 2 * np.pi / w, 400
-    r = integrate(HELMHOLTZ, 120 * T, T / S, forcing=Harmonic(0.08, w), y0=y0)
+    T, S = 2 * np.pi / w, 200
+    r = integrate(HELMHOLTZ, 80 * T, T / S, forcing=Harmonic(0.08, w), y0=y0)
     for column, period in ((0, 1), (1, 2)):
         u = (r.y1 - r.y2)[::-S, column][:6]             # stroboscopic, every period
         assert np.ptp(u[::2]) < 1e-6                    # u(t + 2T) = u(t)
