@@ -74,10 +74,11 @@ def test_the_period_2_orbit_closes_after_two_periods_and_not_after_one(helmholtz
     scale = np.max(np.abs(Y), axis=1)
     assert np.all(np.abs(Y[:, 2 * S] - y0) < 1e-6 * scale)           # closes after 2T
     assert np.max(np.abs(Y[:, S] - y0) / scale) > 0.1                 # not after T
-    # a long run (100 T) stays on it: the stroboscopic u alternates between two values,
-    # those of the HB orbit at t = 0 and t = T (the offset, RK4's from HB's, is reached
-    # within the first periods and stays)
-    r = integrate(HELMHOLTZ, 100 * T, T / 400, forcing=Harmonic(0.08, w), y0=y0)
+    # a long run (40 T: the orbit's multiplier is 0.45, so 20 of them shrink any departure
+    # by 1e-7) stays on it: the stroboscopic u alternates between two values, those of the
+    # HB orbit at t = 0 and t = T (the offset, RK4's from HB's, is reached within the first
+    # periods and stays)
+    r = integrate(HELMHOLTZ, 40 * T, T / 400, forcing=Harmonic(0.08, w), y0=y0)
     u = np.ravel(r.y1 - r.y2)[::400]
     n = br.coefficients.shape[1] // 2
     cu = br.coefficients[j, :n] - br.coefficients[j, n:]
@@ -132,7 +133,7 @@ def _mathieu_tongue() -> list[float]:
 
 def test_mathieu_tongue_and_the_stability_of_its_two_branches():
     f = frequency_response(MATHIEU, [1.95, 2.05], F_MATHIEU, harmonics=5,
-                           strategy="continuation", ds_max=0.05, branch_switching=True)
+                           strategy="continuation", ds_max=0.1, branch_switching=True)
     pds = [b.omega for b in f.bifurcations if b.kind == "period-doubling"]
     exact = _mathieu_tongue()
     assert len(pds) == len(exact) == 2
