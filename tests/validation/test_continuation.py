@@ -67,7 +67,9 @@ def test_folds_are_refined_to_the_extremum_of_omega():
         z1 = curve.z(f.coefficients[i + 1], f.omega[i + 1])
         chord = (z1 - z0) / np.linalg.norm(z1 - z0)
         ws = []
-        for f_ in np.linspace(0.0, 1.0, 2001):
+        # 201 points: the grid's extremum is within 5e-10 of the smooth one (omega is
+        # quadratic there), while the path points on either side are ~1e-5 off
+        for f_ in np.linspace(0.0, 1.0, 201):
             c = correct(curve, z0 + f_ * (z1 - z0), chord, 1e-12)
             assert c.converged
             ws.append(curve.omega(c.z))
