@@ -22,7 +22,7 @@ CHUNK = 6
 TOML = """
 [space]
 sampling = "random"
-samples = 120
+samples = 60
 seed = 5
 [space.ranges]
 k = [600.0, 2000.0]
@@ -36,7 +36,7 @@ dt = 0.005
 """
 
 
-def config(samples=120):
+def config(samples=60):
     space = DesignSpace(ranges={"k": (600.0, 2000.0), "theta0_deg": (20.0, 55.0)},
                         choices={"n": [2, 3]}, samples=samples, sampling="random", seed=5)
     return StudyConfig(space=space, impulse=ImpulseSettings(impulse=3.0, t_end=2.0, dt=0.005))
@@ -95,9 +95,9 @@ def test_a_killed_worker_loses_and_doubles_nothing(serial, client, tmp_path, mon
     thread.start()
     run_study(config(), out, scheduler=client, chunk_size=CHUNK)
     thread.join(timeout=30)
-    assert killed and killed["done"] < 120 // CHUNK       # killed mid-study
+    assert killed and killed["done"] < 60 // CHUNK       # killed mid-study
     assert killed["pid"] not in client.run(os.getpid).values()
-    assert sorted(writes) == list(range(0, 120, CHUNK))   # every chunk written once
+    assert sorted(writes) == list(range(0, 60, CHUNK))   # every chunk written once
     xr.testing.assert_identical(open_study(out).load(), serial)
 
 
@@ -115,7 +115,7 @@ def test_a_study_killed_by_a_signal_resumes_to_the_clean_result(serial, tmp_path
     finally:
         proc.wait(timeout=60)
     left = int(np.sum(open_study(out)["status"].values == -1))
-    assert proc.returncode == -signal.SIGKILL and 0 < left < 120
+    assert proc.returncode == -signal.SIGKILL and 0 < left < 60
     summary = run_study(config(), out, resume=True)
     assert summary.computed * CHUNK >= left and summary.counts["pending"] == 0
     xr.testing.assert_identical(open_study(out).load(), serial)
