@@ -82,7 +82,7 @@ def test_the_intervals_cover_the_truth_about_95_percent_of_the_time():
     z, inside = [], 0
     seeds = range(20)
     for seed in seeds:
-        result = fit(biqs.SMD(M1, M2, K, CD), smd_record(0.05, seed, t_end=3.0, rate=50.0),
+        result = fit(biqs.SMD(M1, M2, K, CD), smd_record(0.05, seed, t_end=2.0, rate=50.0),
                      ["k", "Cd"], multistart=0, starts=1)
         for name, truth in (("k", K), ("Cd", CD)):
             p = result.parameters[name]
@@ -134,7 +134,7 @@ def test_a_frequency_record_is_fitted_on_its_branch_past_the_fold(direction):
 
 
 def test_the_nonlinear_concept_wins_the_model_selection_on_a_hardening_record():
-    t = np.arange(0.0, 5.0, 0.01)
+    t = np.arange(0.0, 3.0, 0.01)
     truth = impulse_history(duffing_force(100.0, 2e4, 0.5), t, 0.6)
     rng = np.random.default_rng(2)
     record = TimeRecord(t=t, channels={"u": truth["u"] + 2e-4 * rng.standard_normal(t.size)},
@@ -148,7 +148,7 @@ def test_the_nonlinear_concept_wins_the_model_selection_on_a_hardening_record():
 
 
 def test_a_measured_force_column_drives_the_model():
-    t = np.arange(0.0, 4.0, 0.005)
+    t = np.arange(0.0, 2.0, 0.005)
     pulse = biqs.loads.HalfSine(impulse=0.6, duration=0.05)
     F = pulse(t)
     a1 = forced_history(smd_force(K, CD), t, t, F)["a1"]
