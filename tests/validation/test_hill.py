@@ -37,7 +37,11 @@ def test_hill_agrees_with_rk4_floquet_along_a_path_with_folds(kb):
 
 
 def test_hill_converges_with_the_order():
-    """Low orders disagree with RK4 (the truncated perturbation), high orders agree."""
+    """Low orders disagree with RK4 (the truncated perturbation), high orders agree.
+
+    Each order cuts the error ~200 times (7e-2 at N = 3 to 1e-8 at N = 9); RK4's own
+    error at 1500 steps a period is ~1e-9, below the last of them.
+    """
     model = biqs.BIQS(SOFT)
     errors = []
     for N in (3, 5, 7, 9):
@@ -46,7 +50,7 @@ def test_hill_converges_with_the_order():
         hb = HarmonicBalance(model, N, 0.5)
         errors.append(np.max(_matched_distance(hill_multipliers(hb, f.coefficients, f.omega),
                                                floquet_multipliers(hb, f.coefficients, f.omega,
-                                                                   steps=3000))))
+                                                                   steps=1500))))
     assert all(b < 0.2 * a for a, b in zip(errors, errors[1:]))
 
 
