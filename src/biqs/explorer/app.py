@@ -8,8 +8,9 @@ concept or the force law changes), the load and the HB order, each with a
 message beside it; the views of :class:`~biqs.explorer.figures.Figures`; the
 natural frequency, the metrics table and the valid range of ``u``; a player over
 the time response that animates the linkage (the BIQS) or the concept's
-schematic; the downloads and the design file's import; and, with a study, its
-scatter (:mod:`~biqs.explorer.study_panel`).  Every change goes through
+schematic; the downloads and the design file's import; and, with a study (of
+any concept), its scatter (:mod:`~biqs.explorer.study_panel`), whose clicked
+design is loaded as a design of the study's concept.  Every change goes through
 :func:`~biqs.explorer.compute.design_from_controls` and
 :func:`~biqs.explorer.compute.compute_views`: invalid input shows its message
 beside its control and the last valid views stay.  Nothing from the page is
@@ -26,8 +27,8 @@ import panel as pn
 from ..design.metrics.catalogue import IMPULSE_METRICS
 from ..models import FORMS
 from ..params import Params
-from .compute import (ViewCache, ViewError, Views, compute_views, design_from_controls,
-                      switch_concept)
+from .compute import (SETTINGS, ViewCache, ViewError, Views, compute_views,
+                      design_from_controls, switch_concept)
 from .design import ISOLATORS, LOADS, STRATEGIES, ExplorerDesign, ParameterControl
 from .design_file import read_design_toml
 from .export import frf_csv, srs_csv, time_csv, toml_bytes
@@ -119,7 +120,7 @@ class Explorer:
         if study is not None:
             from .study_panel import StudyPanel
 
-            self.study_panel = StudyPanel(study, self.load_params)
+            self.study_panel = StudyPanel(study, self.load_design, self._last)
         self.update()
 
     def _add(self, key: str, widget: pn.widgets.Widget) -> None:
@@ -199,10 +200,16 @@ class Explorer:
             self._quiet = False
 
     def load_design(self, design: ExplorerDesign) -> None:
-        """Put ``design`` into the controls (its concept's) and recompute once."""
+        """Put ``design`` into the controls (its concept's, its load's and its solver's) and
+        recompute once."""
         def put() -> None:
-            for key in ("isolator", "form", "force"):
-                self.inputs[key].value = getattr(design, key)
+            for key in SETTINGS:
+                value = getattr(design, key)
+                if key == "harmonics":
+                    value = str(value)
+                    if value not in self.inputs[key].options:        # a study's high order
+                        self.inputs[key].options = [*self.inputs[key].options, value]
+                self.inputs[key].value = value
             self._parameters(design)
 
         self._quietly(put)
