@@ -133,16 +133,20 @@ class StudyData:
         if self.concept.isolator == "smd" and self.concept.resolved(self.names).equivalent:
             out.append("shown as its equivalent SMD (k = a1, Cd = g0)")
         if self._load() is None:
-            load = self.config.get("load", {})
+            load = self._study_load()
             out.append(f"the study's load ({load.get('kind')} on {load.get('on')}) is not one "
                        "of the explorer's: the explorer's load is kept")
         return tuple(out)
 
+    def _study_load(self) -> dict[str, Any]:
+        """The study's load (its ``[load]``, else the ideal impulse of its ``[impulse]``)."""
+        impulse = self.config.get("impulse", {})
+        return self.config.get("load", {"kind": "impulse", "on": impulse.get("on", "m1"),
+                                        "impulse": impulse.get("impulse")})
+
     def _load(self) -> dict[str, Any] | None:
         """The study's load as the explorer's fields (None: one the explorer does not have)."""
-        impulse = self.config.get("impulse", {})
-        load = self.config.get("load", {"kind": "impulse", "on": impulse.get("on", "m1"),
-                                        "impulse": impulse.get("impulse")})
+        load = self._study_load()
         if load.get("kind") not in LOADS or load.get("on", "m1") != "m1":
             return None
         out = {"load": load["kind"]}
