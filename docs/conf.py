@@ -12,7 +12,7 @@ The site has four kinds of pages:
   ``--help`` of every command;
 * the API reference and the example gallery, generated at every build:
   ``autosummary`` walks the package from ``biqs`` (every public module and its
-  ``__all__``; each object has one page, under the module that defines it), and
+  ``__all__``; one page per module, documenting the objects it defines), and
   ``sphinx-gallery`` runs ``examples/plot_*.py`` and renders their figures.
 
 ``make docs`` executes the gallery; the test suite builds with
