@@ -61,8 +61,9 @@ from .srs_kernel import srs_sample, srs_tail
 
 __all__ = ["rk4_kernel", "run_kernel", "warm", "COMPILE_SECONDS", "NO_SRS"]
 
-#: Seconds the kernels of one law take to compile on a 2-core machine (measured: 25 s for
-#: the exact BIQS law, 34 s for the polynomial law's two constants counts).
+#: Seconds the kernels of one law take to compile on a 2-core machine (about 20 s for each
+#: constants count of its :attr:`~biqs.models.base.ForceLaw.sizes`; numba's typing of the
+#: inlined force and loads is most of it).
 COMPILE_SECONDS = 30.0
 #: The ``srs`` argument without filters: ``(of, b, a, factor, zeros)``.
 NO_SRS = (0, np.zeros((0, 3)), np.zeros((0, 3)), 1, 0)
