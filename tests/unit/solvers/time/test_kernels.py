@@ -98,8 +98,10 @@ def test_a_design_that_leaves_the_range_gets_the_reference_message():
     assert one.message[0] == ref.message[1]        # alone as in a batch
 
 
-def test_auto_takes_the_kernel_when_compiled_and_numpy_for_small_work_otherwise(monkeypatch):
-    designs = {"k": np.array([1200.0, 1500.0])}
+@pytest.fixture
+def paths_taken(monkeypatch):
+    """The names of the paths (compiled, numpy) that impulse_metrics runs, in order, with
+    every kernel marked compiled and no background compile."""
     calls = []
     for name in ("compiled_metrics", "numpy_metrics"):
         original = getattr(impulse_metrics_module, name)
@@ -107,6 +109,13 @@ def test_auto_takes_the_kernel_when_compiled_and_numpy_for_small_work_otherwise(
                             lambda *a, _f=original, _n=name, **k: calls.append(_n) or _f(*a, **k))
     monkeypatch.setattr(_jit, "start_background_warmup", lambda: None)
     monkeypatch.setattr(_jit, "is_warm", lambda module, law=None: True)
+    return calls
+
+
+def test_auto_takes_the_kernel_when_compiled_and_numpy_for_small_work_otherwise(monkeypatch,
+                                                                              paths_taken):
+    designs = {"k": np.array([1200.0, 1500.0])}
+    calls = paths_taken
     warm = impulse_metrics(designs, t_end=1.0)
     monkeypatch.setattr(_jit, "is_warm", lambda module, law=None: False)
     cold = impulse_metrics(designs, t_end=1.0)
@@ -115,20 +124,13 @@ def test_auto_takes_the_kernel_when_compiled_and_numpy_for_small_work_otherwise(
         np.testing.assert_allclose(value, cold.values[name], rtol=1e-12, err_msg=name)
 
 
-def test_a_constants_count_the_warm_up_does_not_compile_is_not_taken_as_compiled(monkeypatch):
+def test_a_constants_count_the_warm_up_does_not_compile_is_not_taken_as_compiled(paths_taken):
     # a polynomial of degree 6 packs 14 constants; the law's sizes are those of its models
     model = biqs.Polynomial(2.0, 100.0, damping=(1.0,), elastic=(0.0, 1200.0) + (0.0,) * 4 + (1e5,))
     assert model.packed_constants.shape[1] == 14 not in model.law.sizes
-    calls = []
-    for name in ("compiled_metrics", "numpy_metrics"):
-        original = getattr(impulse_metrics_module, name)
-        monkeypatch.setattr(impulse_metrics_module, name,
-                            lambda *a, _f=original, _n=name, **k: calls.append(_n) or _f(*a, **k))
-    monkeypatch.setattr(_jit, "start_background_warmup", lambda: None)
-    monkeypatch.setattr(_jit, "is_warm", lambda module, law=None: True)
     impulse_metrics({"k1": np.array([1200.0]), "k6": np.array([1e5])}, t_end=1.0,
                     isolator="polynomial")
-    assert calls == ["numpy_metrics"]
+    assert paths_taken == ["numpy_metrics"]
 
 
 @pytest.mark.parametrize("model", [
