@@ -70,7 +70,7 @@ def test_above_the_isola_force_range_there_is_none(duffing, capsys):
     # at F = 0.1 (P = 0.05 > 0.041, the resonance force's local maximum) the isola has merged
     # with the primary branch: a single root of F_b = F, nothing detached
     code, out, _ = run(["frf", "--omega", "0.5:3:100", "--force", "0.1", "--harmonics", "1",
-                        "--isolas"], capsys)
+                        "--isolas", *DUFFING_FLAGS], capsys)
     assert code == 0 and "ISOLAS: no isola found (F = 0.1, omega 0.5 to 3 rad/s" in out
 
 
