@@ -25,7 +25,6 @@ bad record is refused before any work with one line naming the problem.
 from __future__ import annotations
 
 import csv
-import json
 from pathlib import Path
 from typing import Any
 
@@ -41,7 +40,7 @@ from .design import build_design, design_toml
 from .options import ConceptCommand, model_options, overwrite_option, \
     params_options
 from .progress import progress_option
-from .output import _replacing, prepare_folder, prepare_output, write_figure
+from .output import json_text, _replacing, prepare_folder, prepare_output, write_figure
 
 __all__ = ["fit", "fitted_toml", "OUTPUTS"]
 
@@ -228,7 +227,7 @@ def fit(records: tuple[str, ...], free: str, config: str | None, isolator: str |
                          starts=starts, seed=seed, bootstrap=bootstrap, progress=progress)
     document = result.as_dict()
     with _replacing(outputs["fit.json"].path) as target:
-        target.write_text(json.dumps(document, indent=2) + "\n")
+        target.write_text(json_text(document, indent=2) + "\n")
     with _replacing(outputs["fitted.toml"].path) as target:
         target.write_text(fitted_toml(result))
     _write_residuals(outputs["residuals.csv"].path, result)
@@ -248,7 +247,7 @@ def fit(records: tuple[str, ...], free: str, config: str | None, isolator: str |
         click.echo("biqs: warning: rfs.png not written: no time record holds an acceleration "
                    "with a displacement or both accelerations", err=True)
     if as_json:
-        click.echo(json.dumps(document, indent=2))
+        click.echo(json_text(document, indent=2))
         return
     click.echo(result.summary())
     written = [n for n in OUTPUTS if n != "rfs.png" or surface is not None]

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import warnings
 from typing import Any
 
@@ -18,7 +17,7 @@ from ..models.loads.multitone import MultiTone
 from .messages import CliError, fmt, handle_errors
 from .design import build_design
 from .options import ConceptCommand, model_options, output_options, params_options
-from .output import prepare_output, prepare_table_and_figure, write_columns, write_figure
+from .output import json_text, prepare_output, prepare_table_and_figure, write_columns, write_figure
 from .progress import progress_option
 from .frf_nonlinear import draw_extras, extra_json, extra_lines, extras
 
@@ -232,7 +231,7 @@ def frf(config: str | None, isolator: str, form: str | None, omega_text: str,
                     transmissibility_db(summary["max_transmissibility"]["value"]))
         tones = None if not isinstance(load, MultiTone) else \
             {"amplitudes": list(load.amplitudes), "phases": list(load.phases)}
-        click.echo(json.dumps({"force": curves[isolator].force_amplitude, "tones": tones,
+        click.echo(json_text({"force": curves[isolator].force_amplitude, "tones": tones,
                                "params": design.as_dict(), "curves": summaries,
                                "rk4_check": None if check is None else check.summary(),
                                **extra_json(found)},

@@ -11,7 +11,6 @@ that has not decayed by ``--t-end`` is said so in one warning line
 
 from __future__ import annotations
 
-import json
 import math
 from typing import Any, Callable
 
@@ -29,7 +28,7 @@ from .messages import CliError, fmt, handle_errors
 from .design import build_design
 from .design_file import read_design_load
 from .options import ConceptCommand, model_options, output_options, params_options
-from .output import prepare_table_and_figure, write_columns, write_figure
+from .output import json_text, prepare_table_and_figure, write_columns, write_figure
 from .progress import progress_option
 
 __all__ = ["impulse", "CSV_COLUMNS", "load_options", "make_load", "load_response",
@@ -161,7 +160,7 @@ def impulse(config: str | None, isolator: str | None, form: str | None, impulse:
             write_figure(axes.flat[0].figure, plot_out)
     warn_if_not_decayed(r, t_end)       # after the files: a failed write's error comes first
     if as_json:
-        click.echo(json.dumps({"isolator": isolator, "form": getattr(model, "form", None), "impulse": r.impulse,
+        click.echo(json_text({"isolator": isolator, "form": getattr(model, "form", None), "impulse": r.impulse,
                                "impulse_on": load.on, "load": describe_load(load),
                                "t_end": t_end, "dt": dt, "method": method,
                                "params": design.as_dict(), "metrics": metrics,

@@ -10,7 +10,6 @@ concept without a stroke limit, such as the SMD or a polynomial) is ``null``.
 
 from __future__ import annotations
 
-import json
 import math
 from typing import Any
 
@@ -19,6 +18,7 @@ import click
 from ..models import BIQS, natural_frequencies, true_alpha4
 from ..models.concepts import CONCEPTS
 from .messages import fmt, handle_errors
+from .output import json_text
 from .design import build_design
 from .options import ConceptCommand, params_options
 
@@ -32,7 +32,7 @@ def _ends(lo: float, hi: float) -> list[float | None]:
 
 def _echo_json(data: dict[str, Any]) -> None:
     """``data`` as standard JSON (``allow_nan=False``: no ``Infinity`` or ``NaN``)."""
-    click.echo(json.dumps(data, indent=2, allow_nan=False))
+    click.echo(json_text(data))
 
 
 def _concept_info(design, as_json: bool) -> None:

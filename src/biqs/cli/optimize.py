@@ -18,7 +18,6 @@ No file is replaced without ``--overwrite``; every file is checked first.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
@@ -32,7 +31,7 @@ from ..design.metrics.catalogue import metric
 from .messages import fmt, handle_errors
 from .design import design_toml
 from .options import overwrite_option
-from .output import _replacing, prepare_folder, prepare_output, write_columns, write_figure
+from .output import json_text, _replacing, prepare_folder, prepare_output, write_columns, write_figure
 from .progress import progress_option
 
 __all__ = ["optimize_command", "best_toml", "load_command", "pareto_axes"]
@@ -132,7 +131,7 @@ def optimize_command(config: str, out: str, overwrite: bool, progress: bool | No
         target.write_text(best_toml(result, settings.study.impulse))
     document = result.as_dict() | {"config": settings.as_dict(), "references": references}
     with _replacing(outputs["result.json"].path) as target:
-        target.write_text(json.dumps(document, indent=2, allow_nan=True) + "\n")
+        target.write_text(json_text(document) + "\n")
     if result.pareto is not None:
         write_columns(outputs["pareto.csv"], result.pareto)
         ax = pareto_axes(result.pareto, (settings.objectives[0][0], settings.objectives[1][0]),

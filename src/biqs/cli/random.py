@@ -11,7 +11,6 @@ each realisation (one row each).
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
 import click
@@ -24,7 +23,7 @@ from ..models.loads.random import RandomForce
 from .messages import CliError, handle_errors
 from .design import build_design
 from .options import ConceptCommand, model_options, params_options
-from .output import prepare_table_and_figure, write_columns
+from .output import json_text, prepare_table_and_figure, write_columns
 from .progress import progress_option
 
 __all__ = ["random_command", "make_psd"]
@@ -110,7 +109,7 @@ def random_command(config: str | None, isolator: str, form: str | None, psd_csv:
         columns.update({name: r.metrics[name].values for name in RANDOM_METRICS})
         write_columns(csv_out, columns)
     if as_json:
-        click.echo(json.dumps({"isolator": isolator, "form": getattr(model, "form", None), "params": design.as_dict(),
+        click.echo(json_text({"isolator": isolator, "form": getattr(model, "form", None), "params": design.as_dict(),
                                "psd": {"frequency_hz": psd.frequency.tolist(),
                                        "density": psd.density.tolist(),
                                        "interpolation": psd.interpolation},

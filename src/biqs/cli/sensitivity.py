@@ -7,7 +7,6 @@ and ``DIR/sobol.png`` (bar charts); refuses to replace them without ``--overwrit
 from __future__ import annotations
 
 import csv
-import json
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +17,7 @@ from ..plotting.search import plot_sobol
 from ..design.config.uq import load_sensitivity_config
 from .messages import fmt, handle_errors
 from .options import overwrite_option
-from .output import Output, _replacing, prepare_folder, prepare_output, write_figure
+from .output import json_text, Output, _replacing, prepare_folder, prepare_output, write_figure
 from .progress import progress_option
 
 __all__ = ["sensitivity", "prepare_files", "write_json", "write_rows"]
@@ -33,7 +32,7 @@ def prepare_files(out: str, names: tuple[str, ...], overwrite: bool) -> dict[str
 def write_json(output: Output, data: Any) -> None:
     """``data`` as indented JSON, written whole or not at all."""
     with _replacing(output.path) as target:
-        target.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+        target.write_text(json_text(data, indent=2) + "\n", encoding="utf-8")
 
 
 def write_rows(output: Output, rows: list[dict[str, Any]]) -> None:

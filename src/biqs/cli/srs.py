@@ -9,7 +9,6 @@ too, and the ratio.
 
 from __future__ import annotations
 
-import json
 from typing import Any
 
 import click
@@ -21,7 +20,7 @@ from .impulse import describe_load, load_options, load_response, make_load
 from .messages import CliError, fmt, handle_errors
 from .design import build_design
 from .options import ConceptCommand, model_options, output_options, params_options
-from .output import prepare_table_and_figure, write_columns, write_figure
+from .output import json_text, prepare_table_and_figure, write_columns, write_figure
 from .progress import progress_option
 
 __all__ = ["srs", "frequencies"]
@@ -111,7 +110,7 @@ def srs(config: str | None, isolator: str, form: str | None, impulse: float,
         if compare_smd:
             out["smd"] = spectra["smd"].as_dict()
             out["ratio"] = ratio.tolist()     # type: ignore[union-attr]
-        click.echo(json.dumps(out, indent=2))
+        click.echo(json_text(out, indent=2))
         return
     if to_stdout:
         return      # standard output carries the CSV only

@@ -11,7 +11,7 @@ import numpy as np
 
 from .messages import CliError, fmt, handle_errors
 from .options import overwrite_option
-from .output import prepare_figure, prepare_output, write_figure
+from .output import json_text, prepare_figure, prepare_output, write_figure
 from .progress import progress_option
 
 __all__ = ["study", "BEST_COUNT"]
@@ -81,7 +81,7 @@ def run(config: str, out: str, workers: str, scheduler: str | None, chunk_size: 
     if netcdf_out is not None:
         export_netcdf(out, netcdf_out.path, overwrite=overwrite)
     if as_json:
-        click.echo(json.dumps(summary.as_dict(), indent=2))
+        click.echo(json_text(summary.as_dict(), indent=2))
         return
     click.echo(f"{summary.path}: {summary.designs} designs in {summary.chunks} chunks of "
                f"{summary.chunk_size}; computed {summary.computed} chunks ({summary.engine}) in "
@@ -144,7 +144,7 @@ def show(path: str, best: str | None, largest: bool, as_json: bool) -> None:
     """Counts, ranges of every metric and the best designs of a study."""
     summary = _summary(path, best, largest)
     if as_json:
-        click.echo(json.dumps(summary, indent=2))
+        click.echo(json_text(summary, indent=2))
         return
     space = summary["config"]["space"]
     form = summary["config"].get("form")

@@ -10,6 +10,11 @@ import biqs
 from biqs.cli import main
 
 
+def _refuse(constant: str):
+    """A JSON parser's hook for NaN and Infinity, which standard JSON does not have."""
+    raise AssertionError(f"not standard JSON: {constant}")
+
+
 def run(args, capsys):
     code = main(args)
     out = capsys.readouterr()
@@ -102,7 +107,7 @@ def test_compare_writes_its_files_and_its_best_designs_run_again(tmp_path, capsy
     names = sorted(p.name for p in out.iterdir())
     assert names == ["best-smd.toml", "best-soft-qzs.toml", "compare.csv", "compare.json",
                      "frf.png", "histories.png", "metrics.png"]
-    document = json.loads((out / "compare.json").read_text())
+    document = json.loads((out / "compare.json").read_text(), parse_constant=_refuse)
     assert document["sentence"] in printed and document["winner"] in ("smd", "soft-qzs")
     for label in ("smd", "soft-qzs"):
         entry = document["concepts"][label]

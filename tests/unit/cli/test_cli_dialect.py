@@ -70,7 +70,8 @@ def test_best_toml_is_written_in_the_one_dialect(best):
 
 def test_impulse_scores_best_toml_as_the_optimisation_did(best, capsys):
     """The optimisation's dt and t_end come from best.toml: no flag needed (item 8)."""
-    document = json.loads((best / "result.json").read_text())
+    document = json.loads((best / "result.json").read_text(),
+                          parse_constant=lambda c: pytest.fail(f"not standard JSON: {c}"))
     code, out, err = run(["impulse", "--config", str(best / "best.toml"), "--json"], capsys)
     assert code == 0, err
     printed = json.loads(out)

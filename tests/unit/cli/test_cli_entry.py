@@ -1,7 +1,10 @@
 """``python -m biqs`` and the one-line warning format, run as a user would (subprocess)."""
 
+import json
 import subprocess
 import sys
+
+import pytest
 
 import biqs
 
@@ -26,3 +29,12 @@ def test_a_warning_prints_as_one_line():
     assert r.stderr.startswith("biqs: warning: dt = 0.2 gives only 4.4 RK4 steps")
     assert r.stderr.count("\n") == 1
     assert "StepSizeWarning" not in r.stderr and ".py:" not in r.stderr
+
+
+def test_json_text_writes_what_is_not_a_finite_number_as_null():
+    import numpy as np
+    from biqs.cli.output import json_text
+    text = json_text({"a": float("nan"), "b": [np.inf, np.float64(-np.inf), 1.5],
+                      "c": np.array([np.nan, 2.0]), "n": np.int64(3)})
+    assert json.loads(text, parse_constant=lambda c: pytest.fail(c)) == {
+        "a": None, "b": [None, None, 1.5], "c": [None, 2.0], "n": 3}
