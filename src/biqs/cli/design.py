@@ -23,7 +23,8 @@ from typing import Any, Callable
 
 import click
 
-from ..models.concept_spec import CONCEPT_KEYS, Concept, parse_concept
+from ..models.concept_spec import (CONCEPT_KEYS, DEGREE_DIGITS, Concept, design_toml,
+                                   parameter_names, parse_concept)
 from ..errors import ParameterError
 from ..models.base import Isolator
 from ..params import Params, canonical_keys
@@ -265,11 +266,7 @@ def _check_file_values(concept: Concept, keys: set[str], table: dict[str, Any],
 
 def _names(concept: Concept, keys: set[str]) -> set[str]:
     """``keys`` as parameter names (a flag's ``cd`` is ``Cd``, ``l0`` is ``L0``)."""
-    known = {n.lower(): n for n in _all_names(Concept(concept.isolator, force=concept.force,
-                                                      equivalent=True
-                                                      if concept.isolator == "smd" else None),
-                                              keys)}
-    return {known.get(k.lower(), k) for k in keys}
+    return set(parameter_names(concept, keys).values())
 
 
 def _all_names(concept: Concept, keys: set[str]) -> list[str]:
@@ -279,41 +276,3 @@ def _all_names(concept: Concept, keys: set[str]) -> list[str]:
 
 def _describe(concept: Concept, keys: set[str]) -> str:
     return " ".join(_flag(n) for n in _all_names(concept, keys) if n != "theta0")
-
-
-#: Significant digits of an angle written in degrees (the radian-to-degree rounding, about
-#: 1e-15, is below them; no measurement resolves an angle to 1e-12).
-DEGREE_DIGITS = 12
-
-
-def design_toml(concept: Concept, values: dict[str, float], comments: tuple[str, ...] = ()
-                ) -> str:
-    """A design file (``--config``) of one design: the concept's keys and its parameters.
-
-    The BIQS angle is written as ``theta0_deg`` (degrees) in :data:`DEGREE_DIGITS`
-    significant digits (so that 30 degrees, stored in radians, reads back as
-    ``30.0``, not ``29.999999999999996``), whole numbers as integers, every other
-    value as its shortest round-trip form.
-    """
-    lines = [f"# {c}" for c in comments]
-    lines.append(f"isolator = {concept.isolator!r}".replace("'", '"'))
-    if concept.isolator == "biqs":
-        lines.append(f'form = "{concept.form or "exact"}"')
-    if concept.u_range is not None:
-        lines.append(f"u_range = [{concept.u_range[0]!r}, {concept.u_range[1]!r}]")
-    whole = {p.name for p in concept.parameters(tuple(values)) if p.integer}
-    for key, value in values.items():
-        if key == "theta0" and concept.isolator in ("biqs", "smd") and "n" in values:
-            lines.append(f"theta0_deg = {float(f'{math.degrees(value):.{DEGREE_DIGITS}g}')!r}")
-        elif key in whole:
-            lines.append(f"{key} = {int(value)}")
-        else:
-            lines.append(f"{key} = {float(value)!r}")
-    if concept.force is not None:
-        lines += ["[custom]", "force = " + _quoted(concept.force)]
-    return "\n".join(lines) + "\n"
-
-
-def _quoted(text: str) -> str:
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
-

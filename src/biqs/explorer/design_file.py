@@ -30,39 +30,25 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ParameterError
-from ..models.concept_spec import CONCEPT_KEYS, parse_concept
+from ..models.concept_spec import CONCEPT_KEYS, Concept, parameter_names, parse_concept
+from ..models.concept_spec import design_toml as concept_toml
 from .design import ExplorerDesign
 
 __all__ = ["design_toml", "read_design_toml"]
 
 
-def _number(value: float, integer: bool) -> str:
-    return str(int(value)) if integer else repr(float(value))
-
-
-def _quoted(text: str) -> str:
-    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
-
-
 def design_toml(design: ExplorerDesign) -> str:
-    """The design file of ``design``: its concept, options and every parameter.
-
-    Floats are written with ``repr`` so that reading the file back gives the
-    same values exactly; units as comments.
+    """The design file of ``design``: its concept, options and every parameter, written
+    by the writer of every biqs design file (:func:`biqs.models.concept_spec.design_toml`:
+    the angle in degrees to :data:`~biqs.models.concept_spec.DEGREE_DIGITS` significant
+    digits, every other float so that it reads back exactly), units as comments.
     """
-    lines = [f"# a design of biqs explore ({design.isolator}): biqs impulse --config THIS_FILE",
-             f"isolator = {_quoted(design.isolator)}"]
-    if design.isolator == "biqs":
-        lines.append(f"form = {_quoted(design.form)}")
-    if design.u_range is not None:
-        lines.append(f"u_range = [{float(design.u_range[0])!r}, {float(design.u_range[1])!r}]")
-    for control in design.controls:
-        value = design.values[control.name] / control.scale
-        unit = f"  # {control.unit}" if control.unit not in ("", "1") else ""
-        lines.append(f"{control.key} = {_number(value, control.integer)}{unit}")
-    if design.isolator == "custom":
-        lines += ["[custom]", f"force = {_quoted(design.force)}"]
-    return "\n".join(lines) + "\n"
+    concept = Concept(design.isolator, form=design.form if design.isolator == "biqs" else None,
+                      force=design.force if design.isolator == "custom" else None,
+                      u_range=design.u_range)
+    return concept_toml(concept, design.values, (f"a design of biqs explore "
+                                                 f"({design.isolator}): biqs impulse --config "
+                                                 "THIS_FILE",), units=True)
 
 
 def _parse(data: bytes, name: str) -> dict[str, Any]:
@@ -104,8 +90,8 @@ def read_design_toml(data: bytes, name: str = "imported.toml") -> dict[str, Any]
     given = {key: table.pop(key) for key in list(table) if key in CONCEPT_KEYS}
     try:        # the concept's keys read as every design file of biqs reads them
         concept = parse_concept(given, f"design file {name}")
-        values = {("Cd" if key == "cd" else key): _value(key, value)
-                  for key, value in table.items()}
+        names = parameter_names(concept, table)          # cd is Cd, l0 is L0
+        values = {names[key]: _value(key, value) for key, value in table.items()}
         batch = concept.build(values)
     except (ParameterError, TypeError, ValueError) as exc:
         text = str(exc)

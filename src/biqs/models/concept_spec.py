@@ -24,6 +24,7 @@ design is a BIQS design and the model is its equivalent SMD (``Cd = g0``,
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, Iterable, Mapping
 
@@ -33,7 +34,8 @@ from .biqs import FORMS
 from .concepts import CONCEPTS, ConceptBatch, build_models, concept_class
 from .parameters import Parameter, check_u_range
 
-__all__ = ["Concept", "CONCEPT_KEYS", "parse_concept", "as_concept"]
+__all__ = ["Concept", "CONCEPT_KEYS", "parse_concept", "as_concept", "parameter_names",
+           "design_toml", "DEGREE_DIGITS"]
 
 #: The top-level keys of a configuration that choose the concept.
 CONCEPT_KEYS = ("isolator", "form", "u_range", "equivalent", "custom")
@@ -217,3 +219,84 @@ def as_concept(isolator: "str | Concept", form: str | None = None) -> Concept:
                              f"{plain(isolator)}", field="isolator", value=isolator,
                              limit=tuple(CONCEPTS))
     return Concept(isolator, form=form if isolator == "biqs" else None)
+
+
+def parameter_names(concept: Concept, keys: Iterable[str]) -> dict[str, str]:
+    """Each key of ``keys`` as the parameter (or alias) of ``concept`` it names, its case
+    ignored (``cd`` is ``Cd``, ``l0`` is ``L0``); a key that names none maps to itself.
+
+    The SMD's names are those of the BIQS whose equivalent it may be too, so that a
+    key decides :meth:`Concept.resolved`.
+
+    Examples
+    --------
+    >>> parameter_names(Concept("qzs"), ["l0", "cd", "kv"])
+    {'l0': 'L0', 'cd': 'Cd', 'kv': 'kv'}
+    """
+    keys = tuple(keys)
+    widest = Concept(concept.isolator, force=concept.force,
+                     equivalent=True if concept.isolator == "smd" else None)
+    parameters = widest.parameters(keys)
+    known = {name.lower(): name for p in parameters
+             for name in (p.name, *(a.name for a in p.aliases))}
+    return {key: known.get(key.lower(), key) for key in keys}
+
+
+#: Significant digits of an angle written in degrees (the radian-to-degree rounding, about
+#: 1e-15, is below them; no measurement resolves an angle to 1e-12).
+DEGREE_DIGITS = 12
+
+
+def design_toml(concept: Concept, values: Mapping[str, float], comments: tuple[str, ...] = (),
+                units: bool = False) -> str:
+    """The design file (``--config``) of one design: the concept's keys and its parameters.
+
+    The BIQS angle is written as ``theta0_deg`` (degrees) in :data:`DEGREE_DIGITS`
+    significant digits (so that 30 degrees, stored in radians, reads back as
+    ``30.0``, not ``29.999999999999996``), whole numbers as integers, every other
+    value as its shortest round-trip form.
+
+    Parameters
+    ----------
+    concept : Concept
+    values : mapping of str to float
+        The design's parameters by name (``theta0`` in rad).
+    comments : tuple of str
+        Lines of the file's header (``# `` is prepended).
+    units : bool
+        Each parameter's unit as a comment after it.
+
+    Examples
+    --------
+    >>> print(design_toml(Concept("biqs"), {"n": 2, "theta0": math.radians(30.0)}), end="")
+    isolator = "biqs"
+    form = "exact"
+    n = 2
+    theta0_deg = 30.0
+    """
+    lines = [f"# {c}" for c in comments]
+    lines.append(f"isolator = {_quoted(concept.isolator)}")
+    if concept.isolator == "biqs":
+        lines.append(f"form = {_quoted(concept.form or FORMS[0])}")
+    if concept.u_range is not None:
+        lines.append(f"u_range = [{float(concept.u_range[0])!r}, {float(concept.u_range[1])!r}]")
+    declared = {p.name: p for p in concept.parameters(tuple(values))}
+    for key, value in values.items():
+        parameter = declared.get(key)
+        unit = parameter.units if parameter is not None else ""
+        if key == "theta0" and concept.isolator in ("biqs", "smd") and "n" in values:
+            line = f"theta0_deg = {float(f'{math.degrees(value):.{DEGREE_DIGITS}g}')!r}"
+            unit = parameter.aliases[0].units if parameter is not None and parameter.aliases \
+                else "deg"
+        elif parameter is not None and parameter.integer:
+            line = f"{key} = {int(value)}"
+        else:
+            line = f"{key} = {float(value)!r}"
+        lines.append(line + (f"  # {unit}" if units and unit not in ("", "1") else ""))
+    if concept.force is not None:
+        lines += ["[custom]", "force = " + _quoted(concept.force)]
+    return "\n".join(lines) + "\n"
+
+
+def _quoted(text: str) -> str:
+    return '"' + text.replace("\\", "\\\\").replace('"', '\\"') + '"'
