@@ -26,7 +26,6 @@ import panel as pn
 
 from ..design.metrics.catalogue import IMPULSE_METRICS
 from ..models import FORMS
-from ..params import Params
 from .compute import (SETTINGS, ViewCache, ViewError, Views, compute_views,
                       design_from_controls, switch_concept)
 from .design import ISOLATORS, LOADS, STRATEGIES, ExplorerDesign, ParameterControl
@@ -215,10 +214,6 @@ class Explorer:
         self._quietly(put)
         self.base = design
         self.update()
-
-    def load_params(self, params: Params) -> None:
-        """Put the BIQS design ``params`` into the controls and recompute once."""
-        self.load_design(self._last().replace(isolator="biqs", values=params.as_dict()))
 
     # -- callbacks ---------------------------------------------------------------------------
     def _changed(self, event) -> None:

@@ -8,7 +8,8 @@ its coordinates (the concept's design parameters, their aliases such as
 varies them), the metrics that were computed, and each design's status.
 :meth:`StudyData.inside` is a box selection, :meth:`StudyData.design` one
 design as an :class:`~biqs.explorer.design.ExplorerDesign` of the study's
-concept, with the study's load and solver settings.  No Panel here.
+concept, with the study's load and solver settings (read by the design layer:
+:func:`biqs.design.config.study.stored_settings`).  No Panel here.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from ..design.metrics.catalogue import METRICS, PARAMETERS, STATUS
+from ..design.config.study import ImpulseSettings, stored_settings
 from ..design.engine.store import LOAD_COORDINATES, open_study, study_attrs
 from ..errors import ParameterError
 from ..models import FORMS
@@ -119,8 +121,8 @@ class StudyData:
                 raise ParameterError(f"design {index} of the study has no equivalent SMD: "
                                      f"{batch.message[0]}", field="isolator", value="smd")
             smd = batch.model.design(0)
-            values = {name: float(getattr(smd, name)) for name in
-                      ("m1", "m2", "k", "Cd", "kb", "inerter")}
+            values = {name: float(getattr(smd, name))
+                      for name in Concept("smd", equivalent=False).names}
         return base.replace(isolator=concept.isolator, values=values,
                             form=(concept.form or FORMS[0]) if concept.isolator == "biqs"
                             else base.form,
@@ -132,45 +134,44 @@ class StudyData:
         out = []
         if self.concept.isolator == "smd" and self.concept.resolved(self.names).equivalent:
             out.append("shown as its equivalent SMD (k = a1, Cd = g0)")
-        if self._load() is None:
-            load = self._study_load()
-            out.append(f"the study's load ({load.get('kind')} on {load.get('on')}) is not one "
+        impulse, _ = stored_settings(self.config)
+        if impulse is not None and self._load(impulse) is None:
+            kind = impulse.load.kind if impulse.load is not None else \
+                self.config.get("load", {}).get("kind", "impulse")
+            out.append(f"the study's load ({kind} on {impulse.on}) is not one "
                        "of the explorer's: the explorer's load is kept")
         return tuple(out)
 
-    def _study_load(self) -> dict[str, Any]:
-        """The study's load (its ``[load]``, else the ideal impulse of its ``[impulse]``)."""
-        impulse = self.config.get("impulse", {})
-        return self.config.get("load", {"kind": "impulse", "on": impulse.get("on", "m1"),
-                                        "impulse": impulse.get("impulse")})
-
-    def _load(self) -> dict[str, Any] | None:
-        """The study's load as the explorer's fields (None: one the explorer does not have)."""
-        load = self._study_load()
-        if load.get("kind") not in LOADS or load.get("on", "m1") != "m1":
+    def _load(self, impulse: ImpulseSettings) -> dict[str, Any] | None:
+        """The study's load as the explorer's fields (None: one the explorer does not have:
+        on ``m2``, or a CSV history, whose stored settings have no ``load``)."""
+        load = impulse.load
+        if impulse.on != "m1" or (load is None and "load" in self.config):
             return None
-        out = {"load": load["kind"]}
-        out.update({k: float(load[k]) for k in ("impulse", "duration") if load.get(k) is not None})
+        if load is None:
+            return {"load": "impulse", "impulse": impulse.impulse}
+        if load.kind not in LOADS:
+            return None
+        out = {"load": load.kind, "impulse": load.impulse}
+        if load.duration is not None:
+            out["duration"] = load.duration
         return out
 
     def _settings(self, index: int) -> dict[str, Any]:
-        """The explorer's fields the study sets for design ``index``."""
+        """The explorer's fields the study sets for design ``index`` (its settings as the
+        design layer reads them: :func:`biqs.design.config.study.stored_settings`)."""
         out: dict[str, Any] = {}
-        load = self._load()
-        if load is not None:
-            out.update(load)
-            out.update({k: float(self.parameters[k][index]) for k in LOAD_COORDINATES
-                        if k in self.parameters})
-        impulse = self.config.get("impulse", {})
-        out.update({k: float(impulse[k]) for k in ("t_end", "dt") if k in impulse})
-        frequency = self.config.get("frequency", {})
-        if "omega" in frequency:
-            start, stop, count = frequency["omega"]
-            out["omega"] = (float(start), float(stop), int(count))
-        if "force_amplitude" in frequency:
-            out["force_amplitude"] = float(frequency["force_amplitude"])
-        if "harmonics" in frequency:
-            out["harmonics"] = int(frequency["harmonics"])
+        impulse, frequency = stored_settings(self.config)
+        if impulse is not None:
+            load = self._load(impulse)
+            if load is not None:
+                out.update(load)
+                out.update({k: float(self.parameters[k][index]) for k in LOAD_COORDINATES
+                            if k in self.parameters})
+            out.update(t_end=impulse.t_end, dt=impulse.dt)
+        if frequency is not None:
+            out.update(omega=frequency.omega, force_amplitude=frequency.force_amplitude,
+                       harmonics=frequency.harmonics)
         return out
 
     def inside(self, x: str, y: str, box: tuple[float, float, float, float]) -> np.ndarray:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import biqs
-from biqs.design import open_study, parse_config, run_study
+from biqs.design import FrequencySettings, open_study, parse_config, run_study
 from biqs.errors import ParameterError
 from biqs.explorer.app import Explorer
 from biqs.explorer.design import ExplorerDesign
@@ -157,3 +157,31 @@ def test_a_study_the_explorer_cannot_show_is_refused_in_one_line(tmp_path, capsy
     assert main(["explore", "--no-browser", "--study", str(path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "cannot show study" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("text", [
+    SPACE + "[space.ranges]\nk = [800.0, 1200.0]\n" + IMPULSE,
+    SPACE + "[space.ranges]\nk = [800.0, 1200.0]\n[impulse]\nt_end = 1.0\ndt = 0.002\n"
+    '[load]\nkind = "half-sine"\nimpulse = 0.5\nduration = 0.04\n'
+    "[frequency]\nomega = [1.0, 10.0, 5]\nforce_amplitude = 1.5\nharmonics = 3\n"])
+def test_a_study_is_read_back_with_the_settings_it_ran_with(text, tmp_path):
+    from biqs.design.config.study import stored_settings
+    config = parse_config(tomllib.loads(text))
+    assert stored_settings(config.as_dict()) == (config.impulse, config.frequency)
+    path = _study(tmp_path, text)
+    design = load_study(path).design(1, BASE)
+    impulse, frequency = config.impulse, config.frequency or FrequencySettings(
+        omega=BASE.omega, force_amplitude=BASE.force_amplitude, harmonics=BASE.harmonics)
+    kind = impulse.load.kind if impulse.load is not None else "impulse"
+    assert (design.load, design.impulse, design.t_end, design.dt) == \
+        (kind, impulse.impulse, impulse.t_end, impulse.dt)
+    assert (design.omega, design.force_amplitude, design.harmonics) == \
+        (frequency.omega, frequency.force_amplitude, frequency.harmonics)
+
+
+def test_an_equivalent_smd_is_shown_with_the_parameters_the_smd_declares(tmp_path):
+    path = _study(tmp_path, 'isolator = "smd"\n' + SPACE + "[space.ranges]\nk = [800.0, 1200.0]\n"
+                  "[space.choices]\nn = [2, 3]\n" + IMPULSE)
+    study = load_study(path)
+    own = biqs.models.concept_spec.Concept("smd", equivalent=False).names
+    assert tuple(study.design(0, BASE).values) == own

@@ -57,13 +57,14 @@ from ..._validation import plain
 from ...errors import ParameterError
 from ...models import FORMS
 from ...models.concept_spec import CONCEPT_KEYS, Concept, as_concept, parse_concept
-from .load import LOAD_PARAMETERS, parse_load
+from .load import LOAD_PARAMETERS, LoadSettings, parse_load
 from ..metrics.srs import parse_metrics
 from .settings import FrequencySettings, ImpulseSettings
 from .space import DesignSpace
 from .toml_file import read_toml
 
-__all__ = ["StudyConfig", "ImpulseSettings", "FrequencySettings", "load_config", "parse_config"]
+__all__ = ["StudyConfig", "ImpulseSettings", "FrequencySettings", "load_config", "parse_config",
+           "stored_settings"]
 
 @dataclass(frozen=True)
 class StudyConfig:
@@ -263,3 +264,34 @@ def load_config(path: str | Path) -> StudyConfig:
     """
     path = Path(path)
     return parse_config(read_toml(path), source=str(path), folder=path.parent)
+
+
+def stored_settings(data: dict[str, Any]) -> tuple[ImpulseSettings | None,
+                                                   FrequencySettings | None]:
+    """The impulse and frequency settings of a configuration as :meth:`StudyConfig.as_dict`
+    writes it (a study's ``biqs_config``), validated as :func:`parse_config` validates them.
+
+    A CSV load keeps only its file's name and digest there, not its samples: its
+    settings are the ideal impulse's on the same mass (``load`` None); ``data["load"]``
+    still names it.
+
+    Raises
+    ------
+    ParameterError
+        A stored value out of its domain (naming it).
+    """
+    impulse = frequency = None
+    if "impulse" in data:
+        values = {k: tuple(v) if isinstance(v, list) else v for k, v in data["impulse"].items()}
+        load = dict(data.get("load", {}))
+        if load.get("kind") == "csv":
+            values["on"] = load.get("on", "m1")
+        elif load:
+            values["load"] = LoadSettings(**load)
+        impulse = ImpulseSettings(**values)
+    if "frequency" in data:
+        values = dict(data["frequency"])
+        if isinstance(values.get("omega"), list):
+            values["omega"] = tuple(values["omega"])
+        frequency = FrequencySettings(**values)
+    return impulse, frequency
