@@ -142,12 +142,13 @@ def _extra(items: tuple[str, ...]) -> dict[str, float]:
     out = {}
     for item in items:
         name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise CliError(f"--param must be NAME=VALUE, e.g. k3=2e6, got {item!r}")
         try:
             out[name.strip()] = float(value)
         except ValueError:
-            sep = ""
-        if not sep or not name.strip():
-            raise CliError(f"--param must be NAME=VALUE, e.g. k3=2e6, got {item!r}")
+            raise CliError(f"--param {item}: the value of {name.strip()} must be a number, "
+                           f"got {value.strip()!r}") from None
     return out
 
 

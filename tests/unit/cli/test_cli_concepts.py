@@ -71,6 +71,8 @@ def test_a_design_file_names_the_concept(tmp_path, capsys):
      "q"),
     (["impulse", "--isolator", "qzs", "--kv", "500"], "unstable at rest"),
     (["impulse", "--isolator", "qzs", "--param", "k3"], "--param must be NAME=VALUE"),
+    (["impulse", "--isolator", "polynomial", "--param", "k3=abc"],
+     "the value of k3 must be a number, got 'abc'"),
     (["frf", "--isolator", "qzs", "--compare-smd"], "isolator qzs has none"),
 ])
 def test_wrong_concept_input_is_one_line(args, words, capsys):
