@@ -16,6 +16,7 @@ from typing import Any
 import click
 
 from ..models import BIQS, natural_frequencies, true_alpha4
+from ..models.concept_spec import Concept
 from ..models.concepts import CONCEPTS
 from .messages import fmt, handle_errors
 from .output import json_text
@@ -43,11 +44,18 @@ def _concept_info(design, as_json: bool) -> None:
     data = {"isolator": design.isolator, "params": design.as_dict(),
             "linear_stiffness": float(model.linear_stiffness),
             "natural_frequencies": [om1, om2], "u_range": _ends(lo, hi)}
+    if design.concept.equivalent:         # params is the BIQS design; the model is its SMD
+        data["equivalent_of"] = data.pop("params")
+        data["params"] = {name: float(getattr(model, name))
+                          for name in Concept("smd", equivalent=False).names}
     if as_json:
         _echo_json(data)
         return
-    click.echo(f"{design.isolator} design: " + ", ".join(f"{k}={fmt(v)}"
-                                                        for k, v in data["params"].items()))
+    text = ", ".join(f"{k}={fmt(v)}" for k, v in data["params"].items())
+    if "equivalent_of" in data:
+        text += " (the equivalent of the BIQS design " + ", ".join(
+            f"{k}={fmt(v)}" for k, v in data["equivalent_of"].items()) + ")"
+    click.echo(f"{design.isolator} design: {text}")
     click.echo(f"linear stiffness at rest: {fmt(data['linear_stiffness'])} N/m")
     click.echo(f"natural frequencies (Eq. 21): Omega1 = {fmt(om1)}, Omega2 = {fmt(om2)} rad/s")
     click.echo(f"valid range of u = y1 - y2: {fmt(lo)} < u < {fmt(hi)} m")

@@ -10,10 +10,6 @@ import biqs
 from biqs.cli import main
 
 
-def _refuse(constant: str):
-    """A JSON parser's hook for NaN and Infinity, which standard JSON does not have."""
-    raise AssertionError(f"not standard JSON: {constant}")
-
 
 def run(args, capsys):
     code = main(args)
@@ -109,7 +105,7 @@ def test_compare_writes_its_files_and_its_best_designs_run_again(tmp_path, capsy
     names = sorted(p.name for p in out.iterdir())
     assert names == ["best-smd.toml", "best-soft-qzs.toml", "compare.csv", "compare.json",
                      "frf.png", "histories.png", "metrics.png"]
-    document = json.loads((out / "compare.json").read_text(), parse_constant=_refuse)
+    document = _strict((out / "compare.json").read_text())
     assert document["sentence"] in printed and document["winner"] in ("smd", "soft-qzs")
     for label in ("smd", "soft-qzs"):
         entry = document["concepts"][label]
@@ -171,6 +167,19 @@ def test_info_json_is_standard_json_with_null_for_an_unbounded_end(args, capsys)
         assert (lo, hi) == (None, None)
     else:
         assert lo < 0 < hi
+
+
+def test_info_of_an_equivalent_smd_shows_the_smd_it_solves_and_the_biqs_it_stands_for(capsys):
+    code, out, _ = run(["info", "--json", "--isolator", "smd", "--k", "1200", "--n", "2"],
+                       capsys)
+    data = _strict(out)
+    smd = biqs.SMD.equivalent(biqs.Params(k=1200.0, n=2))
+    assert code == 0 and data["params"]["k"] == pytest.approx(smd.k)
+    assert data["params"]["Cd"] == pytest.approx(smd.Cd) and "n" not in data["params"]
+    assert data["equivalent_of"]["k"] == 1200.0 and data["equivalent_of"]["n"] == 2
+    code, out, _ = run(["info", "--isolator", "smd", "--k", "1200", "--n", "2"], capsys)
+    assert out.startswith(f"smd design: m1=2, m2=100, k={smd.k:g}")
+    assert "(the equivalent of the BIQS design m1=2, m2=100, k=1200, n=2" in out
 
 
 @pytest.mark.parametrize("args, words", [
