@@ -61,10 +61,10 @@ from .srs_kernel import srs_sample, srs_tail
 
 __all__ = ["rk4_kernel", "run_kernel", "warm", "COMPILE_SECONDS", "NO_SRS"]
 
-#: Seconds the kernels of one law take to compile on a 2-core machine (about 20 s for each
-#: constants count of its :attr:`~biqs.models.base.ForceLaw.sizes`; numba's typing of the
-#: inlined force and loads is most of it).
-COMPILE_SECONDS = 30.0
+#: Seconds the kernel takes to compile on a 2-core machine for one law and one constants
+#: count, what a call compiles (numba's typing of the inlined force and loads is most of
+#: it); the warm-up compiles each count of the law's :attr:`~biqs.models.base.ForceLaw.sizes`.
+COMPILE_SECONDS = 20.0
 #: The ``srs`` argument without filters: ``(of, b, a, factor, zeros)``.
 NO_SRS = (0, np.zeros((0, 3)), np.zeros((0, 3)), 1, 0)
 
