@@ -180,6 +180,8 @@ def _given_columns(parameters: tuple[Parameter, ...], table: Mapping[str, ArrayL
     for key, value in canonical_keys(table, f"the parameters of isolator {name!r}").items():
         if key not in by_key:
             known = ", ".join(by_key)
+            more = getattr(concept_class(name), "OPEN_PARAMETERS", "")
+            known += f", and {more}" if more else ""
             raise ParameterError(f"unknown parameter {key!r} of isolator {name!r}; its "
                                  f"parameters are {known}", field=key, limit=tuple(by_key))
         parameter, alias = by_key[key]

@@ -257,6 +257,9 @@ class Declared:
     DESIGN_PARAMETERS: ClassVar[tuple[Parameter, ...]] = ()
     #: The keywords of the catalogue's build besides the parameters (e.g. ``u_range``).
     DESIGN_OPTIONS: ClassVar[tuple[str, ...]] = ()
+    #: The parameters a key may name besides the declared ones, in words (a polynomial's
+    #: coefficients), for messages; empty when there are none.
+    OPEN_PARAMETERS: ClassVar[str] = ""
 
     @classmethod
     def design_parameters(cls, keys: tuple[str, ...] = (), **options: Any

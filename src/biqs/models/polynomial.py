@@ -134,6 +134,7 @@ class Polynomial(Declared, Isolator):
     law = POLYNOMIAL_LAW
     form = "polynomial"
     DESIGN_OPTIONS = ("u_range",)
+    OPEN_PARAMETERS = "c<i> and k<i> (the coefficients of u**i in D and G: c1, k3, ...)"
 
     @classmethod
     def design_parameters(cls, keys: tuple[str, ...] = (), **options: Any

@@ -185,6 +185,7 @@ def test_info_of_an_equivalent_smd_shows_the_smd_it_solves_and_the_biqs_it_stand
 @pytest.mark.parametrize("args, words", [
     (["--isolator", "polynomial", "--param", "BAD=1"],
      "unknown parameter 'BAD' of isolator 'polynomial'; its parameters are m1, m2, kb, inerter"),
+    (["--isolator", "polynomial", "--param", "BAD=1"], "and c<i> and k<i> (the coefficients"),
     (["--isolator", "custom", "--force-law", "k*u + k3*u**3 + c*du"],
      "parameters c, k, k3 of isolator 'custom' have no default"),
 ])
