@@ -30,9 +30,9 @@ from typing import Any
 
 import click
 
-from ..identify import FitResult, TimeRecord, fit as fit_records, read_record, restoring_force
+from ..identify import FitResult, TimeRecord, fit as fit_records, read_records, restoring_force
 from ..identify.estimate import MULTISTART, STARTS
-from ..identify.records import DIRECTIONS, FREQUENCY_CHANNELS, TIME_CHANNELS, Record
+from ..identify.records import DIRECTIONS
 from ..models.loads import MASSES
 from .messages import CliError, handle_errors
 from ..models.concept_spec import Concept
@@ -77,70 +77,6 @@ def _bounds(items: tuple[str, ...]) -> dict[str, tuple[float, float]]:
             raise CliError(f"--bounds takes NAME=LOW:HIGH, got {name}={value}") from None
         out[name] = (lo, hi)
     return out
-
-
-def _per_record(values: list | None, count: int, option: str) -> list:
-    if values is None:
-        return [None] * count
-    if len(values) == 1:
-        return values * count
-    if len(values) != count:
-        raise CliError(f"{option} gives {len(values)} values for {count} record(s) of its kind: "
-                       "give one for all or one per record")
-    return values
-
-
-def _check_noise(noise: dict[str, float], paths: tuple[str, ...],
-                 headers: list[list[str]]) -> None:
-    """Every ``--noise`` channel is a channel of some record, or one line naming the channels
-    the records hold."""
-    held = [[c for c in header if c in TIME_CHANNELS + FREQUENCY_CHANNELS] for header in headers]
-    for name, sigma in noise.items():
-        if not any(name in channels for channels in held):
-            where = "; ".join(f"{path}: {', '.join(channels) or 'none'}"
-                              for path, channels in zip(paths, held))
-            raise CliError(f"--noise {name}={sigma:g}: no record has a channel {name} (the "
-                           f"channels of the record{'s' if len(paths) > 1 else ''}: {where})")
-
-
-def _read_records(paths: tuple[str, ...], impulse: str | None, force_csv: tuple[str, ...],
-                  force: str | None, on: str, trigger: float, direction: str | None,
-                  noise: dict[str, float]) -> list[Record]:
-    kinds, headers = [], []
-    for path in paths:
-        try:
-            with open(path, encoding="utf-8") as fh:
-                first = next((line for line in fh if line.strip() and not line.startswith("#")),
-                             "")
-        except OSError as exc:
-            raise CliError(f"cannot read record {path}: {exc.strerror}") from None
-        except UnicodeDecodeError:
-            raise CliError(f"record {path} is not UTF-8 text") from None
-        headers.append([c.strip() for c in first.split(",")])
-        kinds.append("frequency" if headers[-1][0] == "omega" else "time")
-    _check_noise(noise, paths, headers)
-    times = [i for i, k in enumerate(kinds) if k == "time"]
-    if force is not None and len(times) == len(paths):
-        raise CliError("--force A is the amplitude of a frequency record; these are time records "
-                       "(their load: --impulse, a column F or --force-csv)")
-    if (impulse is not None or force_csv) and not times:
-        raise CliError("--impulse and --force-csv load time records; these are frequency "
-                       "records (their load: --force A)")
-    impulses = _per_record(_numbers(impulse, "--impulse"), len(times), "--impulse")
-    files = _per_record(list(force_csv) or None, len(times), "--force-csv")
-    forces = _per_record(_numbers(force, "--force"), len(paths) - len(times), "--force")
-    records, t_index, f_index = [], 0, 0
-    for path, kind, header in zip(paths, kinds, headers):
-        if kind == "time":
-            options = {"impulse": impulses[t_index], "force_csv": files[t_index]}
-            t_index += 1
-        else:
-            options = {"force": forces[f_index]}
-            f_index += 1
-        records.append(read_record(path, on=on, trigger=trigger, direction=direction,
-                                   noise={k: v for k, v in noise.items() if k in header},
-                                   **options))
-    return records
 
 
 def fitted_toml(result: FitResult) -> str:
@@ -219,7 +155,9 @@ def fit(records: tuple[str, ...], free: str, config: str | None, isolator: str |
         sigmas[name] = _numbers(value, "--noise")[0]
     names = [n.strip() for n in free.split(",") if n.strip()]
     model = build_design(config, isolator, form, **flags).model
-    loaded = _read_records(records, impulse, force_csv, force, on, trigger, direction, sigmas)
+    loaded = read_records(records, impulse=_numbers(impulse, "--impulse"),
+                          force_csv=list(force_csv) or None, force=_numbers(force, "--force"),
+                          on=on, trigger=trigger, direction=direction, noise=sigmas)
     folder = prepare_folder(out)
     outputs = {name: prepare_output(str(folder / name), f"--out {name}", overwrite)
                for name in OUTPUTS}

@@ -120,16 +120,44 @@ def _stop_words(status: int, tol: float, max_evaluations: int) -> str:
     return {1: f"converged: the gradient of the cost fell below {tol:g}",
             2: f"converged: the cost changed by less than {tol:g} (relative) in a step",
             3: f"converged: the parameters moved by less than {tol:g} (relative) in a step",
-            }.get(status, f"converged: the cost and the parameters changed by less than "
-                          f"{tol:g} (relative) in a step")
+            4: f"converged: the cost and the parameters changed by less than {tol:g} "
+               "(relative) in a step",
+            }.get(status, f"stopped: scipy least_squares status {status}")
+
+
+def _verdict(estimates: Mapping[str, ParameterEstimate], stopped: int, tol: float,
+             max_evaluations: int) -> tuple[Status, str]:
+    """The fit's :class:`Status` and message: ok only for a converged search whose free
+    parameters end inside their bounds with finite standard errors."""
+    words = _stop_words(stopped, tol, max_evaluations)
+    if stopped <= 0:
+        return Status.NOT_CONVERGED, words
+    bound = [p for p in estimates.values() if p.at_bound]
+    unknown = [p.name for p in estimates.values()
+               if not (math.isfinite(p.std) and all(map(math.isfinite, p.ci95)))]
+    if not bound and not unknown:
+        return Status.OK, words
+    parts = []
+    if bound:
+        sides = [f"{p.name} on its {_side(p)} bound" for p in bound]
+        parts.append(f"the search ended with {', '.join(sides)}, not at a minimum inside the "
+                     "bounds (widen them or fix the parameter)")
+    if unknown:
+        parts.append(f"the uncertainty of {', '.join(unknown)} is not finite")
+    return Status.NOT_CONVERGED, "; ".join(parts)
+
+
+def _side(p: ParameterEstimate) -> str:
+    lo, hi = p.bounds
+    return "lower" if p.value - lo < hi - p.value else "upper"
 
 
 def _local(problem: Problem, z0: np.ndarray, tol: float, max_evaluations: int):
     z0 = np.clip(z0, 1e-9, 1.0 - 1e-9)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        return least_squares(problem.fun, z0, jac=problem.jac, bounds=(0.0, 1.0), method="trf", x_scale="jac",
-                             ftol=tol, xtol=tol, gtol=tol, max_nfev=max_evaluations)
+        return least_squares(problem.fun, z0, jac=problem.jac, bounds=(0.0, 1.0), method="trf",
+                             x_scale="jac", ftol=tol, xtol=tol, gtol=tol, max_nfev=max_evaluations)
 
 
 def _search(problem: Problem, z_start: np.ndarray, multistart: int, starts: int, seed: int,
@@ -319,21 +347,23 @@ def _result(problem: Problem, table: DesignTable, names: tuple[str, ...], record
             std = np.std(replicas, axis=0, ddof=1)
             ci = np.percentile(replicas, [2.5, 97.5], axis=0).T
     estimates = {}
-    warn = identifiability_warnings(names, cov, {rec.kind for rec in records})
     for j, name in enumerate(names):
         p = table.parameter(name)
-        est = ParameterEstimate(name=name, units=p.units, value=float(theta[j]),
-                                std=float(std[j]), ci95=(float(ci[j, 0]), float(ci[j, 1])),
-                                bounds=(float(problem.lo[j]), float(problem.hi[j])))
-        if est.at_bound:
-            side = "lower" if theta[j] - problem.lo[j] < problem.hi[j] - theta[j] else "upper"
-            warn.append(f"{name} = {theta[j]:.6g} lies on its {side} bound: the records push it "
-                        "past the bounds, whose interval is then not valid; widen them")
-        estimates[name] = est
+        estimates[name] = ParameterEstimate(
+            name=name, units=p.units, value=float(theta[j]), std=float(std[j]),
+            ci95=(float(ci[j, 0]), float(ci[j, 1])),
+            bounds=(float(problem.lo[j]), float(problem.hi[j])))
+    on_bound = [e.at_bound for e in estimates.values()]
+    warn = identifiability_warnings(names, cov, {rec.kind for rec in records}, on_bound)
+    for est in (e for e in estimates.values() if e.at_bound):
+        unknown = "" if math.isfinite(est.std) else " and its uncertainty is unknown"
+        warn.append(f"{est.name} = {est.value:.6g} lies on its {_side(est)} bound{unknown}: the "
+                    "records push it past the bounds, whose interval is then not valid; "
+                    "widen them")
     N, p = r.size, len(names)
     chi2 = float(r @ r)
     level = math.log(max(chi2, 1e-300) / N)
-    status = Status.OK if best.status > 0 else Status.NOT_CONVERGED
+    status, message = _verdict(estimates, best.status, tol, max_evaluations)
     fits = tuple(LocalFit(start=problem.theta(np.asarray(getattr(run, "x0", run.x))),
                           end=problem.theta(run.x), cost=float(run.cost), iterations=int(run.nfev),
                           message=_stop_words(run.status, tol, max_evaluations))
@@ -344,6 +374,6 @@ def _result(problem: Problem, table: DesignTable, names: tuple[str, ...], record
         values=table.with_values(names, theta), correlation=cov.correlation,
         covariance=cov.matrix, condition=cov.condition, residual_rms=math.sqrt(chi2 / N),
         chi2=chi2, samples=N, dof=cov.dof, aic=N * level + 2 * p, bic=N * level + p * math.log(N),
-        status=status, message=_stop_words(best.status, tol, max_evaluations), warnings=tuple(notes + warn), model=model,
+        status=status, message=message, warnings=tuple(notes + warn), model=model,
         records=records, channels=problem.channels, predictions=tuple(problem.predictions(best.x)),
         fits=fits, screened=screened, evaluations=problem.evaluations, bootstrap=replicas)

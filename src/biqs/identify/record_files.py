@@ -15,15 +15,15 @@ from __future__ import annotations
 import csv
 import math
 from pathlib import Path
-from typing import Mapping
+from typing import Mapping, Sequence
 
 import numpy as np
 
-from ..errors import RecordError
+from ..errors import ParameterError, RecordError
 from ..models.loads import ForceHistory
 from .records import FREQUENCY_CHANNELS, TIME_CHANNELS, FrequencyRecord, Record, TimeRecord
 
-__all__ = ["read_record"]
+__all__ = ["read_record", "read_records"]
 
 
 def _fail(record: str, message: str, **info) -> RecordError:
@@ -106,8 +106,15 @@ def read_record(path: str | Path, *, impulse: float | None = None,
     RecordError
         Any problem of the file or a load that does not match it (one line).
     """
-    name = str(path)
     header, rows = _read_table(path)
+    return _record(str(path), header, rows, impulse=impulse, force_csv=force_csv, force=force,
+                   on=on, trigger=trigger, direction=direction, noise=noise)
+
+
+def _record(name: str, header: list[str], rows: list[list[float]], *, impulse=None,
+            force_csv=None, force=None, on="m1", trigger=0.0, direction=None,
+            noise=None) -> Record:
+    """The record of a table read by :func:`_read_table` (:func:`read_record`)."""
     data = np.array(rows, dtype=float).reshape(len(rows), len(header))
     columns = {column: data[:, i] for i, column in enumerate(header)}
     known = ("t", *TIME_CHANNELS, "F") if "t" in columns else ("omega", *FREQUENCY_CHANNELS)
@@ -140,3 +147,77 @@ def read_record(path: str | Path, *, impulse: float | None = None,
                     field="load")
     return TimeRecord(t=t, channels=columns, impulse=impulse, force_t=force_t,
                       force=force_values, on=on, trigger=trigger, noise=noise or {}, name=name)
+
+
+def _per_record(values, count: int, option: str) -> list:
+    """One value per record of a kind: None, one value for all, or exactly ``count``."""
+    if values is None:
+        return [None] * count
+    values = [values] if isinstance(values, (int, float, str, Path)) else list(values)
+    if len(values) == 1:
+        return values * count
+    if len(values) != count:
+        raise ParameterError(f"{option} gives {len(values)} values for {count} record(s) of its "
+                             "kind: give one for all or one per record", field=option,
+                             value=len(values), limit=count)
+    return values
+
+
+def read_records(paths: Sequence[str | Path], *,
+                 impulse: float | Sequence[float] | None = None,
+                 force_csv: str | Path | Sequence[str | Path] | None = None,
+                 force: float | Sequence[float] | None = None, on: str = "m1",
+                 trigger: float = 0.0, direction: str | None = None,
+                 noise: Mapping[str, float] | None = None) -> list[Record]:
+    """Read several records (:func:`read_record`), each file once, with their loads shared out.
+
+    ``impulse`` and ``force_csv`` are one value for every time record or one per
+    time record, in order; ``force`` likewise for the frequency records.  Each
+    ``noise`` level goes to the records that hold its channel, and a channel no
+    record holds is refused, naming the channels of every record.
+
+    Returns
+    -------
+    list of TimeRecord or FrequencyRecord
+        In the order of ``paths``.
+
+    Raises
+    ------
+    RecordError, ParameterError
+        A bad file, a load of the wrong kind or count, or a noise level of no channel.
+    """
+    names = [str(p) for p in paths]
+    tables = [_read_table(p) for p in paths]
+    kinds = ["time" if "t" in header else "frequency" for header, _ in tables]
+    noise = dict(noise or {})
+    held = [[c for c in header if c in TIME_CHANNELS + FREQUENCY_CHANNELS]
+            for header, _ in tables]
+    for channel, sigma in noise.items():
+        if not any(channel in channels for channels in held):
+            where = "; ".join(f"{n}: {', '.join(channels) or 'none'}"
+                              for n, channels in zip(names, held))
+            raise ParameterError(f"--noise {channel}={sigma:g}: no record has a channel "
+                                 f"{channel} (the channels of the record"
+                                 f"{'s' if len(names) > 1 else ''}: {where})", field="noise",
+                                 value=channel)
+    times = kinds.count("time")
+    if force is not None and times == len(names):
+        raise ParameterError("--force A is the amplitude of a frequency record; these are time "
+                             "records (their load: --impulse, a column F or --force-csv)",
+                             field="force", value=force)
+    if (impulse is not None or force_csv) and not times:
+        raise ParameterError("--impulse and --force-csv load time records; these are frequency "
+                             "records (their load: --force A)", field="impulse", value=impulse)
+    loads = {"time": iter(zip(_per_record(impulse, times, "--impulse"),
+                              _per_record(force_csv or None, times, "--force-csv"))),
+             "frequency": iter(_per_record(force, len(names) - times, "--force"))}
+    records = []
+    for name, (header, rows), kind in zip(names, tables, kinds):
+        if kind == "time":
+            one_impulse, one_file = next(loads["time"])
+            options = {"impulse": one_impulse, "force_csv": one_file}
+        else:
+            options = {"force": next(loads["frequency"])}
+        records.append(_record(name, header, rows, on=on, trigger=trigger, direction=direction,
+                               noise={k: v for k, v in noise.items() if k in header}, **options))
+    return records

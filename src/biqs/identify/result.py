@@ -182,8 +182,12 @@ class FitResult:
 
     def summary(self) -> str:
         """The estimate in a few lines of text."""
-        lines = [f"{self.concept} fitted to {len(self.records)} record(s), {self.samples} "
-                 f"samples: {self.status.label} ({self.message})"]
+        sizes = "; ".join(f"{r.samples:,} sample{'s' * (r.samples != 1)} of "
+                          f"{len(r.channel_names)} channel{'s' * (len(r.channel_names) != 1)}"
+                          for r in self.records)
+        count = len(self.records)
+        lines = [f"{self.concept} fitted to {count} record{'s' * (count != 1)} ({sizes}): "
+                 f"{self.status.label} ({self.message})"]
         for p in self.parameters.values():
             lo, hi = p.ci95
             lines.append(f"  {p.name:10s} {p.value:12.6g} +- {p.std:.3g} {p.units:6s} "

@@ -97,22 +97,32 @@ def _separating_record(kinds: set[str]) -> str:
     return "a record at another load level"
 
 
-def identifiability_warnings(free: Sequence[str], cov: Covariance, kinds: set[str]
-                             ) -> list[str]:
+def identifiability_warnings(free: Sequence[str], cov: Covariance, kinds: set[str],
+                             on_bound: Sequence[bool] = ()) -> list[str]:
     """Plain warnings for the parameter pairs the records cannot tell apart (module
-    docstring); ``kinds`` the kinds of the records (``"time"``, ``"frequency"``)."""
+    docstring); ``kinds`` the kinds of the records (``"time"``, ``"frequency"``).
+
+    A parameter whose standard error is not finite has no correlation (NaN): it gets a
+    warning of its own, not a pair's, unless ``on_bound`` (p,) marks it as lying on a
+    bound (the caller's warning says so).
+    """
     out = []
     p = len(free)
     suggest = _separating_record(kinds)
+    bound = list(on_bound) + [False] * (p - len(on_bound))
+    for i in range(p):
+        if not np.isfinite(cov.std[i]) and not bound[i]:
+            out.append(f"the uncertainty of {free[i]} is unknown: the residual does not change "
+                       f"with it at the estimate; add {suggest}")
     for i in range(p):
         for j in range(i + 1, p):
             rho = float(cov.correlation[i, j])
-            if abs(rho) > MAX_CORRELATION or not np.isfinite(rho):
+            if np.isfinite(rho) and abs(rho) > MAX_CORRELATION:
                 out.append(f"{free[i]} and {free[j]} cannot be told apart by these records "
                            f"(correlation {rho:.3f}): only a combination of them is "
                            f"identified, and their intervals are wide; add {suggest} to "
                            "separate them")
-    if cov.condition > MAX_CONDITION and not out:
+    if cov.condition > MAX_CONDITION and not out and np.all(np.isfinite(cov.std)):
         out.append(f"the fit is ill-conditioned (condition number {cov.condition:.3g} of the "
                    f"scaled Jacobian): the records do not determine every parameter; add "
                    f"{suggest}")

@@ -109,3 +109,14 @@ def test_fit_shows_or_hides_its_progress_bar(record, tmp_path, capsys, flag, bar
                           "0", "--starts", "1", "--out", str(tmp_path / "res"), flag], capsys)
     assert code == 0, err
     assert ("fit: " in err and "design" in err) is bar
+
+
+def test_a_noise_level_is_checked_against_the_header_the_record_reader_reads(record, tmp_path,
+                                                                              capsys):
+    indented = tmp_path / "indented.csv"
+    indented.write_text("  # an impact test, its comment indented\n" + record.read_text())
+    code, out, err = run(["fit", str(indented), "--free", "k", "--impulse", "0.6", "--noise",
+                          "a1=0.02", "--multistart", "0", "--starts", "1", "--out",
+                          str(tmp_path / "res")], capsys)
+    assert code == 0, err
+    assert "a1 noise 0.02 m/s2 (given)" in out

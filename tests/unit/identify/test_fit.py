@@ -201,3 +201,30 @@ def test_the_stop_is_told_in_biqs_words_and_the_bar_counts_the_designs(capsys):
     assert cut.message == ("the local search stopped at its limit of 2 residual evaluations "
                            "before converging")
     assert capsys.readouterr().err == ""
+
+
+def test_a_fit_that_ends_on_a_bound_is_not_ok_and_names_the_parameter():
+    record = smd_record(0.01, seed=5)
+    # the truth k = 100 lies below the bounds: the least squares stops on the lower one
+    result = fit(biqs.SMD(M1, M2, 115.0, CD), record, ["k"], {"k": (110.0, 300.0)},
+                 multistart=0, starts=1)
+    assert result.parameters["k"].at_bound and result.parameters["k"].value == \
+        pytest.approx(110.0)
+    assert result.status == biqs.Status.NOT_CONVERGED
+    assert "k on its lower bound" in result.message and "converged" not in result.message
+    summary = result.summary()
+    assert summary.splitlines()[0].endswith(f"not converged ({result.message})")
+    assert any("k = 110 lies on its lower bound" in w for w in result.warnings)
+
+
+def test_the_summary_counts_samples_and_channels_apart():
+    record = smd_record(0.01, seed=5, channels=("a1", "a2", "u"))
+    result = fit(biqs.SMD(M1, M2, K, CD), record, ["k"], multistart=0, starts=1)
+    assert result.samples == 3 * record.samples              # the residual's entries
+    assert f"1 record ({record.samples:,} samples of 3 channels): " in result.summary()
+
+
+def test_an_unknown_scipy_status_is_not_called_converged():
+    from biqs.identify.estimate import _stop_words
+    assert _stop_words(7, 1e-8, 100) == "stopped: scipy least_squares status 7"
+    assert _stop_words(4, 1e-8, 100).startswith("converged: the cost and the parameters")

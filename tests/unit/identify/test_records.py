@@ -104,3 +104,31 @@ def test_the_fit_refuses_unknown_integer_repeated_free_parameters_and_too_few_sa
     short = TimeRecord(t=[0.0, 0.1], channels={"a1": [1.0, 2.0]}, impulse=0.6)
     with pytest.raises(RecordError, match="not more than the 2 free parameters"):
         fit(smd, short, ["k", "Cd"])
+
+
+def test_a_nan_correlation_is_not_a_pair_that_cannot_be_told_apart():
+    from biqs.identify.uncertainty import covariance, identifiability_warnings
+    rng = np.random.default_rng(0)
+    J = np.c_[rng.standard_normal(50), np.zeros(50), rng.standard_normal(50)]  # b: no effect
+    cov = covariance(np.ones(3), rng.standard_normal(50), J)
+    assert np.isnan(cov.correlation[0, 1]) and not np.isfinite(cov.std[1])
+    words = identifiability_warnings(["a", "b", "c"], cov, {"time"})
+    assert not any("cannot be told apart" in w for w in words)
+    assert any(w.startswith("the uncertainty of b is unknown") for w in words)
+    assert identifiability_warnings(["a", "b", "c"], cov, {"time"}, [False, True, False]) == []
+
+
+def test_read_records_shares_out_loads_and_noise_with_the_records_own_header(tmp_path):
+    from biqs.identify import read_records
+    a = tmp_path / "a.csv"
+    a.write_text("  # an indented comment\nt,a1\n0,0\n0.01,1\n0.02,0.5\n")
+    b = tmp_path / "b.csv"
+    b.write_text("t,u\n0,0\n0.01,1e-3\n0.02,5e-4\n")
+    first, second = read_records([a, b], impulse=[0.6, 1.2], noise={"a1": 0.02, "u": 1e-5})
+    assert (first.impulse, second.impulse) == (0.6, 1.2)
+    assert dict(first.noise) == {"a1": 0.02} and dict(second.noise) == {"u": 1e-5}
+    with pytest.raises(ParameterError, match=r"no record has a channel a2 \(the channels "
+                       rf"of the records: {a}: a1; {b}: u\)"):
+        read_records([a, b], impulse=0.6, noise={"a2": 0.02})
+    with pytest.raises(ParameterError, match="--impulse gives 3 values for 2 record"):
+        read_records([a, b], impulse=[0.6, 1.2, 2.0])
