@@ -34,6 +34,7 @@ from ..identify import FitResult, TimeRecord, fit as fit_records, read_records, 
 from ..identify.estimate import MULTISTART, STARTS
 from ..identify.records import DIRECTIONS
 from ..models.loads import MASSES
+from ..status import Status
 from .messages import CliError, handle_errors
 from ..models.concept_spec import Concept
 from .design import build_design, design_toml
@@ -88,7 +89,8 @@ def fitted_toml(result: FitResult) -> str:
     interval; every command's ``--config`` reads it back.
     """
     lines = [f"biqs fit: {result.concept} fitted to "
-             f"{', '.join(r.name for r in result.records)} ({result.status.label})"]
+             f"{', '.join(r.name for r in result.records)} ({result.status.label}"
+             f"{'' if result.status is Status.OK else ': ' + result.message})"]
     for p in result.parameters.values():
         lines.append(f"{p.name} = {p.value:.6g} +- {p.std:.3g} {p.units} (95 % "
                      f"[{p.ci95[0]:.6g}, {p.ci95[1]:.6g}])")

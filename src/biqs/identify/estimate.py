@@ -139,9 +139,9 @@ def _verdict(estimates: Mapping[str, ParameterEstimate], stopped: int, tol: floa
         return Status.OK, words
     parts = []
     if bound:
-        sides = [f"{p.name} on its {_side(p)} bound" for p in bound]
-        parts.append(f"the search ended with {', '.join(sides)}, not at a minimum inside the "
-                     "bounds (widen them or fix the parameter)")
+        sides = ", ".join(f"{p.name} on its {_side(p)} bound" for p in bound)
+        parts.append(f"the search ended with {sides}, not at a minimum inside the bounds "
+                     f"(widen them or fix {'it' if len(bound) == 1 else 'them'})")
     if unknown:
         parts.append(f"the uncertainty of {', '.join(unknown)} is not finite")
     return Status.NOT_CONVERGED, "; ".join(parts)

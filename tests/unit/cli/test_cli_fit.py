@@ -120,3 +120,16 @@ def test_a_noise_level_is_checked_against_the_header_the_record_reader_reads(rec
                           str(tmp_path / "res")], capsys)
     assert code == 0, err
     assert "a1 noise 0.02 m/s2 (given)" in out
+
+
+def test_a_fit_on_its_bound_says_so_in_the_summary_and_the_fitted_design(record, tmp_path,
+                                                                          capsys):
+    code, out, err = run(["fit", str(record), "--free", "k", "--impulse", "0.6", "--bounds",
+                          "k=1200:3000", "--multistart", "0", "--starts", "1", "--out",
+                          str(tmp_path / "res")], capsys)        # the truth: k = 1100
+    assert code == 0, err
+    assert "(1,013 samples of 2 channels): not converged (the search ended with k on its " \
+        "lower bound" in out
+    head = (tmp_path / "res" / "fitted.toml").read_text().splitlines()[0]
+    assert "(not converged: the search ended with k on its lower bound" in head
+    assert json.loads((tmp_path / "res" / "fit.json").read_text())["status"] == "not converged"
