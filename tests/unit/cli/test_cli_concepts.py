@@ -10,10 +10,6 @@ import biqs
 from biqs.cli import main
 
 
-def _refuse(constant: str):
-    """A JSON parser's hook for NaN and Infinity, which standard JSON does not have."""
-    raise AssertionError(f"not standard JSON: {constant}")
-
 
 def run(args, capsys):
     code = main(args)
@@ -71,6 +67,8 @@ def test_a_design_file_names_the_concept(tmp_path, capsys):
      "q"),
     (["impulse", "--isolator", "qzs", "--kv", "500"], "unstable at rest"),
     (["impulse", "--isolator", "qzs", "--param", "k3"], "--param must be NAME=VALUE"),
+    (["impulse", "--isolator", "polynomial", "--param", "k3=abc"],
+     "the value of k3 must be a number, got 'abc'"),
     (["frf", "--isolator", "qzs", "--compare-smd"], "isolator qzs has none"),
 ])
 def test_wrong_concept_input_is_one_line(args, words, capsys):
@@ -107,7 +105,7 @@ def test_compare_writes_its_files_and_its_best_designs_run_again(tmp_path, capsy
     names = sorted(p.name for p in out.iterdir())
     assert names == ["best-smd.toml", "best-soft-qzs.toml", "compare.csv", "compare.json",
                      "frf.png", "histories.png", "metrics.png"]
-    document = json.loads((out / "compare.json").read_text(), parse_constant=_refuse)
+    document = _strict((out / "compare.json").read_text())
     assert document["sentence"] in printed and document["winner"] in ("smd", "soft-qzs")
     for label in ("smd", "soft-qzs"):
         entry = document["concepts"][label]
@@ -171,9 +169,23 @@ def test_info_json_is_standard_json_with_null_for_an_unbounded_end(args, capsys)
         assert lo < 0 < hi
 
 
+def test_info_of_an_equivalent_smd_shows_the_smd_it_solves_and_the_biqs_it_stands_for(capsys):
+    code, out, _ = run(["info", "--json", "--isolator", "smd", "--k", "1200", "--n", "2"],
+                       capsys)
+    data = _strict(out)
+    smd = biqs.SMD.equivalent(biqs.Params(k=1200.0, n=2))
+    assert code == 0 and data["params"]["k"] == pytest.approx(smd.k)
+    assert data["params"]["Cd"] == pytest.approx(smd.Cd) and "n" not in data["params"]
+    assert data["equivalent_of"]["k"] == 1200.0 and data["equivalent_of"]["n"] == 2
+    code, out, _ = run(["info", "--isolator", "smd", "--k", "1200", "--n", "2"], capsys)
+    assert out.startswith(f"smd design: m1=2, m2=100, k={smd.k:g}")
+    assert "(the equivalent of the BIQS design m1=2, m2=100, k=1200, n=2" in out
+
+
 @pytest.mark.parametrize("args, words", [
     (["--isolator", "polynomial", "--param", "BAD=1"],
      "unknown parameter 'BAD' of isolator 'polynomial'; its parameters are m1, m2, kb, inerter"),
+    (["--isolator", "polynomial", "--param", "BAD=1"], "and c<i> and k<i> (the coefficients"),
     (["--isolator", "custom", "--force-law", "k*u + k3*u**3 + c*du"],
      "parameters c, k, k3 of isolator 'custom' have no default"),
 ])
