@@ -262,7 +262,7 @@ def design_toml(concept: Concept, values: Mapping[str, float], comments: tuple[s
     values : mapping of str to float
         The design's parameters by name (``theta0`` in rad).
     comments : tuple of str
-        Lines of the file's header (``# `` is prepended).
+        Lines of the file's header (each written after ``#`` and a space).
     units : bool
         Each parameter's unit as a comment after it.
 
