@@ -179,7 +179,10 @@ def _fine_basis(harmonics: int) -> HarmonicBasis:
 #: brackets the extrema (``8 N``: the nearest sample is within ``pi / (8 N)`` of each).
 AMPLITUDE_SAMPLES = 8
 #: Newton steps on ``dy/d(theta) = 0`` that polish each candidate, each clipped to this (rad).
-POLISH_STEPS, POLISH_CLIP = 6, 0.05
+#: A flat extremum (``|y''|`` a hundredth of ``sum i**2 |c_i|``) started a few clipped steps
+#: away needs eight to reach rounding; ten leave a margin (the compiled polish stops as soon
+#: as a step is negligible).
+POLISH_STEPS, POLISH_CLIP = 10, 0.05
 
 
 @lru_cache(maxsize=64)

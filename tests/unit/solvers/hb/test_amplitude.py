@@ -9,7 +9,7 @@ the basis's synthesis on a coarse grid), whose own error is at most
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from biqs.solvers.hb.amplitude import half_peak_to_peak_many
@@ -44,6 +44,8 @@ def polynomials(N_max=7):
 
 @settings(max_examples=300, deadline=None)
 @given(polynomials())
+@example((3, [0.0, -0.375, -1.0, -0.90625, -1.0, -0.203125, 0.859375],
+          [2.046875, 2.234375, 2.328125]))          # a flat minimum: six polish steps fell short
 def test_the_polish_finds_the_global_extrema(case):
     N, c, decay = case
     c = np.array(c)
