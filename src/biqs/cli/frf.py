@@ -121,7 +121,9 @@ def _rk4_check(curve: FrequencyResponse, points: int,
                    "folds) or pseudo-arclength continuation through them.  [default: sweep]")
 @click.option("--method", "old_method", type=click.Choice(["sweep", "continuation"]),
               default=None, hidden=True, help="Deprecated name of --strategy.")
-@click.option("--solver", type=click.Choice(["newton", "oia"]), default="newton", show_default=True)
+@click.option("--solver", type=click.Choice(["newton", "oia"]), default="newton", show_default=True,
+              help="The solver of the harmonic-balance equations at each frequency: Newton, or "
+                   "the paper's Jacobian-free optimal iterative algorithm (OIA).")
 @click.option("--branch-switching", is_flag=True,
               help="Also follow the period-2 branch born at each period doubling (HB at "
                    "omega/2, continuation, stability): in the JSON, text and plot.")

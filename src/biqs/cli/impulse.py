@@ -52,10 +52,15 @@ def load_options(func: Callable) -> Callable:
                      help="A measured force history: CSV with columns t,F (s, N)."),
         click.option("--on", type=click.Choice(list(MASSES)), default="m1", show_default=True,
                      help="The mass the load acts on."),
-        click.option("--t-end", "t_end", type=float, default=10.0, show_default=True),
-        click.option("--dt", type=float, default=DEFAULT_DT, show_default=True),
+        click.option("--t-end", "t_end", type=float, default=10.0, show_default=True,
+                     help="End of the response (s)."),
+        click.option("--dt", type=float, default=DEFAULT_DT, show_default=True,
+                     help="The step of the fixed-step RK4 (Eq. 18) and the sampling of the "
+                          "histories (s)."),
         click.option("--method", type=click.Choice(["rk4", "dop853"]), default="rk4",
-                     show_default=True),
+                     show_default=True,
+                     help="The integrator: the paper's fixed-step RK4, or adaptive DOP853 "
+                          "sampled every dt."),
     ]
     for opt in reversed(opts):
         func = opt(func)
