@@ -24,7 +24,7 @@ import numpy as np
 from .quantities import describe
 from .status import Status
 
-__all__ = ["dataset", "netcdf_attrs", "status_attrs", "Variables"]
+__all__ = ["dataset", "netcdf_attrs", "status_attrs", "json_text", "Variables"]
 
 #: ``name -> (dims, values)`` or ``name -> (dims, values, (units, long_name))``.
 Variables = Mapping[str, tuple]
@@ -42,17 +42,30 @@ def _plain(value: Any) -> Any:
         return value
     if isinstance(value, np.ndarray) and value.dtype.kind in "iuf" and value.ndim == 1:
         return value
-    return json.dumps(value, default=_json_default)
+    return json_text(value, indent=None, default=str)
 
 
-def _json_default(value: Any) -> Any:
+def _standard(value: Any) -> Any:
+    """``value`` with every float that is not finite (NaN, +-inf) made None and numpy's
+    scalars and arrays made Python's, recursively."""
+    if isinstance(value, dict):
+        return {key: _standard(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_standard(item) for item in value]
     if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, (np.integer, np.floating, np.bool_)):
+        return _standard(value.tolist())
+    if isinstance(value, (float, np.floating)):
+        return float(value) if math.isfinite(value) else None
+    if isinstance(value, (np.integer, np.bool_)):
         return value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return str(value)
+    return value
+
+
+def json_text(data: Any, indent: int | None = 2, default: Any = None) -> str:
+    """``data`` as standard JSON: a value that is not a finite number (NaN, +-inf: a metric
+    not computed, an unbounded end) is ``null``, which every JSON parser reads; ``default``
+    as in :func:`json.dumps` (for objects JSON has no type for)."""
+    return json.dumps(_standard(data), indent=indent, allow_nan=False, default=default)
 
 
 def netcdf_attrs(attrs: Mapping[str, Any]) -> dict[str, Any]:

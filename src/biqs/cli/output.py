@@ -21,8 +21,6 @@ from __future__ import annotations
 
 import contextlib
 import csv
-import json
-import math
 import os
 import stat
 import sys
@@ -33,6 +31,7 @@ from typing import IO, Iterator
 
 import numpy as np
 
+from ..export import json_text
 from .messages import CliError
 
 __all__ = ["json_text", "Output", "prepare_output", "prepare_figure", "prepare_table_and_figure",
@@ -254,25 +253,3 @@ def write_figure(fig, output: Output) -> None:
         raise CliError("a figure cannot be written to standard output")
     with _replacing(output.path) as target:
         plotting.save(fig, target)
-
-
-def _plain(value):
-    """``value`` with every float that is not finite (NaN, +-inf) made None, recursively."""
-    if isinstance(value, dict):
-        return {key: _plain(item) for key, item in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(item) for item in value]
-    if isinstance(value, (float, np.floating)):
-        return float(value) if math.isfinite(value) else None
-    if isinstance(value, np.integer):
-        return int(value)
-    if isinstance(value, np.ndarray):
-        return _plain(value.tolist())
-    return value
-
-
-def json_text(data, indent: int | None = 2) -> str:
-    """``data`` as standard JSON: a value that is not a finite number (NaN, +-inf: a metric
-    not computed, an unbounded end) is ``null``, which every JSON parser reads."""
-    return json.dumps(_plain(data), indent=indent, allow_nan=False)
-
